@@ -1,0 +1,1 @@
+//! Hill's Scene Description Language: text → `tiler_scene::Scene`.
