@@ -201,7 +201,7 @@ mod tests {
         let cam = Camera::looking_at(eye, DVec3::ZERO, DVec3::Y, Camera::default().projection);
         assert!(close(
             cam.eye_from_world(),
-            DMat4::look_at_rh(eye, DVec3::ZERO, DVec3::Y)
+            glam::dcamera::rh::view::look_at_mat4(eye, DVec3::ZERO, DVec3::Y)
         ));
     }
 
@@ -209,7 +209,12 @@ mod tests {
     fn perspective_equals_glu_perspective() {
         let mut cam = Camera::default();
         cam.set_shape(30.0, 64.0 / 48.0, 0.5, 50.0);
-        let glu = DMat4::perspective_rh_gl(30f64.to_radians(), 64.0 / 48.0, 0.5, 50.0);
+        let glu = glam::dcamera::rh::proj::opengl::perspective(
+            30f64.to_radians(),
+            64.0 / 48.0,
+            0.5,
+            50.0,
+        );
         assert!(close(cam.clip_from_eye(), glu));
     }
 
@@ -226,7 +231,7 @@ mod tests {
             },
             ..Camera::default()
         };
-        let gl = DMat4::orthographic_rh_gl(-2.0, 3.0, -1.0, 4.0, 0.5, 9.0);
+        let gl = glam::dcamera::rh::proj::opengl::orthographic(-2.0, 3.0, -1.0, 4.0, 0.5, 9.0);
         assert!(close(cam.clip_from_eye(), gl));
     }
 
