@@ -245,9 +245,9 @@ mod tests {
     #[test]
     fn roll_pitch_yaw_by_hand() {
         let mut cam = Camera::default();
-        cam.roll(90.0); // u' = v, v' = -u
-        assert!((cam.u - DVec3::Y).length() < 1e-12);
-        assert!((cam.v + DVec3::X).length() < 1e-12);
+        cam.roll(90.0); // u' = -v, v' = u
+        assert!((cam.u + DVec3::Y).length() < 1e-12);
+        assert!((cam.v - DVec3::X).length() < 1e-12);
         let mut cam = Camera::default();
         cam.pitch(90.0); // v' = -n, n' = v
         assert!((cam.v + DVec3::Z).length() < 1e-12);
