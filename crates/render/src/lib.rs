@@ -1,1 +1,88 @@
 //! Scene + camera → pixels: a software OpenGL 1.x fixed-function pipeline.
+//! No I/O: pictures come back as RGB bytes.
+
+use tiler_scene::{Camera, Scene};
+
+/// Largest picture side accepted.
+pub const MAX_SIZE: u32 = 16384;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RenderOptions {
+    pub width: u32,
+    pub height: u32,
+    /// Worker threads (1 = all on the calling thread's pool of one).
+    pub threads: usize,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            width: 640,
+            height: 480,
+            threads: 1,
+        }
+    }
+}
+
+/// An 8-bit RGB picture, top row first.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Picture {
+    pub width: u32,
+    pub height: u32,
+    pub rgb: Vec<u8>,
+}
+
+impl Picture {
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 3] {
+        let i = ((y * self.width + x) * 3) as usize;
+        [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RenderError {
+    #[error("picture size {0}x{1} is out of range (1 to {MAX_SIZE} a side)")]
+    BadSize(u32, u32),
+    #[error("cannot start {0} threads: {1}")]
+    Threads(usize, String),
+    #[error("{0}")]
+    Unsupported(String),
+}
+
+/// A scene prepared for drawing: everything that does not depend on the
+/// camera (mipmaps, shadow buffers) is made once here and reused by every
+/// frame rendered from it.
+pub struct Renderer<'a> {
+    scene: &'a Scene,
+    options: RenderOptions,
+}
+
+impl<'a> Renderer<'a> {
+    pub fn new(scene: &'a Scene, options: RenderOptions) -> Result<Renderer<'a>, RenderError> {
+        let RenderOptions { width, height, .. } = options;
+        if width == 0 || height == 0 || width > MAX_SIZE || height > MAX_SIZE {
+            return Err(RenderError::BadSize(width, height));
+        }
+        Ok(Renderer { scene, options })
+    }
+
+    /// The scene's own camera for this picture's aspect ratio.
+    pub fn scene_camera(&self) -> Camera {
+        self.scene
+            .camera(self.options.width as f64 / self.options.height as f64)
+    }
+
+    /// Renders one frame through `camera`.
+    pub fn render(&self, camera: &Camera) -> Result<Picture, RenderError> {
+        let _ = camera;
+        Err(RenderError::Unsupported(
+            "the renderer is not written yet".into(),
+        ))
+    }
+}
+
+/// Renders a scene through its own camera.
+pub fn render(scene: &Scene, options: RenderOptions) -> Result<Picture, RenderError> {
+    let renderer = Renderer::new(scene, options)?;
+    renderer.render(&renderer.scene_camera())
+}
