@@ -7,6 +7,7 @@
 //! Dependency direction: `scene ← sdl`, `scene ← render`.
 
 pub mod camera;
+pub mod camera_path;
 pub mod light;
 pub mod material;
 pub mod mesh;
