@@ -1,0 +1,373 @@
+//! The command line: `tiler render` and `tiler bench`.
+//!
+//! Exit codes: 0 success, 1 a scene or render error (the message names
+//! file, line and column), 2 a usage error (clap's own code, kept for the
+//! checks made here: size, thread count, output extension).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use anyhow::{anyhow, Context, Result};
+use clap::{Args, Parser, Subcommand};
+use tiler_render::{RenderOptions, Renderer, MAX_SIZE};
+use tiler_scene::Scene;
+
+use crate::output;
+
+/// The built-in scene `tiler render` draws when given no file.
+pub const DEFAULT_SCENE: &str = include_str!("default_scene.sdl");
+/// The name the built-in scene's picture takes by default (`teapot.png`).
+pub const DEFAULT_SCENE_NAME: &str = "teapot";
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "tiler",
+    version,
+    about = "Renders F. S. Hill's SDL scenes on the CPU, as OpenGL 1.x fixed function would",
+    propagate_version = true
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a scene to a PNG or PPM picture.
+    Render(RenderArgs),
+    /// Time whole frames of a scene and print one JSON line.
+    Bench(BenchArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// The scene file (.sdl or .dat); without it, the built-in lit teapot.
+    pub scene: Option<PathBuf>,
+    /// The picture to write: .png or .ppm [default: the scene's stem + .png].
+    #[arg(short, long, value_name = "OUT", value_parser = parse_output)]
+    pub output: Option<PathBuf>,
+    /// Picture size, WIDTHxHEIGHT (1 to 16384 a side).
+    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+    pub size: Size,
+    /// Worker threads [default: the number of CPUs].
+    #[arg(long, value_name = "N", value_parser = parse_threads)]
+    pub threads: Option<usize>,
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// The scene file (.sdl or .dat).
+    pub scene: PathBuf,
+    /// Picture size, WIDTHxHEIGHT (1 to 16384 a side).
+    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+    pub size: Size,
+    /// Timed frames (after one warm-up frame).
+    #[arg(long, value_name = "N", default_value_t = 30, value_parser = parse_frames)]
+    pub frames: usize,
+    /// Worker threads [default: the number of CPUs].
+    #[arg(long, value_name = "N", value_parser = parse_threads)]
+    pub threads: Option<usize>,
+}
+
+/// A picture size in pixels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Size {
+    pub width: u32,
+    pub height: u32,
+}
+
+/// Parses `WxH` (also `WXH`), each side 1 to [`MAX_SIZE`].
+pub fn parse_size(text: &str) -> Result<Size, String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WIDTHxHEIGHT such as 640x480, found '{text}'"))?;
+    let side = |s: &str, what: &str| -> Result<u32, String> {
+        let s = s.trim();
+        if s.is_empty() || !s.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(format!(
+                "the {what} '{s}' is not a whole number (expected WIDTHxHEIGHT such as 640x480)"
+            ));
+        }
+        match s.parse::<u64>() {
+            Ok(v) if (1..=MAX_SIZE as u64).contains(&v) => Ok(v as u32),
+            _ => Err(format!(
+                "the {what} {s} is out of range: each side must be 1 to {MAX_SIZE} pixels"
+            )),
+        }
+    };
+    Ok(Size {
+        width: side(w, "width")?,
+        height: side(h, "height")?,
+    })
+}
+
+fn parse_threads(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=1024).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a number of threads from 1 to 1024, found '{text}'"
+        )),
+    }
+}
+
+fn parse_frames(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=1_000_000).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a number of frames from 1 to 1000000, found '{text}'"
+        )),
+    }
+}
+
+fn parse_output(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    match output::Format::from_path(&path) {
+        Some(_) => Ok(path),
+        None => Err(format!(
+            "'{text}' must end in .png or .ppm (the extension chooses the format)"
+        )),
+    }
+}
+
+fn default_threads() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
+/// An error to report with exit code 1.
+enum Failure {
+    /// A scene file's error, already formatted with its place.
+    Scene(String),
+    Other(anyhow::Error),
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(err: anyhow::Error) -> Self {
+        Failure::Other(err)
+    }
+}
+
+/// Parses the command line, runs the command and maps errors to exit codes.
+pub fn run() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            // --help and --version print to stdout and exit 0; usage errors exit 2.
+            let _ = err.print();
+            return ExitCode::from(err.exit_code().clamp(0, 255) as u8);
+        }
+    };
+    let result = match cli.command {
+        Command::Render(args) => render(args),
+        Command::Bench(args) => bench(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Scene(msg)) => {
+            eprintln!("{msg}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Other(err)) => {
+            eprintln!("tiler: error: {err:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// Reads a scene file, or the built-in scene for `None`.
+fn load_scene(path: Option<&Path>) -> Result<Scene, Failure> {
+    let result = match path {
+        Some(path) => tiler_sdl::load_file(path),
+        None => {
+            let base = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+            tiler_sdl::parse_str(DEFAULT_SCENE, "<built-in teapot>", &base).map(|mut scene| {
+                scene.name = DEFAULT_SCENE_NAME.into();
+                scene
+            })
+        }
+    };
+    result.map_err(|err| Failure::Scene(format_sdl_error(&err)))
+}
+
+/// An SDL error as the user sees it.
+fn format_sdl_error(err: &tiler_sdl::SdlError) -> String {
+    err.to_string()
+}
+
+/// The picture's default name: the scene file's stem + `.png`, in the
+/// working directory (`teapot.png` for the built-in scene).
+pub fn default_output(scene: Option<&Path>) -> PathBuf {
+    let stem = scene
+        .and_then(|p| p.file_stem())
+        .map(|s| s.to_string_lossy().into_owned())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| DEFAULT_SCENE_NAME.into());
+    PathBuf::from(format!("{stem}.png"))
+}
+
+fn render(args: RenderArgs) -> Result<(), Failure> {
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(args.scene.as_deref()));
+    let scene = load_scene(args.scene.as_deref())?;
+    let options = RenderOptions {
+        width: args.size.width,
+        height: args.size.height,
+        threads: args.threads.unwrap_or_else(default_threads),
+    };
+    let picture = tiler_render::render(&scene, options)
+        .map_err(|e| anyhow!(e))
+        .context("cannot render the scene")?;
+    output::write_picture(&out, &picture)?;
+    Ok(())
+}
+
+fn bench(args: BenchArgs) -> Result<(), Failure> {
+    let scene = load_scene(Some(&args.scene))?;
+    let threads = args.threads.unwrap_or_else(default_threads);
+    let options = RenderOptions {
+        width: args.size.width,
+        height: args.size.height,
+        threads,
+    };
+    let renderer = Renderer::new(&scene, options)
+        .map_err(|e| anyhow!(e))
+        .context("cannot prepare the scene")?;
+    let camera = renderer.scene_camera();
+    renderer
+        .render(&camera)
+        .map_err(|e| anyhow!(e))
+        .context("cannot render the scene")?;
+
+    let cpu_before = process_cpu_time();
+    let mut times = Vec::with_capacity(args.frames);
+    for _ in 0..args.frames {
+        let start = Instant::now();
+        let picture = renderer
+            .render(&camera)
+            .map_err(|e| anyhow!(e))
+            .context("cannot render the scene")?;
+        times.push(start.elapsed());
+        std::hint::black_box(picture);
+    }
+    let cpu_after = process_cpu_time();
+
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let round3 = |x: f64| (x * 1e3).round() / 1e3;
+    times.sort();
+    let median = if times.len() % 2 == 1 {
+        ms(times[times.len() / 2])
+    } else {
+        (ms(times[times.len() / 2 - 1]) + ms(times[times.len() / 2])) / 2.0
+    };
+    let cpu_ms = match (cpu_before, cpu_after) {
+        (Some(a), Some(b)) => {
+            serde_json::json!(round3(ms(b.saturating_sub(a)) / args.frames as f64))
+        }
+        _ => serde_json::Value::Null,
+    };
+    let line = serde_json::json!({
+        "scene": args.scene.display().to_string(),
+        "size": [args.size.width, args.size.height],
+        "frames": args.frames,
+        "threads": threads,
+        "ms_per_frame_median": round3(median),
+        "ms_per_frame_min": round3(ms(times[0])),
+        "cpu_ms_per_frame": cpu_ms,
+        "triangles": scene.triangle_count(),
+    });
+    println!("{line}");
+    Ok(())
+}
+
+/// The CPU time of the whole process (all threads, user + system) from
+/// `/proc/self/stat`, in Linux's fixed `USER_HZ` = 100 ticks per second;
+/// None where there is no `/proc`.
+fn process_cpu_time() -> Option<Duration> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    cpu_time_from_stat(&stat)
+}
+
+/// utime + stime (fields 14 and 15) of a `/proc/PID/stat` line. The command
+/// name (field 2) is in parentheses and may contain spaces, so fields are
+/// counted after its closing parenthesis.
+fn cpu_time_from_stat(stat: &str) -> Option<Duration> {
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let mut fields = rest.split_whitespace();
+    // After ')' come field 3 (state) … ; utime is field 14, i.e. the 12th here.
+    let utime: u64 = fields.nth(11)?.parse().ok()?;
+    let stime: u64 = fields.next()?.parse().ok()?;
+    Some(Duration::from_millis((utime + stime) * 10))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes() {
+        assert_eq!(
+            parse_size("640x480"),
+            Ok(Size {
+                width: 640,
+                height: 480
+            })
+        );
+        assert_eq!(parse_size("1X16384").map(|s| s.height), Ok(16384));
+        for bad in [
+            "0x10",
+            "10x0",
+            "16385x1",
+            "x",
+            "10",
+            "10x",
+            "-1x5",
+            "ax3",
+            "1.5x2",
+            "",
+            "99999999999999999999x1",
+        ] {
+            assert!(parse_size(bad).is_err(), "{bad}");
+        }
+        assert!(parse_size("0x10").unwrap_err().contains("out of range"));
+    }
+
+    #[test]
+    fn threads_and_frames() {
+        assert_eq!(parse_threads("2"), Ok(2));
+        assert!(parse_threads("0").is_err());
+        assert!(parse_threads("two").is_err());
+        assert!(parse_frames("0").is_err());
+        assert_eq!(parse_frames("30"), Ok(30));
+    }
+
+    #[test]
+    fn output_names() {
+        assert!(parse_output("a.png").is_ok());
+        assert!(parse_output("a.PPM").is_ok());
+        assert!(parse_output("a.jpg").is_err());
+        assert!(parse_output("a").is_err());
+        assert_eq!(default_output(None), PathBuf::from("teapot.png"));
+        assert_eq!(
+            default_output(Some(Path::new("dir/room.dat"))),
+            PathBuf::from("room.png")
+        );
+    }
+
+    #[test]
+    fn stat_parsing() {
+        let line = "1234 (tiler (x) y) R 1 2 3 4 5 6 7 8 9 10 250 37 0 0 20 0 3 0 100 0 0";
+        assert_eq!(cpu_time_from_stat(line), Some(Duration::from_millis(2870)));
+        assert_eq!(cpu_time_from_stat("garbage"), None);
+        assert!(process_cpu_time().is_some());
+    }
+
+    #[test]
+    fn cli_is_well_formed() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
+}
