@@ -10,7 +10,16 @@
 //! f64 and stored as f32; triangles whose three stored positions are not
 //! distinct are dropped (by [`Mesh::push_triangle`]).
 
+mod cube;
+mod cylinder;
+mod polyhedra;
+mod sphere;
+mod teapot;
+mod torus;
+
 use crate::mesh::Mesh;
+use polyhedra::Solid;
+use std::f64::consts::PI;
 
 /// SDL's generic shapes (scene-format.md, "Shapes").
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,10 +66,40 @@ impl GenericShape {
 }
 
 /// Tessellates `shape` at `slices` × `stacks` (clamped to 3..=4096 and
-/// 2..=4096; only the curved shapes use them).
+/// 2..=4096; only the curved shapes use them, the teapot only slices).
 pub fn tessellate(shape: GenericShape, slices: u32, stacks: u32) -> Mesh {
-    let _slices = slices.clamp(3, 4096);
-    let _stacks = stacks.clamp(2, 4096);
-    let _ = shape;
-    Mesh::default()
+    let slices = slices.clamp(3, 4096);
+    let stacks = stacks.clamp(2, 4096);
+    match shape {
+        GenericShape::Cube => cube::cube(),
+        GenericShape::Sphere => sphere::sphere(slices, stacks),
+        GenericShape::Cylinder => cylinder::tapered_cylinder(1.0, slices, stacks),
+        GenericShape::Cone => cylinder::tapered_cylinder(0.0, slices, stacks),
+        GenericShape::TaperedCylinder(s) => cylinder::tapered_cylinder(s, slices, stacks),
+        GenericShape::Torus => torus::torus(slices, stacks),
+        GenericShape::Teapot => teapot::teapot(slices),
+        GenericShape::Square => cube::square(),
+        GenericShape::Plane => cube::plane(),
+        GenericShape::Tetrahedron => polyhedra::polyhedron(Solid::Tetrahedron),
+        GenericShape::Octahedron => polyhedra::polyhedron(Solid::Octahedron),
+        GenericShape::Dodecahedron => polyhedra::polyhedron(Solid::Dodecahedron),
+        GenericShape::Icosahedron => polyhedra::polyhedron(Solid::Icosahedron),
+        GenericShape::Buckyball => polyhedra::polyhedron(Solid::Buckyball),
+        GenericShape::Diamond => polyhedra::polyhedron(Solid::Diamond),
+    }
 }
+
+/// θ_i = 2π·i/slices, in f64.
+fn theta(i: u32, slices: u32) -> f64 {
+    2.0 * PI * f64::from(i) / f64::from(slices)
+}
+
+/// A grid cell with corners a, b, c, d counter-clockwise seen from outside:
+/// the triangles (a, b, c) and (a, c, d), each dropped if degenerate.
+fn cell(mesh: &mut Mesh, a: u32, b: u32, c: u32, d: u32) {
+    mesh.push_triangle(a, b, c);
+    mesh.push_triangle(a, c, d);
+}
+
+#[cfg(test)]
+mod tests;
