@@ -37,13 +37,13 @@ pub(super) fn tapered_cylinder(s: f32, slices: u32, stacks: u32) -> Mesh {
         }
     }
     // Base disk at z = 0, seen from below.
-    let c0 = mesh.push_vertex(Vec3::ZERO, -Vec3::Z, Vec2::new(0.5, 0.5));
+    let c0 = mesh.push_vertex(Vec3::ZERO, Vec3::NEG_Z, Vec2::new(0.5, 0.5));
     let r0 = c0 + 1;
     for i in 0..=slices {
         let (y, x) = theta(i, slices).sin_cos();
         mesh.push_vertex(
             Vec3::new(x as f32, y as f32, 0.0),
-            -Vec3::Z,
+            Vec3::NEG_Z,
             Vec2::new((0.5 + 0.5 * x) as f32, (0.5 - 0.5 * y) as f32),
         );
     }

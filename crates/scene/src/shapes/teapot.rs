@@ -85,9 +85,9 @@ fn eval(p: &[usize; 16], pts: &[DVec3], u: f64, v: f64) -> (DVec3, DVec3, DVec3)
     for i in 0..4 {
         for j in 0..4 {
             let c = pts[p[4 * i + j]];
-            b += c * (bu[i] * bv[j]);
-            du += c * (dbu[i] * bv[j]);
-            dv += c * (bu[i] * dbv[j]);
+            b += c * bu[i] * bv[j];
+            du += c * dbu[i] * bv[j];
+            dv += c * bu[i] * dbv[j];
         }
     }
     (b, du, dv)

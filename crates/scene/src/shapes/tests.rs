@@ -170,3 +170,151 @@ fn keywords() {
         ]
     );
 }
+
+/// FNV-1a (64 bit) over each vertex's x, y, z, w, normal, s, t as f32 bits
+/// (little-endian bytes), then every triangle's indices as u32.
+fn fnv_hash(m: &Mesh) -> u64 {
+    let mut h: u64 = 0xcbf29ce484222325;
+    let mut eat = |x: u32| {
+        for byte in x.to_le_bytes() {
+            h ^= u64::from(byte);
+            h = h.wrapping_mul(0x100000001b3);
+        }
+    };
+    for v in 0..m.vertex_count() {
+        let (p, n, t) = (m.positions[v], m.normals[v], m.texcoords[v]);
+        for f in [p.x, p.y, p.z, p.w, n.x, n.y, n.z, t.x, t.y] {
+            eat(f.to_bits());
+        }
+    }
+    for &k in m.triangles.iter().flatten() {
+        eat(k);
+    }
+    h
+}
+
+/// Bit-exact agreement with glref: (shape, slices, stacks, vertices,
+/// triangles, hash) computed by linking glref's src/shapes.c into a small
+/// C program that hashes its `TriMesh` (floats 0..=8 of each vertex, then
+/// the indices) the same way as `fnv_hash`. For the plane, glref stores
+/// (s·w, t·w) as we do.
+const GLREF_HASHES: [(GenericShape, u32, u32, usize, usize, u64); 39] = [
+    (GenericShape::Sphere, 32, 16, 561, 960, 0x8fc8b2ab4328912b),
+    (
+        GenericShape::Cylinder,
+        32,
+        16,
+        629,
+        1088,
+        0x8f942084a314b910,
+    ),
+    (GenericShape::Cone, 32, 16, 595, 1024, 0x473c064b6c9f1cc6),
+    (
+        GenericShape::TaperedCylinder(0.5),
+        32,
+        16,
+        629,
+        1088,
+        0x702cf19af9ea78d1,
+    ),
+    (GenericShape::Torus, 32, 16, 561, 1024, 0xdcc29893f7109c75),
+    (GenericShape::Teapot, 32, 16, 2592, 4032, 0xf55b595d564ffeb3),
+    (GenericShape::Sphere, 3, 2, 12, 6, 0xb23514d10cbd2cf8),
+    (GenericShape::Cylinder, 3, 2, 22, 18, 0x1cc38f0f4511d5c9),
+    (GenericShape::Cone, 3, 2, 17, 12, 0x90547f0d0389f409),
+    (
+        GenericShape::TaperedCylinder(0.5),
+        3,
+        2,
+        22,
+        18,
+        0x91950740eab5a8a4,
+    ),
+    (GenericShape::Torus, 3, 2, 12, 12, 0x2a6b4032dcccc691),
+    (GenericShape::Teapot, 3, 2, 288, 240, 0x8b67ef5dd42ad82a),
+    (GenericShape::Sphere, 7, 5, 48, 56, 0xa1af660b080567d5),
+    (GenericShape::Cylinder, 7, 5, 66, 84, 0xff55ceecdc62a550),
+    (GenericShape::Cone, 7, 5, 57, 70, 0x2ebcb43eda6afc59),
+    (
+        GenericShape::TaperedCylinder(0.5),
+        7,
+        5,
+        66,
+        84,
+        0x9b76ec5a377c0c0c,
+    ),
+    (GenericShape::Torus, 7, 5, 48, 70, 0xe9d91bb0b93f07be),
+    (GenericShape::Teapot, 7, 5, 288, 240, 0x8b67ef5dd42ad82a),
+    (GenericShape::Sphere, 12, 9, 130, 192, 0x52d5acbb13633dca),
+    (GenericShape::Cylinder, 12, 9, 158, 240, 0x3c57a7bd9cd924c5),
+    (GenericShape::Cone, 12, 9, 144, 216, 0xc2eb3612454efce0),
+    (
+        GenericShape::TaperedCylinder(0.5),
+        12,
+        9,
+        158,
+        240,
+        0x4dec09a57892b2f7,
+    ),
+    (GenericShape::Torus, 12, 9, 130, 216, 0xe8af03e9eda49f77),
+    (GenericShape::Teapot, 12, 9, 512, 552, 0x35ad90cd04167493),
+    (GenericShape::Sphere, 64, 3, 260, 256, 0x452569cb413182b3),
+    (GenericShape::Cylinder, 64, 3, 392, 512, 0x4ed93733f10d8922),
+    (GenericShape::Cone, 64, 3, 326, 384, 0x0c8657b9b8066837),
+    (
+        GenericShape::TaperedCylinder(0.5),
+        64,
+        3,
+        392,
+        512,
+        0xab758a148faa51b6,
+    ),
+    (GenericShape::Torus, 64, 3, 260, 384, 0x605ba809d58c827d),
+    (GenericShape::Teapot, 64, 3, 9248, 16256, 0xc5b874897a536902),
+    (GenericShape::Cube, 32, 16, 24, 12, 0xe4ea92956b3e3625),
+    (GenericShape::Square, 32, 16, 4, 2, 0x2aa1effede1270c7),
+    (GenericShape::Plane, 32, 16, 5, 4, 0x5437eac763b4ddd5),
+    (GenericShape::Tetrahedron, 32, 16, 12, 4, 0xb05e0857186996ed),
+    (GenericShape::Octahedron, 32, 16, 24, 8, 0x16991c0178182d55),
+    (
+        GenericShape::Icosahedron,
+        32,
+        16,
+        60,
+        20,
+        0x8764757a4ca3dbad,
+    ),
+    (
+        GenericShape::Dodecahedron,
+        32,
+        16,
+        60,
+        36,
+        0xf73e55fa20f12ba5,
+    ),
+    (
+        GenericShape::Buckyball,
+        32,
+        16,
+        180,
+        116,
+        0xe2693703aead7cd9,
+    ),
+    (GenericShape::Diamond, 32, 16, 64, 30, 0xc1ffcf93219f6e98),
+];
+
+#[test]
+fn meshes_are_bit_identical_to_glrefs() {
+    let mut wrong = Vec::new();
+    for (shape, slices, stacks, nv, nt, hash) in GLREF_HASHES {
+        let m = tessellate(shape, slices, stacks);
+        let got = (m.vertex_count(), m.triangle_count(), fnv_hash(&m));
+        if got != (nv, nt, hash) {
+            wrong.push(format!(
+                "{shape:?} {slices} {stacks}: {got:x?}, glref {:x?}",
+                (nv, nt, hash)
+            ));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
