@@ -8,6 +8,7 @@
 //! then the base disk (normal −z, triangles (center, R(i+1), R(i))), then,
 //! when s > 0, the cap disk (normal +z, triangles (center, R'(i), R'(i+1))).
 //! A cone's apex row coincides, so the wall's apex triangles are dropped.
+//! A negative (or NaN) s, which the reader should reject, is taken as 0.
 
 use super::{cell, theta};
 use crate::mesh::Mesh;
