@@ -1,6 +1,19 @@
 //! Scene + camera → pixels: a software OpenGL 1.x fixed-function pipeline.
 //! No I/O: pictures come back as RGB bytes.
 
+// Index loops over varyings read more plainly than zipped iterators here.
+#![allow(clippy::needless_range_loop)]
+
+pub mod clip;
+pub mod draw;
+pub mod fragment;
+pub mod framebuffer;
+pub mod lighting;
+pub mod raster;
+pub mod state;
+pub mod varyings;
+pub mod vertex;
+
 use tiler_scene::{Camera, Scene};
 
 /// Largest picture side accepted.
@@ -55,6 +68,7 @@ pub enum RenderError {
 pub struct Renderer<'a> {
     scene: &'a Scene,
     options: RenderOptions,
+    pool: rayon::ThreadPool,
 }
 
 impl<'a> Renderer<'a> {
@@ -63,7 +77,16 @@ impl<'a> Renderer<'a> {
         if width == 0 || height == 0 || width > MAX_SIZE || height > MAX_SIZE {
             return Err(RenderError::BadSize(width, height));
         }
-        Ok(Renderer { scene, options })
+        let threads = options.threads.max(1);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| RenderError::Threads(threads, e.to_string()))?;
+        Ok(Renderer {
+            scene,
+            options,
+            pool,
+        })
     }
 
     /// The scene's own camera for this picture's aspect ratio.
@@ -74,10 +97,11 @@ impl<'a> Renderer<'a> {
 
     /// Renders one frame through `camera`.
     pub fn render(&self, camera: &Camera) -> Result<Picture, RenderError> {
-        let _ = camera;
-        Err(RenderError::Unsupported(
-            "the renderer is not written yet".into(),
-        ))
+        let RenderOptions { width, height, .. } = self.options;
+        let rgb = self
+            .pool
+            .install(|| draw::draw_frame(self.scene, camera, width, height));
+        Ok(Picture { width, height, rgb })
     }
 }
 

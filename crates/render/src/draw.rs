@@ -1,0 +1,291 @@
+//! The only file that knows the stage order of a frame:
+//!
+//! 1. state      — matrices, lights in eye space (`state`)
+//! 2. vertex     — each mesh vertex transformed and lit once (`vertex`)
+//! 3. assembly   — triangles in submission order, in parallel chunks: facing
+//!    from the signed area in clip space, back-face culling, the varyings
+//!    of the face's side, clipping (`clip`), perspective division, the
+//!    viewport, triangle setup (`raster::setup`) or wire edges
+//! 4. binning    — primitives listed per screen tile, in submission order
+//! 5. tiles      — in parallel, each tile filled and shaded (`raster::tile`,
+//!    `fragment`)
+//! 6. assembly of the tiles into the picture (`framebuffer`)
+
+use glam::Mat4;
+use rayon::prelude::*;
+use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
+
+use crate::clip::{clip_line, clip_triangle, outcode, ClipPolygon, ClipVertex};
+use crate::fragment::FragmentState;
+use crate::framebuffer::{assemble, to_unorm8, TileBuffer};
+use crate::raster::line::{draw_line, RasterLine};
+use crate::raster::tile::fill_triangle;
+use crate::raster::{setup_triangle, Bins, Plane, PrimInfo, RasterTri, WinVertex, TILE_SIZE};
+use crate::state::FrameState;
+use crate::varyings::{Layout, MAX_VARYINGS};
+use crate::vertex::{transform_vertices, EyeVertex, VertexLighting};
+
+/// Triangles per unit of parallel work in the assembly stage (a fixed
+/// number, so that the work split does not depend on the thread count).
+const CHUNK: usize = 4096;
+
+/// One shape's draw: its state and its transformed vertices.
+struct Draw<'a> {
+    shape: &'a Shape,
+    vertices: Vec<EyeVertex>,
+    fragment: FragmentState<'a>,
+    cull_back: bool,
+    two_sided: bool,
+}
+
+fn layout_for(shade_model: ShadeModel) -> Layout {
+    let mut layout = Layout::default();
+    match shade_model {
+        ShadeModel::Flat => {}
+        ShadeModel::Gouraud => layout.color = Some(layout.reserve(3, false)),
+        ShadeModel::Phong => {
+            layout.normal = Some(layout.reserve(3, false));
+            layout.pos_eye = Some(layout.reserve(4, false));
+        }
+    }
+    layout
+}
+
+fn prepare_draw<'a>(scene: &'a Scene, frame: &'a FrameState, shape: &'a Shape) -> Draw<'a> {
+    let settings = &scene.settings;
+    let eye_from_object: Mat4 =
+        (frame.eye_from_world.as_dmat4() * shape.world_from_object.as_dmat4()).as_mat4();
+    let shade_model = settings.shade_model;
+    let lighting = VertexLighting {
+        state: &frame.lighting,
+        material: &shape.material,
+        two_sided: settings.two_sided,
+    };
+    let per_vertex = shade_model != ShadeModel::Phong;
+    let vertices = transform_vertices(
+        &shape.mesh,
+        eye_from_object,
+        frame.clip_from_eye,
+        per_vertex.then_some(&lighting),
+    );
+    Draw {
+        shape,
+        vertices,
+        fragment: FragmentState {
+            shade_model,
+            layout: layout_for(shade_model),
+            material: shape.material,
+            lighting: &frame.lighting,
+            two_sided: settings.two_sided,
+        },
+        cull_back: settings.cull_back_faces,
+        two_sided: settings.two_sided,
+    }
+}
+
+/// The primitives one chunk of triangles produced.
+#[derive(Default)]
+struct Assembled {
+    tris: Vec<RasterTri>,
+    planes: Vec<Plane>,
+    lines: Vec<RasterLine>,
+}
+
+fn clip_vertex(v: &EyeVertex, layout: &Layout, back: bool, two_sided: bool) -> ClipVertex {
+    let mut var = [0.0; MAX_VARYINGS];
+    if let Some(at) = layout.color {
+        let c = if back && two_sided { v.back } else { v.front };
+        var[at..at + 3].copy_from_slice(&c.to_array());
+    }
+    if let Some(at) = layout.normal {
+        var[at..at + 3].copy_from_slice(&v.normal_eye.to_array());
+    }
+    if let Some(at) = layout.pos_eye {
+        var[at..at + 4].copy_from_slice(&v.pos_eye.to_array());
+    }
+    ClipVertex {
+        pos: v.pos_clip,
+        var,
+    }
+}
+
+fn to_window(v: &ClipVertex, width: u32, height: u32) -> WinVertex {
+    let inv_w = 1.0 / v.pos.w;
+    let ndc = v.pos.truncate() * inv_w;
+    WinVertex {
+        x: (ndc.x + 1.0) * 0.5 * width as f32,
+        y: (1.0 - ndc.y) * 0.5 * height as f32,
+        z: (ndc.z + 1.0) * 0.5,
+        inv_w,
+        var: v.var,
+    }
+}
+
+fn assemble_chunk(
+    draw_index: u32,
+    draw: &Draw,
+    range: std::ops::Range<usize>,
+    wire: bool,
+    width: u32,
+    height: u32,
+) -> Assembled {
+    let mut out = Assembled::default();
+    let layout = draw.fragment.layout;
+    let nvar = layout.count;
+    for tri in &draw.shape.mesh.triangles[range] {
+        let v = tri.map(|i| &draw.vertices[i as usize]);
+        let (p0, p1, p2) = (v[0].pos_clip, v[1].pos_clip, v[2].pos_clip);
+        // Orientation of the projected triangle: det[x y w] (front = CCW).
+        let det = glam::Vec3::new(p0.x, p0.y, p0.w)
+            .dot(glam::Vec3::new(p1.x, p1.y, p1.w).cross(glam::Vec3::new(p2.x, p2.y, p2.w)));
+        if det == 0.0 || !det.is_finite() {
+            continue;
+        }
+        let back = det < 0.0;
+        if back && draw.cull_back {
+            continue;
+        }
+        let codes = [outcode(p0), outcode(p1), outcode(p2)];
+        if codes[0] & codes[1] & codes[2] != 0 {
+            continue;
+        }
+        let provoking = v[2];
+        let flat = if back && draw.two_sided {
+            provoking.back
+        } else {
+            provoking.front
+        };
+        let info = PrimInfo {
+            draw: draw_index,
+            back,
+            flat: flat.to_array(),
+        };
+        let cv = v.map(|e| clip_vertex(e, &layout, back, draw.two_sided));
+        if wire {
+            for k in 0..3 {
+                let (a, b) = (cv[k], cv[(k + 1) % 3]);
+                if let Some((a, b)) = clip_line(a, b, nvar) {
+                    let (a, b) = (to_window(&a, width, height), to_window(&b, width, height));
+                    out.lines.extend(RasterLine::new(a, b, width, height, info));
+                }
+            }
+            continue;
+        }
+        let any = codes[0] | codes[1] | codes[2];
+        let poly = if any == 0 {
+            let mut p = ClipPolygon {
+                len: 3,
+                v: [cv[0]; crate::clip::MAX_POLY],
+            };
+            p.v[1] = cv[1];
+            p.v[2] = cv[2];
+            p
+        } else {
+            clip_triangle(cv, any, nvar)
+        };
+        if poly.len < 3 {
+            continue;
+        }
+        let mut win = [to_window(&poly.v[0], width, height); crate::clip::MAX_POLY];
+        for k in 1..poly.len {
+            win[k] = to_window(&poly.v[k], width, height);
+        }
+        for k in 1..poly.len - 1 {
+            if let Some(t) = setup_triangle(
+                [&win[0], &win[k], &win[k + 1]],
+                &layout,
+                width,
+                height,
+                info,
+                &mut out.planes,
+            ) {
+                out.tris.push(t);
+            }
+        }
+    }
+    out
+}
+
+/// Renders one frame. Must run inside the renderer's thread pool.
+pub fn draw_frame(scene: &Scene, camera: &Camera, width: u32, height: u32) -> Vec<u8> {
+    let frame = FrameState::new(scene, camera, width, height);
+    let draws: Vec<Draw> = scene
+        .shapes
+        .iter()
+        .map(|s| prepare_draw(scene, &frame, s))
+        .collect();
+    let wire = scene.settings.draw_mode == DrawMode::Wire;
+
+    // Assembly, in fixed chunks of triangles, results kept in submission order.
+    let mut jobs = Vec::new();
+    for (d, draw) in draws.iter().enumerate() {
+        let n = draw.shape.mesh.triangles.len();
+        let mut start = 0;
+        while start < n {
+            let end = (start + CHUNK).min(n);
+            jobs.push((d, start..end));
+            start = end;
+        }
+    }
+    let parts: Vec<Assembled> = jobs
+        .into_par_iter()
+        .map(|(d, range)| assemble_chunk(d as u32, &draws[d], range, wire, width, height))
+        .collect();
+
+    // Merge and bin.
+    let mut tris = Vec::with_capacity(parts.iter().map(|p| p.tris.len()).sum());
+    let mut planes = Vec::with_capacity(parts.iter().map(|p| p.planes.len()).sum());
+    let mut lines = Vec::new();
+    for mut p in parts {
+        let base = planes.len() as u32;
+        for t in &mut p.tris {
+            t.planes += base;
+        }
+        tris.append(&mut p.tris);
+        planes.append(&mut p.planes);
+        lines.append(&mut p.lines);
+    }
+    let mut tri_bins = Bins::new(width, height);
+    for (i, t) in tris.iter().enumerate() {
+        tri_bins.insert(i as u32, t.bbox);
+    }
+    let mut line_bins = Bins::new(width, height);
+    for (i, l) in lines.iter().enumerate() {
+        line_bins.insert(i as u32, l.bbox);
+    }
+
+    // Tiles.
+    let bg = scene.settings.background;
+    let clear = [to_unorm8(bg.x), to_unorm8(bg.y), to_unorm8(bg.z)];
+    let tiles_x = tri_bins.tiles_x;
+    let tiles: Vec<TileBuffer> = (0..tri_bins.bins.len())
+        .into_par_iter()
+        .map(|k| {
+            let (tx, ty) = (k as u32 % tiles_x, k as u32 / tiles_x);
+            let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
+            let mut tile = TileBuffer::new(
+                x0,
+                y0,
+                TILE_SIZE.min(width - x0),
+                TILE_SIZE.min(height - y0),
+                clear,
+            );
+            for &i in &tri_bins.bins[k] {
+                let t = &tris[i as usize];
+                let fs = &draws[t.info.draw as usize].fragment;
+                fill_triangle(&mut tile, t, &planes, &fs.layout, |prim, var, _, _| {
+                    fs.shade_pixel(prim, var)
+                });
+            }
+            for &i in &line_bins.bins[k] {
+                let l = &lines[i as usize];
+                let fs = &draws[l.info.draw as usize].fragment;
+                draw_line(&mut tile, l, &fs.layout, |prim, var, _, _| {
+                    fs.shade_pixel(prim, var)
+                });
+            }
+            tile
+        })
+        .collect();
+    assemble(width, height, &tiles)
+}

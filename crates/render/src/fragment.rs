@@ -1,0 +1,57 @@
+//! The fragment stage: the color of one covered pixel from its interpolated
+//! varyings — the provoking vertex's color (flat), the interpolated vertex
+//! color (Gouraud), or the lighting equation evaluated with the interpolated,
+//! renormalized normal (the unit's Phong shading, §4.2.2) — then clamped
+//! and converted to 8 bits.
+
+use glam::{Vec3, Vec4};
+use tiler_scene::{MaterialPair, ShadeModel};
+
+use crate::framebuffer::to_unorm8;
+use crate::lighting::{clamp_color, shade};
+use crate::raster::PrimInfo;
+use crate::state::LightingState;
+use crate::varyings::{Layout, Varyings};
+
+/// Per-draw state of the fragment stage, fixed for the whole draw.
+pub struct FragmentState<'a> {
+    pub shade_model: ShadeModel,
+    pub layout: Layout,
+    pub material: MaterialPair,
+    pub lighting: &'a LightingState,
+    pub two_sided: bool,
+}
+
+fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
+    Vec3::new(var[at], var[at + 1], var[at + 2])
+}
+
+impl FragmentState<'_> {
+    /// The final, clamped color of a fragment.
+    #[inline]
+    pub fn color(&self, prim: &PrimInfo, var: &Varyings) -> Vec3 {
+        match self.shade_model {
+            ShadeModel::Flat => Vec3::from(prim.flat),
+            ShadeModel::Gouraud => vec3_at(var, self.layout.color.unwrap_or(0)),
+            ShadeModel::Phong => {
+                let n_at = self.layout.normal.unwrap_or(0);
+                let p_at = self.layout.pos_eye.unwrap_or(0);
+                let mut m = vec3_at(var, n_at).normalize_or_zero();
+                let pos = Vec4::new(var[p_at], var[p_at + 1], var[p_at + 2], var[p_at + 3]);
+                let material = if prim.back && self.two_sided {
+                    m = -m;
+                    &self.material.back
+                } else {
+                    &self.material.front
+                };
+                clamp_color(shade(self.lighting, material, pos, m))
+            }
+        }
+    }
+
+    #[inline]
+    pub fn shade_pixel(&self, prim: &PrimInfo, var: &Varyings) -> [u8; 3] {
+        let c = self.color(prim, var);
+        [to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z)]
+    }
+}

@@ -1,0 +1,49 @@
+//! Color and depth: one [`TileBuffer`] per screen tile while drawing, put
+//! together into the final RGB picture (top row first) at the end.
+
+/// The piece of the color and depth buffers one tile owns.
+pub struct TileBuffer {
+    pub x0: u32,
+    pub y0: u32,
+    pub width: u32,
+    pub height: u32,
+    pub color: Vec<[u8; 3]>,
+    /// Window depth, cleared to 1.0 (the far plane).
+    pub depth: Vec<f32>,
+}
+
+impl TileBuffer {
+    pub fn new(x0: u32, y0: u32, width: u32, height: u32, clear: [u8; 3]) -> TileBuffer {
+        let n = (width * height) as usize;
+        TileBuffer {
+            x0,
+            y0,
+            width,
+            height,
+            color: vec![clear; n],
+            depth: vec![1.0; n],
+        }
+    }
+}
+
+/// Converts a color in [0, 1] to 8 bits, rounding to nearest (as GL's
+/// conversion to a normalized fixed-point framebuffer).
+#[inline]
+pub fn to_unorm8(c: f32) -> u8 {
+    (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+}
+
+/// Copies the tiles into one RGB picture, top row first.
+pub fn assemble(width: u32, height: u32, tiles: &[TileBuffer]) -> Vec<u8> {
+    let mut rgb = vec![0u8; (width * height * 3) as usize];
+    for t in tiles {
+        for row in 0..t.height {
+            let dst = (((t.y0 + row) * width + t.x0) * 3) as usize;
+            let src = (row * t.width) as usize;
+            for (k, c) in t.color[src..src + t.width as usize].iter().enumerate() {
+                rgb[dst + 3 * k..dst + 3 * k + 3].copy_from_slice(c);
+            }
+        }
+    }
+    rgb
+}

@@ -1,0 +1,161 @@
+//! Triangle setup: snapping to the sub-pixel grid, orientation, the pixel
+//! bounding box, and plane equations (value at a reference point plus
+//! screen-space gradients) for depth, 1/w and the varyings — a/w for
+//! hyperbolic (perspective-correct, the unit's §4.3.2) interpolation, a
+//! itself for screen-linear interpolation. Computed in f64 so that huge and
+//! tiny triangles alike get stable gradients.
+
+use crate::varyings::{Layout, Varyings};
+
+/// Sub-pixel precision: 1/256 of a pixel.
+pub const SUBPIXEL_BITS: u32 = 8;
+pub const SUBPIXEL_ONE: i64 = 1 << SUBPIXEL_BITS;
+const HALF: i64 = SUBPIXEL_ONE / 2;
+
+/// A vertex after the perspective division and the viewport transformation.
+#[derive(Clone, Copy, Debug)]
+pub struct WinVertex {
+    /// Image coordinates: x right, y down, in pixels.
+    pub x: f32,
+    pub y: f32,
+    /// Window depth in [0, 1].
+    pub z: f32,
+    /// 1 / w_clip.
+    pub inv_w: f32,
+    pub var: Varyings,
+}
+
+/// a(x, y) = a + dx·(x − ref_x) + dy·(y − ref_y).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Plane {
+    pub a: f32,
+    pub dx: f32,
+    pub dy: f32,
+}
+
+/// A triangle ready for the tiles.
+#[derive(Clone, Copy, Debug)]
+pub struct RasterTri {
+    /// Fixed-point corners, ordered so that the edge functions are positive inside.
+    pub x: [i64; 3],
+    pub y: [i64; 3],
+    /// Pixels whose centers may be covered: min x, min y, max x, max y (inclusive).
+    pub bbox: [i32; 4],
+    pub ref_x: f32,
+    pub ref_y: f32,
+    pub z: Plane,
+    pub inv_w: Plane,
+    /// First of this triangle's varying planes in the frame's plane arena.
+    pub planes: u32,
+    pub info: PrimInfo,
+}
+
+/// What the fragment stage needs to know of the primitive a fragment came from.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PrimInfo {
+    /// The draw (shape) it belongs to.
+    pub draw: u32,
+    /// Seen from behind (clockwise on screen).
+    pub back: bool,
+    /// The provoking vertex's color, for flat shading.
+    pub flat: [f32; 3],
+}
+
+fn snap(v: f32) -> i64 {
+    (v as f64 * SUBPIXEL_ONE as f64).round() as i64
+}
+
+/// First pixel whose center lies at or after fixed-point coordinate `lo`.
+fn first_pixel(lo: i64) -> i64 {
+    (lo - HALF).div_euclid(SUBPIXEL_ONE) + i64::from((lo - HALF).rem_euclid(SUBPIXEL_ONE) != 0)
+}
+
+/// Last pixel whose center lies at or before fixed-point coordinate `hi`.
+fn last_pixel(hi: i64) -> i64 {
+    (hi - HALF).div_euclid(SUBPIXEL_ONE)
+}
+
+/// Sets up one triangle. Returns None when it covers no pixel center of
+/// the `width`×`height` picture (including zero area after snapping).
+/// Appends `layout.count` planes to `arena` when it returns Some.
+pub fn setup_triangle(
+    v: [&WinVertex; 3],
+    layout: &Layout,
+    width: u32,
+    height: u32,
+    info: PrimInfo,
+    arena: &mut Vec<Plane>,
+) -> Option<RasterTri> {
+    let mut x = [snap(v[0].x), snap(v[1].x), snap(v[2].x)];
+    let mut y = [snap(v[0].y), snap(v[1].y), snap(v[2].y)];
+    let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+    if area == 0 {
+        return None;
+    }
+    if area < 0 {
+        x.swap(1, 2);
+        y.swap(1, 2);
+    }
+    let min_x = first_pixel(*x.iter().min().unwrap()).max(0);
+    let max_x = last_pixel(*x.iter().max().unwrap()).min(width as i64 - 1);
+    let min_y = first_pixel(*y.iter().min().unwrap()).max(0);
+    let max_y = last_pixel(*y.iter().max().unwrap()).min(height as i64 - 1);
+    if min_x > max_x || min_y > max_y {
+        return None;
+    }
+    // Plane equations from the (unsnapped-order) vertices, in f64.
+    let (x0, y0) = (v[0].x as f64, v[0].y as f64);
+    let (e1x, e1y) = (v[1].x as f64 - x0, v[1].y as f64 - y0);
+    let (e2x, e2y) = (v[2].x as f64 - x0, v[2].y as f64 - y0);
+    let det = e1x * e2y - e2x * e1y;
+    if det == 0.0 {
+        return None;
+    }
+    let plane = |a0: f64, a1: f64, a2: f64| {
+        let (d1, d2) = (a1 - a0, a2 - a0);
+        Plane {
+            a: a0 as f32,
+            dx: ((d1 * e2y - d2 * e1y) / det) as f32,
+            dy: ((d2 * e1x - d1 * e2x) / det) as f32,
+        }
+    };
+    let planes = arena.len() as u32;
+    for k in 0..layout.count {
+        let values: [f64; 3] = if layout.screen_linear & (1 << k) != 0 {
+            [v[0].var[k] as f64, v[1].var[k] as f64, v[2].var[k] as f64]
+        } else {
+            [
+                v[0].var[k] as f64 * v[0].inv_w as f64,
+                v[1].var[k] as f64 * v[1].inv_w as f64,
+                v[2].var[k] as f64 * v[2].inv_w as f64,
+            ]
+        };
+        arena.push(plane(values[0], values[1], values[2]));
+    }
+    Some(RasterTri {
+        x,
+        y,
+        bbox: [min_x as i32, min_y as i32, max_x as i32, max_y as i32],
+        ref_x: v[0].x,
+        ref_y: v[0].y,
+        z: plane(v[0].z as f64, v[1].z as f64, v[2].z as f64),
+        inv_w: plane(v[0].inv_w as f64, v[1].inv_w as f64, v[2].inv_w as f64),
+        planes,
+        info,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pixel_ranges_follow_centers() {
+        // Centers at 0.5, 1.5, ...: [0.5, 1.5] covers pixels 0 and 1.
+        assert_eq!(first_pixel(128), 0);
+        assert_eq!(first_pixel(129), 1);
+        assert_eq!(last_pixel(128 + 256), 1);
+        assert_eq!(last_pixel(128 + 255), 0);
+        assert_eq!(first_pixel(-1000), -4);
+    }
+}

@@ -1,0 +1,150 @@
+//! Tiles: the screen cut into squares that threads fill independently.
+//! Each tile owns its piece of the color and depth buffers and visits its
+//! primitives in submission order, so the picture is the same bit for bit
+//! whatever the number of threads.
+//!
+//! Within a tile, a triangle is filled row by row with integer edge
+//! functions stepped incrementally (the unit's double loop of §4.2), the
+//! depth tested (`GL_LESS`) before the fragment is shaded.
+
+use crate::framebuffer::TileBuffer;
+use crate::raster::setup::{Plane, PrimInfo, RasterTri, SUBPIXEL_ONE};
+use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
+
+pub const TILE_SIZE: u32 = 64;
+
+/// Which primitives touch which tile, in submission order.
+pub struct Bins {
+    pub tiles_x: u32,
+    pub tiles_y: u32,
+    pub bins: Vec<Vec<u32>>,
+}
+
+impl Bins {
+    pub fn new(width: u32, height: u32) -> Bins {
+        let tiles_x = width.div_ceil(TILE_SIZE);
+        let tiles_y = height.div_ceil(TILE_SIZE);
+        Bins {
+            tiles_x,
+            tiles_y,
+            bins: vec![Vec::new(); (tiles_x * tiles_y) as usize],
+        }
+    }
+
+    /// Adds primitive `index` to every tile its pixel box [x0..=x1]×[y0..=y1] touches.
+    pub fn insert(&mut self, index: u32, bbox: [i32; 4]) {
+        let tx0 = bbox[0] as u32 / TILE_SIZE;
+        let ty0 = bbox[1] as u32 / TILE_SIZE;
+        let tx1 = bbox[2] as u32 / TILE_SIZE;
+        let ty1 = bbox[3] as u32 / TILE_SIZE;
+        for ty in ty0..=ty1 {
+            for tx in tx0..=tx1 {
+                self.bins[(ty * self.tiles_x + tx) as usize].push(index);
+            }
+        }
+    }
+}
+
+/// Edge function coefficients: E(x, y) = a·x + b·y + c, inside when E ≥ 0
+/// (top-left edges) or E > 0 (others).
+#[derive(Clone, Copy)]
+struct Edge {
+    a: i64,
+    b: i64,
+    c: i64,
+}
+
+fn edge(x0: i64, y0: i64, x1: i64, y1: i64) -> Edge {
+    let (dx, dy) = (x1 - x0, y1 - y0);
+    // E(P) = dx·(Py − y0) − dy·(Px − x0); inside direction (−dy, dx).
+    // Top-left in image space (y down): a left edge (dy < 0) or a top edge
+    // (dy = 0, dx > 0) owns the centers exactly on it.
+    let top_left = dy < 0 || (dy == 0 && dx > 0);
+    let bias = if top_left { 0 } else { -1 };
+    Edge {
+        a: -dy,
+        b: dx,
+        c: dy * x0 - dx * y0 + bias,
+    }
+}
+
+impl Plane {
+    #[inline]
+    pub fn at(&self, dx: f32, dy: f32) -> f32 {
+        self.a + self.dx * dx + self.dy * dy
+    }
+}
+
+/// Interpolates the varyings of `tri` at pixel center offset (dx, dy) from
+/// its reference point.
+#[inline]
+pub fn interpolate(
+    tri: &RasterTri,
+    planes: &[Plane],
+    layout: &Layout,
+    dx: f32,
+    dy: f32,
+    out: &mut Varyings,
+) {
+    let inv_w = tri.inv_w.at(dx, dy);
+    let w = 1.0 / inv_w;
+    let p = &planes[tri.planes as usize..tri.planes as usize + layout.count];
+    for (k, plane) in p.iter().enumerate() {
+        let v = plane.at(dx, dy);
+        out[k] = if layout.screen_linear & (1 << k) != 0 {
+            v
+        } else {
+            v * w
+        };
+    }
+}
+
+/// Fills `tri` into `tile`; `shade` gives the color of a fragment from its
+/// interpolated varyings.
+pub fn fill_triangle<F>(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    planes: &[Plane],
+    layout: &Layout,
+    mut shade: F,
+) where
+    F: FnMut(&PrimInfo, &Varyings, u32, u32) -> [u8; 3],
+{
+    let x0 = tri.bbox[0].max(tile.x0 as i32);
+    let y0 = tri.bbox[1].max(tile.y0 as i32);
+    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
+    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
+    if x0 > x1 || y0 > y1 {
+        return;
+    }
+    let edges = [
+        edge(tri.x[0], tri.y[0], tri.x[1], tri.y[1]),
+        edge(tri.x[1], tri.y[1], tri.x[2], tri.y[2]),
+        edge(tri.x[2], tri.y[2], tri.x[0], tri.y[0]),
+    ];
+    let half = SUBPIXEL_ONE / 2;
+    let px0 = x0 as i64 * SUBPIXEL_ONE + half;
+    let mut var = [0.0f32; MAX_VARYINGS];
+    for py in y0..=y1 {
+        let cy = py as i64 * SUBPIXEL_ONE + half;
+        let mut e = edges.map(|g| g.a * px0 + g.b * cy + g.c);
+        let step = edges.map(|g| g.a * SUBPIXEL_ONE);
+        let fy = py as f32 + 0.5 - tri.ref_y;
+        let row = ((py as u32 - tile.y0) * tile.width) as usize;
+        for px in x0..=x1 {
+            if (e[0] | e[1] | e[2]) >= 0 {
+                let fx = px as f32 + 0.5 - tri.ref_x;
+                let z = tri.z.at(fx, fy);
+                let i = row + (px as u32 - tile.x0) as usize;
+                if z < tile.depth[i] {
+                    tile.depth[i] = z;
+                    interpolate(tri, planes, layout, fx, fy, &mut var);
+                    tile.color[i] = shade(&tri.info, &var, px as u32, py as u32);
+                }
+            }
+            e[0] += step[0];
+            e[1] += step[1];
+            e[2] += step[2];
+        }
+    }
+}

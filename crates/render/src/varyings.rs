@@ -1,0 +1,42 @@
+//! Varyings: the per-vertex values interpolated across a primitive, laid
+//! out per draw. Each stage reads them through the draw's [`Layout`].
+
+/// Most varyings a draw can carry.
+pub const MAX_VARYINGS: usize = 16;
+
+pub type Varyings = [f32; MAX_VARYINGS];
+
+/// Where each quantity sits in a draw's varyings (None: not carried).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Layout {
+    /// Clamped vertex color (Gouraud).
+    pub color: Option<usize>,
+    /// Eye-space normal (Phong).
+    pub normal: Option<usize>,
+    /// Eye-space position, homogeneous (Phong): 4 values.
+    pub pos_eye: Option<usize>,
+    /// Texture coordinates (s, t, q): 3 values.
+    pub texcoord: Option<usize>,
+    /// Sphere-map coordinates (s, t): 2 values.
+    pub env: Option<usize>,
+    /// How many varyings in all.
+    pub count: usize,
+    /// Bit k set: varying k is interpolated linearly in screen space
+    /// (`perspectiveCorrect F`), not hyperbolically.
+    pub screen_linear: u32,
+}
+
+impl Layout {
+    /// Reserves `n` consecutive varyings and returns the first index.
+    pub fn reserve(&mut self, n: usize, screen_linear: bool) -> usize {
+        let at = self.count;
+        self.count += n;
+        assert!(self.count <= MAX_VARYINGS, "too many varyings");
+        if screen_linear {
+            for k in at..self.count {
+                self.screen_linear |= 1 << k;
+            }
+        }
+        at
+    }
+}

@@ -1,0 +1,78 @@
+//! The vertex stage: each mesh vertex transformed once (not once per
+//! triangle corner) — position by the modelview and projection matrices,
+//! normal by the inverse transpose of the modelview (then renormalized, as
+//! `GL_NORMALIZE`) — and, under flat and Gouraud shading, lit once per face
+//! side with the equation of `lighting`, the color clamped as OpenGL does.
+
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use rayon::prelude::*;
+use tiler_scene::{MaterialPair, Mesh};
+
+use crate::lighting::{clamp_color, shade};
+use crate::state::LightingState;
+
+/// A mesh vertex after the vertex stage.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EyeVertex {
+    pub pos_eye: Vec4,
+    pub normal_eye: Vec3,
+    pub pos_clip: Vec4,
+    pub texcoord: Vec2,
+    /// The clamped color lit with the front material (flat/Gouraud only).
+    pub front: Vec3,
+    /// The clamped color lit with the back material and the reversed normal
+    /// (two-sided lighting only).
+    pub back: Vec3,
+}
+
+/// What the vertex stage needs to light vertices.
+pub struct VertexLighting<'a> {
+    pub state: &'a LightingState,
+    pub material: &'a MaterialPair,
+    pub two_sided: bool,
+}
+
+/// The normal matrix: the inverse transpose of the modelview's upper 3×3.
+pub fn normal_matrix(eye_from_object: Mat4) -> Mat3 {
+    let m = Mat3::from_mat4(eye_from_object);
+    if m.determinant() == 0.0 {
+        return Mat3::ZERO;
+    }
+    m.inverse().transpose()
+}
+
+const PAR_THRESHOLD: usize = 8192;
+
+/// Transforms (and lights, when `lighting` is given) every vertex of `mesh`.
+pub fn transform_vertices(
+    mesh: &Mesh,
+    eye_from_object: Mat4,
+    clip_from_eye: Mat4,
+    lighting: Option<&VertexLighting>,
+) -> Vec<EyeVertex> {
+    let normal_from_object = normal_matrix(eye_from_object);
+    let one = |i: usize| {
+        let pos_eye = eye_from_object * mesh.positions[i];
+        let normal_eye = (normal_from_object * mesh.normals[i]).normalize_or_zero();
+        let mut v = EyeVertex {
+            pos_eye,
+            normal_eye,
+            pos_clip: clip_from_eye * pos_eye,
+            texcoord: mesh.texcoords[i],
+            ..EyeVertex::default()
+        };
+        if let Some(l) = lighting {
+            v.front = clamp_color(shade(l.state, &l.material.front, pos_eye, normal_eye));
+            if l.two_sided {
+                v.back = clamp_color(shade(l.state, &l.material.back, pos_eye, -normal_eye));
+            }
+        }
+        v
+    };
+    let n = mesh.positions.len();
+    if n >= PAR_THRESHOLD {
+        (0..n).into_par_iter().with_min_len(1024).map(one).collect()
+    } else {
+        (0..n).map(one).collect()
+    }
+}
