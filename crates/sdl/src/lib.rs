@@ -1,51 +1,176 @@
 //! Hill's Scene Description Language: text → `tiler_scene::Scene`.
 //!
-//! The only crate that reads files (scenes, meshes, pictures).
+//! The only crate that reads files (scenes, meshes, pictures). Takes a scene
+//! file or its text; gives a [`Scene`] or one [`SdlError`] that names file,
+//! line and column, what was expected and what was found, and — for an
+//! error inside a macro — every `use` that led there. Nothing panics on bad
+//! input and nothing is printed.
+//!
+//! Pipeline: [`lex`] (bytes → tokens) → [`statements`] (the one table of
+//! keywords) → `build` (executes statements: CT stack, current material
+//! and texture, def/use, scene-wide state, lights, camera) with `obj`,
+//! `mesh3vn`, `polymesh` and `picture` for the files it names. Meshes get
+//! their computed normals only after the whole file is read, because
+//! `shading` is scene-wide (last wins) and flat shading changes them.
+
+mod build;
+pub mod lex;
+mod mesh3vn;
+mod obj;
+mod picture;
+mod polymesh;
+pub mod statements;
 
 use std::path::Path;
 
 use tiler_scene::Scene;
 
-/// An error in a scene, with where it happened.
+/// A secondary location of an error: a `use` that expanded the macro the
+/// error is in, or the first definition of a redefined name.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SdlError {
+pub struct Note {
     pub file: String,
     pub line: u32,
     pub column: u32,
     pub message: String,
 }
 
+/// An error in a scene, with where it happened.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SdlError {
+    pub file: String,
+    /// 1-based; 0 when the error has no place in the file (cannot read it).
+    pub line: u32,
+    pub column: u32,
+    /// The whole sentence, with what was expected and found in it.
+    pub message: String,
+    /// What the reader wanted there (empty when not applicable).
+    pub expected: String,
+    /// What it found (a token's text, "end of file", …; empty when not applicable).
+    pub found: String,
+    /// The text of the line the error is on (for [`SdlError::render`]).
+    pub source_line: Option<String>,
+    /// The width of the offending token, for the caret.
+    pub width: u32,
+    /// Innermost `use` first, then outward; or the first definition of a name.
+    pub notes: Vec<Note>,
+}
+
+impl SdlError {
+    /// An error with only a message (expected/found empty, no notes).
+    pub fn new(file: &str, line: u32, column: u32, message: impl Into<String>) -> SdlError {
+        SdlError {
+            file: file.into(),
+            line,
+            column,
+            message: message.into(),
+            expected: String::new(),
+            found: String::new(),
+            source_line: None,
+            width: 1,
+            notes: Vec::new(),
+        }
+    }
+
+    /// rustc-style text: `file:line:col: error: message`, the source line,
+    /// a caret under the column, then one `note:` line per note.
+    pub fn render(&self) -> String {
+        let mut out = format!("{self}\n");
+        if let Some(src) = &self.source_line {
+            let number = self.line.to_string();
+            let pad = " ".repeat(number.len());
+            out.push_str(&format!("{pad} |\n{number} | {src}\n{pad} | "));
+            // keep tabs so that the caret lines up under the same tab stops
+            let before: String = src
+                .bytes()
+                .take(self.column.saturating_sub(1) as usize)
+                .map(|b| if b == b'\t' { '\t' } else { ' ' })
+                .collect();
+            out.push_str(&before);
+            out.push_str(&"^".repeat(self.width.max(1) as usize));
+            out.push('\n');
+        }
+        for n in &self.notes {
+            out.push_str(&format!(
+                "{}:{}:{}: note: {}\n",
+                n.file, n.line, n.column, n.message
+            ));
+        }
+        out
+    }
+}
+
 impl std::fmt::Display for SdlError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{}:{}:{}: error: {}",
-            self.file, self.line, self.column, self.message
-        )
+        if self.line == 0 {
+            write!(f, "{}: error: {}", self.file, self.message)
+        } else {
+            write!(
+                f,
+                "{}:{}:{}: error: {}",
+                self.file, self.line, self.column, self.message
+            )
+        }
     }
 }
 
 impl std::error::Error for SdlError {}
 
-/// Reads a scene file (and the meshes and pictures it names).
+/// Reads a scene file (and the meshes and pictures it names). Names in
+/// messages are `path` as given; files are resolved against its folder,
+/// then the working directory.
+#[allow(clippy::result_large_err)] // the public API: one error per read
 pub fn load_file(path: &Path) -> Result<Scene, SdlError> {
-    let _ = path;
-    Err(SdlError {
-        file: path.display().to_string(),
-        line: 0,
-        column: 0,
-        message: "the SDL reader is not written yet".into(),
-    })
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| {
+        let mut err = SdlError::new(&name, 0, 0, format!("cannot open scene file: {e}"));
+        err.expected = "a readable scene file".into();
+        err.found = e.to_string();
+        err
+    })?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    build::read_scene(&bytes, &name, &stem, base).map_err(|e| *e)
 }
 
 /// Reads a scene from text; `name` is used in messages, files are resolved
 /// against `base_dir`, then the working directory.
+#[allow(clippy::result_large_err)]
 pub fn parse_str(source: &str, name: &str, base_dir: &Path) -> Result<Scene, SdlError> {
-    let _ = (source, base_dir);
-    Err(SdlError {
-        file: name.into(),
-        line: 0,
-        column: 0,
-        message: "the SDL reader is not written yet".into(),
-    })
+    parse_bytes(source.as_bytes(), name, base_dir)
+}
+
+/// As [`parse_str`], for text that need not be UTF-8.
+#[allow(clippy::result_large_err)]
+pub fn parse_bytes(source: &[u8], name: &str, base_dir: &Path) -> Result<Scene, SdlError> {
+    let stem = Path::new(name)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| name.to_string());
+    build::read_scene(source, name, &stem, base_dir).map_err(|e| *e)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn render_shows_line_caret_and_notes() {
+        let mut e = SdlError::new("a.sdl", 3, 5, "unknown statement 'cub'");
+        e.source_line = Some("\tab cub x".into());
+        e.width = 3;
+        e.notes.push(Note {
+            file: "a.sdl".into(),
+            line: 9,
+            column: 1,
+            message: "expanded from 'use m' here".into(),
+        });
+        assert_eq!(
+            e.render(),
+            "a.sdl:3:5: error: unknown statement 'cub'\n  |\n3 | \tab cub x\n  | \t   ^^^\na.sdl:9:1: note: expanded from 'use m' here\n"
+        );
+    }
 }

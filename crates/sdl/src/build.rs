@@ -1,0 +1,1155 @@
+//! The interpreter: tokens → [`Scene`], executing statements in file order.
+//!
+//! Takes the tokens of one scene file; gives the scene or the first error.
+//! State, as scene-format.md defines it:
+//! - the CT and its stack (`push`/`pop` save only the CT; post-multiplied,
+//!   as `glTranslate/glRotate/glScale`), kept in f64;
+//! - the current material (front and back, `materialFace` chooses which
+//!   the material statements change), `parameters`, the ray-tracer fields
+//!   and the texture state, copied into each shape when it is read;
+//! - `tessellation` (current state, used when a shape is read);
+//! - scene-wide statements (settings, camera, shadows): last one wins;
+//! - `def NAME { … }` stores a token range, `use NAME` executes it there
+//!   (at most 64 deep); an error inside names every `use` that led to it.
+//!
+//! Mesh files are read when their statement is, but their computed normals
+//! depend on the scene-wide `shading`, so meshes are finished after the
+//! last statement.
+
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{DMat4, DVec3, Vec2, Vec3};
+use tiler_scene::shapes::{tessellate, GenericShape};
+use tiler_scene::{
+    BumpMap, CameraMove, DrawMode, Image, Light, Material, MaterialPair, Mesh, ProceduralKind,
+    ProjectionSpec, RayTraceFields, Scene, ShadeModel, Shadows, Shape, SpecularModel,
+    TextureFilter, TextureMode, TextureSource, TextureWrap, Texturing,
+};
+
+use crate::lex::{parse_number, source_line, tokenize, Token};
+use crate::mesh3vn::parse_3vn;
+use crate::obj::parse_obj;
+use crate::picture::load_picture;
+use crate::polymesh::PolyMesh;
+use crate::statements::{self, Arg, Op, Statement, TEXTURE_FORMS};
+use crate::{Note, SdlError};
+
+/// How deep `use` may nest.
+pub const MAX_USE_DEPTH: usize = 64;
+
+/// Errors are boxed inside the reader (they are rare and large).
+type Result<T> = std::result::Result<T, Box<SdlError>>;
+
+struct Def {
+    name_tok: usize,
+    body: Range<usize>,
+}
+
+/// A statement's fixed arguments: one value per argument (numbers; T = 1,
+/// F = 0; a keyword's index; 0 for names) and the token it came from.
+struct Args {
+    stmt: usize,
+    f: Vec<f64>,
+    tok: Vec<usize>,
+}
+
+/// The current texture: Hill's `texture -1` is resolved per shape, from
+/// the `parameters` in effect then.
+#[derive(Clone)]
+enum TexSel {
+    None,
+    Source(TextureSource),
+    HillChecker,
+}
+
+struct Reader<'a> {
+    src: &'a [u8],
+    file: &'a str,
+    base_dir: &'a Path,
+    toks: Vec<Token>,
+    pos: usize,
+    end: usize,
+    uses: Vec<usize>,
+    defs: HashMap<String, Def>,
+    ct: DMat4,
+    stack: Vec<DMat4>,
+    material: MaterialPair,
+    front: bool,
+    back: bool,
+    ray: RayTraceFields,
+    params: Vec<f64>,
+    texture: TexSel,
+    texturing: Texturing,
+    slices: u32,
+    stacks: u32,
+    receiver_next: bool,
+    pixmaps: HashMap<i64, Arc<Image>>,
+    images: HashMap<PathBuf, Arc<Image>>,
+    polys: HashMap<PathBuf, Arc<PolyMesh>>,
+    generic: HashMap<(&'static str, u32, u32, u32), Arc<Mesh>>,
+    /// Open booleans: the `union` token and how many objects it still needs.
+    booleans: Vec<(usize, u32)>,
+    scene: Scene,
+    /// Shapes whose mesh is finished at the end: (shape index, file contents).
+    unfinished: Vec<(usize, Arc<PolyMesh>)>,
+}
+
+/// Reads a whole scene.
+pub fn read_scene(src: &[u8], file: &str, stem: &str, base_dir: &Path) -> Result<Scene> {
+    let toks = tokenize(src);
+    let end = toks.len();
+    let mut r = Reader {
+        src,
+        file,
+        base_dir,
+        toks,
+        pos: 0,
+        end,
+        uses: Vec::new(),
+        defs: HashMap::new(),
+        ct: DMat4::IDENTITY,
+        stack: Vec::new(),
+        material: MaterialPair::default(),
+        front: true,
+        back: true,
+        ray: RayTraceFields::default(),
+        params: Vec::new(),
+        texture: TexSel::None,
+        texturing: Texturing::default(),
+        slices: 32,
+        stacks: 16,
+        receiver_next: false,
+        pixmaps: HashMap::new(),
+        images: HashMap::new(),
+        polys: HashMap::new(),
+        generic: HashMap::new(),
+        booleans: Vec::new(),
+        scene: Scene {
+            name: stem.to_string(),
+            ..Scene::default()
+        },
+        unfinished: Vec::new(),
+    };
+    r.run(0..end)?;
+    if let Some(&(tok, _)) = r.booleans.last() {
+        let kw = r.toks[tok].text.clone();
+        return Err(r.error(
+            tok,
+            format!("'{kw}' needs two objects (shapes or booleans) after it; the file ended first"),
+            "two objects",
+            "end of file",
+        ));
+    }
+    r.finish_meshes();
+    Ok(r.scene)
+}
+
+fn v3(f: &[f64]) -> Vec3 {
+    Vec3::new(f[0] as f32, f[1] as f32, f[2] as f32)
+}
+
+fn d3(f: &[f64]) -> DVec3 {
+    DVec3::new(f[0], f[1], f[2])
+}
+
+fn is_int(x: f64) -> bool {
+    x == x.floor()
+}
+
+/// Finds `name` next to the scene, then in the working directory.
+fn resolve(base_dir: &Path, name: &str) -> std::result::Result<PathBuf, String> {
+    let given = Path::new(name);
+    if given.is_absolute() {
+        return if given.is_file() {
+            Ok(given.to_path_buf())
+        } else {
+            Err("no such file".into())
+        };
+    }
+    let near = base_dir.join(given);
+    if near.is_file() {
+        return Ok(near);
+    }
+    if given.is_file() {
+        return Ok(given.to_path_buf());
+    }
+    if base_dir.as_os_str().is_empty() {
+        Err("no such file".into())
+    } else {
+        Err(format!(
+            "no such file in '{}' nor in the working directory",
+            base_dir.display()
+        ))
+    }
+}
+
+impl Reader<'_> {
+    // ----------------------------------------------------------- errors
+
+    fn error(
+        &self,
+        tok: usize,
+        message: impl Into<String>,
+        expected: impl Into<String>,
+        found: impl Into<String>,
+    ) -> Box<SdlError> {
+        let t = &self.toks[tok];
+        let mut e = SdlError::new(self.file, t.line, t.col, message);
+        e.expected = expected.into();
+        e.found = found.into();
+        e.source_line = source_line(self.src, t.line);
+        e.width = t.width();
+        for &u in self.uses.iter().rev() {
+            let ut = &self.toks[u];
+            let name = self.toks.get(u + 1).map_or("", |t| t.text.as_str());
+            e.notes.push(Note {
+                file: self.file.to_string(),
+                line: ut.line,
+                column: ut.col,
+                message: format!("expanded from 'use {name}' here"),
+            });
+        }
+        Box::new(e)
+    }
+
+    /// An error about the value of token `tok` (found = its text).
+    fn bad(
+        &self,
+        tok: usize,
+        message: impl Into<String>,
+        expected: impl Into<String>,
+    ) -> Box<SdlError> {
+        let found = self.toks[tok].text.clone();
+        self.error(tok, message, expected, found)
+    }
+
+    fn kw(&self, stmt: usize) -> &str {
+        &self.toks[stmt].text
+    }
+
+    // ----------------------------------------------------------- tokens
+
+    /// The next token of the statement at `stmt`, or an error naming `what`.
+    fn next_tok(&mut self, stmt: usize, what: &str) -> Result<usize> {
+        if self.pos >= self.end {
+            let place = if self.uses.is_empty() {
+                "end of file"
+            } else {
+                "end of the definition"
+            };
+            let kw = self.kw(stmt).to_string();
+            return Err(self.error(
+                stmt,
+                format!("'{kw}': missing {what} at {place}"),
+                what,
+                place,
+            ));
+        }
+        self.pos += 1;
+        Ok(self.pos - 1)
+    }
+
+    fn want_number(&mut self, stmt: usize, usage: &str, argno: usize) -> Result<(f64, usize)> {
+        let kw = self.kw(stmt).to_string();
+        let what = if usage.is_empty() {
+            format!("a number (argument {argno} of '{kw}')")
+        } else {
+            format!("a number (argument {argno} of '{kw} {usage}')")
+        };
+        let t = self.next_tok(stmt, &what)?;
+        match parse_number(&self.toks[t].text) {
+            Some(x) if x.is_finite() => Ok((x, t)),
+            Some(_) => {
+                let text = self.toks[t].text.clone();
+                Err(self.bad(
+                    t,
+                    format!(
+                        "expected {what}, got '{text}', which is too large to be a finite number"
+                    ),
+                    what,
+                ))
+            }
+            None => {
+                let text = self.toks[t].text.clone();
+                Err(self.bad(t, format!("expected {what}, got '{text}'"), what))
+            }
+        }
+    }
+
+    fn want_int(
+        &mut self,
+        stmt: usize,
+        usage: &str,
+        argno: usize,
+        lo: i64,
+        hi: i64,
+    ) -> Result<i64> {
+        let (x, t) = self.want_number(stmt, usage, argno)?;
+        self.check_int(stmt, t, x, argno, lo, hi)
+    }
+
+    fn check_int(
+        &self,
+        stmt: usize,
+        t: usize,
+        x: f64,
+        argno: usize,
+        lo: i64,
+        hi: i64,
+    ) -> Result<i64> {
+        if !is_int(x) || x < lo as f64 || x > hi as f64 {
+            let kw = self.kw(stmt);
+            let expected = format!("an integer in [{lo}, {hi}]");
+            return Err(self.bad(
+                t,
+                format!(
+                    "'{kw}': argument {argno} must be {expected}, got '{}'",
+                    self.toks[t].text
+                ),
+                expected,
+            ));
+        }
+        Ok(x as i64)
+    }
+
+    // ------------------------------------------------------- statements
+
+    fn run(&mut self, range: Range<usize>) -> Result<()> {
+        let saved = (self.pos, self.end);
+        self.pos = range.start;
+        self.end = range.end;
+        while self.pos < self.end {
+            let t = self.pos;
+            self.pos += 1;
+            let statement = self.statement(t)?;
+            let args = self.read_args(t, statement)?;
+            self.execute(statement, args)?;
+        }
+        (self.pos, self.end) = saved;
+        Ok(())
+    }
+
+    fn statement(&self, t: usize) -> Result<&'static Statement> {
+        let text = &self.toks[t].text;
+        if let Some(s) = statements::lookup(text) {
+            return Ok(s);
+        }
+        let expected = "a statement keyword";
+        if parse_number(text).is_some() {
+            return Err(self.bad(
+                t,
+                format!(
+                    "expected a statement keyword, got the number '{text}' (too many arguments?)"
+                ),
+                expected,
+            ));
+        }
+        if text == "{" || text == "}" {
+            return Err(self.bad(
+                t,
+                format!("unexpected '{text}' (braces belong to 'def NAME {{ ... }}')"),
+                expected,
+            ));
+        }
+        let message = match statements::nearest_statement(text) {
+            Some(s) => format!("unknown statement '{text}' (did you mean '{s}'?)"),
+            None => format!("unknown statement '{text}'"),
+        };
+        Err(self.bad(t, message, expected))
+    }
+
+    fn read_args(&mut self, stmt: usize, st: &Statement) -> Result<Args> {
+        let mut args = Args {
+            stmt,
+            f: Vec::new(),
+            tok: Vec::new(),
+        };
+        let Some(sig) = st.args else {
+            return Ok(args);
+        };
+        for (i, arg) in sig.iter().enumerate() {
+            let argno = i + 1;
+            let of = format!("argument {argno} of '{} {}'", st.keyword, st.usage);
+            let (value, tok) = match arg {
+                Arg::Num => self.want_number(stmt, st.usage, argno)?,
+                Arg::Bool => {
+                    let what = format!("T or F ({of})");
+                    let t = self.next_tok(stmt, &what)?;
+                    match self.toks[t].text.as_str() {
+                        "T" => (1.0, t),
+                        "F" => (0.0, t),
+                        other => {
+                            let m = format!("expected T or F for '{}', got '{other}'", st.keyword);
+                            return Err(self.bad(t, m, what));
+                        }
+                    }
+                }
+                Arg::Word(list) => {
+                    let what = format!("one of {} ({of})", list.join("|"));
+                    let t = self.next_tok(stmt, &what)?;
+                    let text = &self.toks[t].text;
+                    match list.iter().position(|w| w == text) {
+                        Some(k) => (k as f64, t),
+                        None => {
+                            let hint = statements::nearest_word(text, list)
+                                .map(|s| format!(" (did you mean '{s}'?)"))
+                                .unwrap_or_default();
+                            let m = format!(
+                                "'{}': expected one of {}, got '{text}'{hint}",
+                                st.keyword,
+                                list.join("|")
+                            );
+                            return Err(self.bad(t, m, what));
+                        }
+                    }
+                }
+                Arg::Name => {
+                    let what = if st.op == Op::Use {
+                        format!("a macro name ({of})")
+                    } else {
+                        format!("a file name ({of})")
+                    };
+                    let t = self.next_tok(stmt, &what)?;
+                    let text = &self.toks[t].text;
+                    if text == "{" || text == "}" {
+                        let m = format!("expected {what}, got '{text}'");
+                        return Err(self.bad(t, m, what));
+                    }
+                    (0.0, t)
+                }
+            };
+            args.f.push(value);
+            args.tok.push(tok);
+        }
+        Ok(args)
+    }
+
+    fn execute(&mut self, st: &Statement, a: Args) -> Result<()> {
+        let f = &a.f;
+        let s = &mut self.scene.settings;
+        match st.op {
+            // camera
+            Op::Camera => {
+                let (eye, look, up) = (d3(&f[0..3]), d3(&f[3..6]), d3(&f[6..9]));
+                if (eye - look).length() == 0.0 || up.cross(eye - look).length() == 0.0 {
+                    return Err(self.error(
+                        a.stmt,
+                        "camera: eye equals look, or up is parallel to the view direction",
+                        "eye ≠ look and up not parallel to eye − look",
+                        "a degenerate camera",
+                    ));
+                }
+                self.scene.camera.set = Some((eye, look, up));
+                self.scene.camera.moves.clear();
+            }
+            Op::CameraShape => {
+                if !(f[0] > 0.0 && f[0] < 180.0) {
+                    return Err(self.bad(
+                        a.tok[0],
+                        format!("cameraShape: viewAngle must be in (0, 180) degrees, got '{}'", self.toks[a.tok[0]].text),
+                        "a viewAngle in (0, 180)",
+                    ));
+                }
+                if !(f[1] > 0.0 && f[2] > f[1]) {
+                    return Err(self.bad(
+                        a.tok[1],
+                        format!("cameraShape: need 0 < nearDist < farDist, got {} and {}", f[1], f[2]),
+                        "0 < nearDist < farDist",
+                    ));
+                }
+                self.scene.camera.projection = ProjectionSpec::Perspective {
+                    view_angle: f[0],
+                    near_far: Some((f[1], f[2])),
+                };
+            }
+            Op::CameraOrtho => {
+                if f[0] == f[1] || f[2] == f[3] || f[4] == f[5] {
+                    return Err(self.error(
+                        a.stmt,
+                        "cameraOrtho: need left != right, bottom != top, near != far (glOrtho)",
+                        "left ≠ right, bottom ≠ top, near ≠ far",
+                        "an empty view volume",
+                    ));
+                }
+                self.scene.camera.projection = ProjectionSpec::Ortho {
+                    left: f[0],
+                    right: f[1],
+                    bottom: f[2],
+                    top: f[3],
+                    near: f[4],
+                    far: f[5],
+                };
+            }
+            Op::Slide => self.scene.camera.moves.push(CameraMove::Slide(f[0], f[1], f[2])),
+            Op::Roll => self.scene.camera.moves.push(CameraMove::Roll(f[0])),
+            Op::Pitch => self.scene.camera.moves.push(CameraMove::Pitch(f[0])),
+            Op::Yaw => self.scene.camera.moves.push(CameraMove::Yaw(f[0])),
+            Op::CameraMove => {
+                return Err(self.bad(
+                    a.stmt,
+                    "'cameraMove' was replaced by the statements 'slide du dv dn', 'roll deg', 'pitch deg' and 'yaw deg'",
+                    "slide, roll, pitch or yaw",
+                ))
+            }
+            // scene-wide state
+            Op::Background => s.background = v3(f),
+            Op::GlobalAmbient => s.global_ambient = v3(f),
+            Op::LocalViewer => s.local_viewer = f[0] != 0.0,
+            Op::TwoSided => s.two_sided = f[0] != 0.0,
+            Op::Shading => {
+                s.shade_model = [ShadeModel::Flat, ShadeModel::Gouraud, ShadeModel::Phong][f[0] as usize]
+            }
+            Op::SpecularModel => {
+                s.specular_model = [SpecularModel::Blinn, SpecularModel::Mirror][f[0] as usize]
+            }
+            Op::DrawMode => s.draw_mode = [DrawMode::Solid, DrawMode::Wire][f[0] as usize],
+            Op::CullBackFaces => s.cull_back_faces = f[0] != 0.0,
+            Op::Tessellation => {
+                self.slices = self.check_int(a.stmt, a.tok[0], f[0], 1, 3, 4096)? as u32;
+                self.stacks = self.check_int(a.stmt, a.tok[1], f[1], 2, 2, 4096)? as u32;
+            }
+            Op::MaxRecursionDepth => {
+                let n = self.check_int(a.stmt, a.tok[0], f[0], 1, 0, i32::MAX as i64)?;
+                self.scene.settings.max_recursion_depth = n as i32;
+            }
+            Op::MinReflectivity => s.min_reflectivity = f[0] as f32,
+            Op::MinTransparency => s.min_transparency = f[0] as f32,
+            // lights
+            Op::Light => self.scene.lights.push(Light::point(v3(&f[0..3]), v3(&f[3..6]))),
+            Op::DirectionalLight => {
+                if f[0..3].iter().all(|&x| x == 0.0) {
+                    return Err(self.bad(
+                        a.tok[0],
+                        "directionalLight: the direction is the zero vector",
+                        "a nonzero direction",
+                    ));
+                }
+                self.scene.lights.push(Light::directional(v3(&f[0..3]), v3(&f[3..6])));
+            }
+            Op::CameraLight => self.scene.lights.push(Light::at_camera(v3(f))),
+            Op::LightAmbient => self.light(&a)?.ambient = v3(f),
+            Op::LightDiffuse => self.light(&a)?.diffuse = v3(f),
+            Op::LightSpecular => self.light(&a)?.specular = v3(f),
+            Op::Spot => {
+                if self.light(&a)?.is_directional() {
+                    return Err(self.error(
+                        a.stmt,
+                        "spot: the most recent light is a directionalLight; spotlights must be point lights",
+                        "a preceding light or cameraLight",
+                        "a directionalLight",
+                    ));
+                }
+                let (c, e) = (f[3], f[4]);
+                if !((0.0..=90.0).contains(&c) || c == 180.0) {
+                    return Err(self.bad(
+                        a.tok[3],
+                        format!("spot: cutoff must be in [0, 90] or 180 (GL_SPOT_CUTOFF), got '{}'", self.toks[a.tok[3]].text),
+                        "a cutoff in [0, 90] or 180",
+                    ));
+                }
+                if !(0.0..=128.0).contains(&e) {
+                    return Err(self.bad(
+                        a.tok[4],
+                        format!("spot: exponent must be in [0, 128] (GL_SPOT_EXPONENT), got '{}'", self.toks[a.tok[4]].text),
+                        "an exponent in [0, 128]",
+                    ));
+                }
+                if f[0..3].iter().all(|&x| x == 0.0) {
+                    return Err(self.bad(a.tok[0], "spot: the direction is the zero vector", "a nonzero direction"));
+                }
+                let light = self.light(&a)?;
+                light.spot_direction = v3(&f[0..3]);
+                light.spot_cutoff = c as f32;
+                light.spot_exponent = e as f32;
+            }
+            Op::Attenuation => {
+                if let Some(i) = (0..3).find(|&i| f[i] < 0.0) {
+                    return Err(self.bad(
+                        a.tok[i],
+                        format!("attenuation: coefficients must be >= 0, got '{}'", self.toks[a.tok[i]].text),
+                        "a coefficient >= 0",
+                    ));
+                }
+                if f.iter().all(|&x| x == 0.0) {
+                    return Err(self.error(
+                        a.stmt,
+                        "attenuation: all coefficients are zero",
+                        "kc, kl, kq not all zero",
+                        "0 0 0",
+                    ));
+                }
+                self.light(&a)?.attenuation = [f[0] as f32, f[1] as f32, f[2] as f32];
+            }
+            // materials
+            Op::Ambient => self.set_material(|m| m.ambient = v3(f)),
+            Op::Diffuse => self.set_material(|m| m.diffuse = v3(f)),
+            Op::Specular => self.set_material(|m| m.specular = v3(f)),
+            Op::Emissive => self.set_material(|m| m.emission = v3(f)),
+            Op::SpecularExponent => {
+                if f[0] < 0.0 {
+                    return Err(self.bad(
+                        a.tok[0],
+                        format!("specularExponent must be >= 0, got '{}'", self.toks[a.tok[0]].text),
+                        "an exponent >= 0",
+                    ));
+                }
+                self.set_material(|m| m.shininess = f[0] as f32);
+            }
+            Op::MaterialFace => {
+                (self.front, self.back) = [(true, false), (false, true), (true, true)][f[0] as usize]
+            }
+            Op::DefaultMaterials => {
+                self.material = MaterialPair::default();
+                self.params.clear();
+                self.ray = RayTraceFields::default();
+            }
+            Op::Reflectivity => {
+                if !(0.0..=1.0).contains(&f[0]) {
+                    return Err(self.bad(
+                        a.tok[0],
+                        format!("reflectivity must be in [0, 1], got '{}'", self.toks[a.tok[0]].text),
+                        "a reflectivity in [0, 1]",
+                    ));
+                }
+                self.ray.reflectivity = f[0] as f32;
+            }
+            Op::Transparency => self.ray.transparency = f[0] as f32,
+            Op::SpeedOfLight => self.ray.speed_of_light = f[0] as f32,
+            Op::SpecularFraction => self.ray.specular_fraction = f[0] as f32,
+            Op::SurfaceRoughness => self.ray.surface_roughness = f[0] as f32,
+            // transformations
+            Op::Translate => self.ct *= DMat4::from_translation(d3(f)),
+            Op::Rotate => {
+                let axis = d3(&f[1..4]);
+                if axis == DVec3::ZERO {
+                    return Err(self.bad(a.tok[1], "rotate: the axis is the zero vector", "a nonzero axis"));
+                }
+                self.ct *= DMat4::from_axis_angle(axis.normalize(), f[0].to_radians());
+            }
+            Op::Scale => {
+                if let Some(i) = (0..3).find(|&i| f[i] == 0.0) {
+                    return Err(self.bad(
+                        a.tok[i],
+                        "scale: a zero factor makes the transformation singular",
+                        "a nonzero factor",
+                    ));
+                }
+                self.ct *= DMat4::from_scale(d3(f));
+            }
+            Op::Push => self.stack.push(self.ct),
+            Op::Pop => match self.stack.pop() {
+                Some(m) => self.ct = m,
+                None => {
+                    return Err(self.error(
+                        a.stmt,
+                        "pop without a matching push (the stack holds only the current transformation)",
+                        "a preceding push",
+                        "pop",
+                    ))
+                }
+            },
+            Op::IdentityAffine => self.ct = DMat4::IDENTITY,
+            // shapes
+            Op::Cube => self.generic(&a, GenericShape::Cube)?,
+            Op::Sphere => self.generic(&a, GenericShape::Sphere)?,
+            Op::Cylinder => self.generic(&a, GenericShape::Cylinder)?,
+            Op::Cone => self.generic(&a, GenericShape::Cone)?,
+            Op::TaperedCylinder => {
+                if f[0] < 0.0 {
+                    return Err(self.bad(
+                        a.tok[0],
+                        format!("taperedCylinder: the top radius must be >= 0, got '{}'", self.toks[a.tok[0]].text),
+                        "a radius >= 0",
+                    ));
+                }
+                self.generic(&a, GenericShape::TaperedCylinder(f[0] as f32))?
+            }
+            Op::Torus => self.generic(&a, GenericShape::Torus)?,
+            Op::Teapot => self.generic(&a, GenericShape::Teapot)?,
+            Op::Square => self.generic(&a, GenericShape::Square)?,
+            Op::Plane => self.generic(&a, GenericShape::Plane)?,
+            Op::Tetrahedron => self.generic(&a, GenericShape::Tetrahedron)?,
+            Op::Octahedron => self.generic(&a, GenericShape::Octahedron)?,
+            Op::Dodecahedron => self.generic(&a, GenericShape::Dodecahedron)?,
+            Op::Icosahedron => self.generic(&a, GenericShape::Icosahedron)?,
+            Op::Buckyball => self.generic(&a, GenericShape::Buckyball)?,
+            Op::Diamond => self.generic(&a, GenericShape::Diamond)?,
+            Op::Mesh => self.mesh(&a)?,
+            Op::Union => self.booleans.push((a.stmt, 2)),
+            Op::Intersection | Op::Difference => {
+                let kw = self.kw(a.stmt).to_string();
+                return Err(self.bad(
+                    a.stmt,
+                    format!("'{kw}' (constructive solid geometry) is not supported yet: only 'union' is drawn, as both objects"),
+                    "a supported statement",
+                ));
+            }
+            Op::Def => self.def(a.stmt)?,
+            Op::Use => self.use_macro(&a)?,
+            // textures
+            Op::MakePixmap => {
+                let slot = self.check_int(a.stmt, a.tok[0], f[0], 1, 1, i64::from(i32::MAX))?;
+                let image = self.picture(a.tok[1])?;
+                self.pixmaps.insert(slot, image);
+            }
+            Op::Texture => self.texture(a.stmt)?,
+            Op::Parameters => {
+                let usage = "k p1 ... pk";
+                let k = self.want_int(a.stmt, usage, 1, 0, 64)?;
+                let mut params = Vec::with_capacity(k as usize);
+                for i in 0..k as usize {
+                    params.push(self.want_number(a.stmt, usage, i + 2)?.0);
+                }
+                self.params = params;
+            }
+            Op::TextureMode => {
+                self.texturing.mode = [TextureMode::Replace, TextureMode::Modulate][f[0] as usize]
+            }
+            Op::TextureFilter => {
+                self.texturing.filter =
+                    [TextureFilter::Nearest, TextureFilter::Linear, TextureFilter::Mipmap][f[0] as usize]
+            }
+            Op::TextureWrap => {
+                self.texturing.wrap = [TextureWrap::Repeat, TextureWrap::Clamp][f[0] as usize]
+            }
+            Op::PerspectiveCorrect => self.texturing.perspective_correct = f[0] != 0.0,
+            Op::EnvMap => {
+                self.texturing.env_map = if self.toks[a.tok[0]].text == "none" {
+                    None
+                } else {
+                    Some(self.picture(a.tok[0])?)
+                };
+            }
+            Op::BumpMap => {
+                let t = self.next_tok(a.stmt, "a file name or none (bumpMap FILE strength)")?;
+                self.texturing.bump_map = if self.toks[t].text == "none" {
+                    None
+                } else {
+                    let image = self.picture(t)?;
+                    let strength = self.want_number(a.stmt, "FILE strength", 2)?.0 as f32;
+                    Some(BumpMap { image, strength })
+                };
+            }
+            // shadows
+            Op::Shadows => {
+                s.shadows = [Shadows::None, Shadows::Projected, Shadows::Buffer][f[0] as usize]
+            }
+            Op::ShadowReceiver => self.receiver_next = true,
+            Op::ShadowBufferSize => {
+                let n = self.check_int(a.stmt, a.tok[0], f[0], 1, 16, 8192)?;
+                self.scene.settings.shadow_buffer_size = n as u32;
+            }
+            Op::ShadowBias => {
+                if f[0] < 0.0 {
+                    return Err(self.bad(
+                        a.tok[0],
+                        format!("shadowBias must be >= 0, got '{}'", self.toks[a.tok[0]].text),
+                        "a bias >= 0",
+                    ));
+                }
+                s.shadow_bias = f[0] as f32;
+            }
+            Op::ShadowSoftness => {
+                let k = self.check_int(a.stmt, a.tok[0], f[0], 1, 0, 16)?;
+                self.scene.settings.shadow_softness = k as u32;
+            }
+        }
+        Ok(())
+    }
+
+    fn light(&mut self, a: &Args) -> Result<&mut Light> {
+        if self.scene.lights.is_empty() {
+            let kw = self.kw(a.stmt).to_string();
+            return Err(self.error(
+                a.stmt,
+                format!("'{kw}' needs a preceding light, directionalLight or cameraLight"),
+                "a preceding light",
+                "no light",
+            ));
+        }
+        Ok(self.scene.lights.last_mut().expect("checked above"))
+    }
+
+    fn set_material(&mut self, change: impl Fn(&mut Material)) {
+        if self.front {
+            change(&mut self.material.front);
+        }
+        if self.back {
+            change(&mut self.material.back);
+        }
+    }
+
+    // ------------------------------------------------------ def and use
+
+    fn def(&mut self, stmt: usize) -> Result<()> {
+        let name_tok = self.next_tok(stmt, "a name (def NAME { ... })")?;
+        let name = self.toks[name_tok].text.clone();
+        let mut chars = name.chars();
+        let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic())
+            && chars.all(|c| c.is_ascii_alphanumeric() || c == '.' || c == '_');
+        let expected = "a name: a letter, then letters, digits, '.' or '_'";
+        if !ok {
+            return Err(self.bad(
+                name_tok,
+                format!("def: '{name}' is not a name (a letter, then letters, digits, '.' or '_')"),
+                expected,
+            ));
+        }
+        if statements::lookup(&name).is_some() {
+            return Err(self.bad(
+                name_tok,
+                format!("def: '{name}' is a keyword and cannot be a name"),
+                expected,
+            ));
+        }
+        if let Some(old) = self.defs.get(&name) {
+            let o = &self.toks[old.name_tok];
+            let (line, col) = (o.line, o.col);
+            let mut e = self.bad(
+                name_tok,
+                format!(
+                    "def {name}: already defined at {}:{line}:{col} (redefinition is an error)",
+                    self.file
+                ),
+                "a new name",
+            );
+            e.notes.insert(
+                0,
+                Note {
+                    file: self.file.to_string(),
+                    line,
+                    column: col,
+                    message: format!("'{name}' was first defined here"),
+                },
+            );
+            return Err(e);
+        }
+        let brace = self.next_tok(stmt, "'{'")?;
+        if self.toks[brace].text != "{" {
+            let found = self.toks[brace].text.clone();
+            return Err(self.bad(
+                brace,
+                format!("def {name}: expected '{{', got '{found}'"),
+                "'{'",
+            ));
+        }
+        let start = self.pos;
+        while self.pos < self.end && self.toks[self.pos].text != "}" {
+            if self.toks[self.pos].text == "{" {
+                return Err(self.bad(
+                    self.pos,
+                    format!("def {name}: '{{' inside its body (braces do not nest: the body ends at the first '}}')"),
+                    "'}'",
+                ));
+            }
+            self.pos += 1;
+        }
+        if self.pos >= self.end {
+            let place = if self.uses.is_empty() {
+                "end of file"
+            } else {
+                "end of the definition"
+            };
+            return Err(self.error(
+                brace,
+                format!("def {name}: no '}}' closes this '{{' (the {place} came first)"),
+                "'}'",
+                place,
+            ));
+        }
+        let body = start..self.pos;
+        self.pos += 1; // the '}'
+        self.defs.insert(name, Def { name_tok, body });
+        Ok(())
+    }
+
+    fn use_macro(&mut self, a: &Args) -> Result<()> {
+        let name_tok = a.tok[0];
+        let name = self.toks[name_tok].text.clone();
+        let Some(def) = self.defs.get(&name) else {
+            let names: Vec<&str> = self.defs.keys().map(String::as_str).collect();
+            let hint = match statements::nearest_word(&name, &names) {
+                Some(s) => format!(" (did you mean '{s}'?)"),
+                None => String::new(),
+            };
+            return Err(self.bad(
+                name_tok,
+                format!("use: no definition named '{name}' before this use{hint}"),
+                "the name of a preceding def",
+            ));
+        };
+        if self.uses.len() >= MAX_USE_DEPTH {
+            return Err(self.bad(
+                a.stmt,
+                format!("use {name}: more than {MAX_USE_DEPTH} nested uses (a definition that uses itself?)"),
+                format!("at most {MAX_USE_DEPTH} nested uses"),
+            ));
+        }
+        let body = def.body.clone();
+        self.uses.push(a.stmt);
+        self.run(body)?;
+        self.uses.pop();
+        Ok(())
+    }
+
+    // ----------------------------------------------------------- files
+
+    fn resolve(&self, tok: usize, kind: &str) -> Result<PathBuf> {
+        let name = &self.toks[tok].text;
+        resolve(self.base_dir, name).map_err(|why| {
+            self.bad(
+                tok,
+                format!("cannot open {kind} '{name}': {why}"),
+                format!("an existing {kind}"),
+            )
+        })
+    }
+
+    fn picture(&mut self, tok: usize) -> Result<Arc<Image>> {
+        let path = self.resolve(tok, "picture")?;
+        if let Some(im) = self.images.get(&path) {
+            return Ok(im.clone());
+        }
+        let name = self.toks[tok].text.clone();
+        let image = load_picture(&path, &name).map_err(|why| {
+            self.bad(
+                tok,
+                format!("cannot read picture '{}': {why}", path.display()),
+                "a PNG, JPEG, BMP or PPM picture",
+            )
+        })?;
+        let image = Arc::new(image);
+        self.images.insert(path, image.clone());
+        Ok(image)
+    }
+
+    fn mesh(&mut self, a: &Args) -> Result<()> {
+        let tok = a.tok[0];
+        let path = self.resolve(tok, "mesh file")?;
+        let poly = match self.polys.get(&path) {
+            Some(p) => p.clone(),
+            None => {
+                let cannot = |why: String| {
+                    self.bad(
+                        tok,
+                        format!("cannot read mesh file '{}': {why}", path.display()),
+                        "an OBJ or .3vn mesh",
+                    )
+                };
+                let bytes = std::fs::read(&path).map_err(|e| cannot(e.to_string()))?;
+                let text = String::from_utf8_lossy(&bytes);
+                let is_obj = path
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
+                let parsed = if is_obj {
+                    parse_obj(&text)
+                } else {
+                    parse_3vn(&text)
+                };
+                let poly = Arc::new(parsed.map_err(cannot)?);
+                self.polys.insert(path, poly.clone());
+                poly
+            }
+        };
+        let name = format!("mesh {}", self.toks[tok].text);
+        self.add_shape(a.stmt, name, Arc::new(Mesh::default()), false, None)?;
+        self.unfinished.push((self.scene.shapes.len() - 1, poly));
+        Ok(())
+    }
+
+    fn finish_meshes(&mut self) {
+        let flat = self.scene.settings.shade_model == ShadeModel::Flat;
+        let mut done: HashMap<*const PolyMesh, Arc<Mesh>> = HashMap::new();
+        for (i, poly) in std::mem::take(&mut self.unfinished) {
+            let mesh = done
+                .entry(Arc::as_ptr(&poly))
+                .or_insert_with(|| Arc::new(poly.to_mesh(flat)))
+                .clone();
+            self.scene.shapes[i].mesh = mesh;
+        }
+    }
+
+    // ---------------------------------------------------------- shapes
+
+    fn generic(&mut self, a: &Args, shape: GenericShape) -> Result<()> {
+        let taper = match shape {
+            GenericShape::TaperedCylinder(s) => s.to_bits(),
+            _ => 0,
+        };
+        let key = (shape.keyword(), taper, self.slices, self.stacks);
+        let mesh = match self.generic.get(&key) {
+            Some(m) => m.clone(),
+            None => {
+                let m = Arc::new(tessellate(shape, self.slices, self.stacks));
+                self.generic.insert(key, m.clone());
+                m
+            }
+        };
+        let name = match shape {
+            GenericShape::TaperedCylinder(_) => {
+                format!("taperedCylinder {}", self.toks[a.tok[0]].text)
+            }
+            _ => shape.keyword().to_string(),
+        };
+        let square = matches!(shape, GenericShape::Square).then_some(());
+        self.add_shape(a.stmt, name, mesh, shape == GenericShape::Plane, square)
+    }
+
+    /// Appends a shape with the current state. `square` asks for Hill's
+    /// `parameters 4 x0 y0 x1 y1` texture rectangle.
+    fn add_shape(
+        &mut self,
+        stmt: usize,
+        name: String,
+        mut mesh: Arc<Mesh>,
+        is_plane: bool,
+        square: Option<()>,
+    ) -> Result<()> {
+        let texture = match &self.texture {
+            TexSel::None => None,
+            TexSel::Source(s) => Some(s.clone()),
+            TexSel::HillChecker => Some(TextureSource::Procedural(self.hill_checker())),
+        };
+        if square.is_some() && texture.is_some() && self.params.len() == 4 {
+            let p = &self.params;
+            let (x0, y0, x1, y1) = (p[0], p[1], p[2], p[3]);
+            if x0 == x1 || y0 == y1 {
+                return Err(self.error(
+                    stmt,
+                    "square: 'parameters 4 x0 y0 x1 y1' has an empty rectangle",
+                    "x0 ≠ x1 and y0 ≠ y1",
+                    format!("parameters 4 {x0} {y0} {x1} {y1}"),
+                ));
+            }
+            let mut m = (*mesh).clone();
+            for (tc, pos) in m.texcoords.iter_mut().zip(&m.positions) {
+                let (x, y) = (f64::from(pos.x), f64::from(pos.y));
+                *tc = Vec2::new(((x - x0) / (x1 - x0)) as f32, ((y - y0) / (y1 - y0)) as f32);
+            }
+            mesh = Arc::new(m);
+        }
+        let t = &self.toks[stmt];
+        self.scene.shapes.push(Shape {
+            name,
+            origin: format!("{}:{}", self.file, t.line),
+            mesh,
+            world_from_object: self.ct.as_mat4(),
+            material: self.material,
+            texturing: Texturing {
+                texture,
+                ..self.texturing.clone()
+            },
+            ray_trace: self.ray,
+            shadow_receiver: std::mem::take(&mut self.receiver_next),
+            is_plane,
+            parameters: self.params.iter().map(|&x| x as f32).collect(),
+        });
+        // a finished object completes the open booleans it belongs to
+        while let Some(top) = self.booleans.last_mut() {
+            top.1 -= 1;
+            if top.1 > 0 {
+                break;
+            }
+            self.booleans.pop();
+        }
+        Ok(())
+    }
+
+    /// `texture -1`: `parameters 7 N r1 g1 b1 r2 g2 b2`, else 8 × 8 white and black.
+    fn hill_checker(&self) -> ProceduralKind {
+        let p = &self.params;
+        if p.len() == 7 && is_int(p[0]) && (1.0..=4096.0).contains(&p[0]) {
+            ProceduralKind::Checker {
+                n: p[0] as u32,
+                color1: v3(&p[1..4]),
+                color2: v3(&p[4..7]),
+            }
+        } else {
+            ProceduralKind::Checker {
+                n: 8,
+                color1: Vec3::ONE,
+                color2: Vec3::ZERO,
+            }
+        }
+    }
+
+    // -------------------------------------------------------- textures
+
+    fn texture(&mut self, stmt: usize) -> Result<()> {
+        let forms =
+            "none, image FILE, checker N r1 g1 b1 r2 g2 b2, fakesphere, or a number n (Hill)";
+        let k = self.next_tok(stmt, forms)?;
+        let text = self.toks[k].text.clone();
+        if let Some(n) = parse_number(&text) {
+            if !is_int(n) || !n.is_finite() {
+                return Err(self.bad(
+                    k,
+                    format!("texture: Hill's texture number must be an integer, got '{text}'"),
+                    "an integer",
+                ));
+            }
+            self.texture = match n as i64 {
+                0 => TexSel::None,
+                -1 => TexSel::HillChecker,
+                -2 => TexSel::Source(TextureSource::Procedural(ProceduralKind::FakeSphere)),
+                -3 => TexSel::Source(TextureSource::Procedural(ProceduralKind::Wood)),
+                -4 => TexSel::Source(TextureSource::Procedural(ProceduralKind::Marble)),
+                slot if slot > 0 => match self.pixmaps.get(&slot) {
+                    Some(im) => TexSel::Source(TextureSource::Image(im.clone())),
+                    None => {
+                        return Err(self.bad(
+                            k,
+                            format!("texture {slot}: slot {slot} holds no picture (load one with 'makePixmap {slot} FILE')"),
+                            "a slot filled by makePixmap",
+                        ))
+                    }
+                },
+                _ => {
+                    return Err(self.bad(
+                        k,
+                        format!("texture {text}: Hill's procedural textures are -1 checkerboard, -2 fakesphere, -3 wood, -4 marble"),
+                        "-1, -2, -3 or -4",
+                    ))
+                }
+            };
+            return Ok(());
+        }
+        match TEXTURE_FORMS.iter().position(|w| *w == text) {
+            Some(0) => self.texture = TexSel::None,
+            Some(1) => {
+                let f = self.next_tok(stmt, "a file name (texture image FILE)")?;
+                self.texture = TexSel::Source(TextureSource::Image(self.picture(f)?));
+            }
+            Some(2) => {
+                let usage = "checker N r1 g1 b1 r2 g2 b2";
+                let n = self.want_int(stmt, usage, 2, 1, 4096)? as u32;
+                let mut c = [0.0; 6];
+                for (i, x) in c.iter_mut().enumerate() {
+                    *x = self.want_number(stmt, usage, 3 + i)?.0;
+                }
+                self.texture = TexSel::Source(TextureSource::Procedural(ProceduralKind::Checker {
+                    n,
+                    color1: v3(&c[0..3]),
+                    color2: v3(&c[3..6]),
+                }));
+            }
+            Some(_) => {
+                self.texture = TexSel::Source(TextureSource::Procedural(ProceduralKind::FakeSphere))
+            }
+            None => {
+                let hint = statements::nearest_word(&text, TEXTURE_FORMS)
+                    .map(|s| format!(" (did you mean '{s}'?)"))
+                    .unwrap_or_default();
+                return Err(self.bad(
+                    k,
+                    format!("texture: expected {forms}; got '{text}'{hint}"),
+                    forms,
+                ));
+            }
+        }
+        Ok(())
+    }
+}
