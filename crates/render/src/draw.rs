@@ -183,7 +183,11 @@ fn assemble_chunk(
         } else {
             clip_triangle(cv, any, nvar)
         };
-        if poly.len < 3 {
+        if poly.len < 3
+            || poly.v[..poly.len]
+                .iter()
+                .any(|v| v.pos.w.is_nan() || v.pos.w <= 0.0)
+        {
             continue;
         }
         let mut win = [to_window(&poly.v[0], width, height); crate::clip::MAX_POLY];
