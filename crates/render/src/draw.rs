@@ -15,10 +15,11 @@ use glam::Mat4;
 use rayon::prelude::*;
 use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
 
-use crate::clip::{clip_line, clip_triangle, outcode, ClipPolygon, ClipVertex};
+use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex};
 use crate::fragment::FragmentState;
 use crate::framebuffer::{assemble, to_unorm8, TileBuffer};
 use crate::raster::line::{draw_line, RasterLine};
+use crate::raster::setup::snap_and_bound;
 use crate::raster::tile::fill_triangle;
 use crate::raster::{setup_triangle, Bins, Plane, PrimInfo, RasterTri, WinVertex, TILE_SIZE};
 use crate::state::FrameState;
@@ -109,13 +110,24 @@ fn clip_vertex(v: &EyeVertex, layout: &Layout, back: bool, two_sided: bool) -> C
     }
 }
 
+/// Perspective division and the viewport: image x, y (y down), window z, 1/w.
+fn window_position(pos_clip: glam::Vec4, width: u32, height: u32) -> (f32, f32, f32, f32) {
+    let inv_w = 1.0 / pos_clip.w;
+    let ndc = pos_clip.truncate() * inv_w;
+    (
+        (ndc.x + 1.0) * 0.5 * width as f32,
+        (1.0 - ndc.y) * 0.5 * height as f32,
+        (ndc.z + 1.0) * 0.5,
+        inv_w,
+    )
+}
+
 fn to_window(v: &ClipVertex, width: u32, height: u32) -> WinVertex {
-    let inv_w = 1.0 / v.pos.w;
-    let ndc = v.pos.truncate() * inv_w;
+    let (x, y, z, inv_w) = window_position(v.pos, width, height);
     WinVertex {
-        x: (ndc.x + 1.0) * 0.5 * width as f32,
-        y: (1.0 - ndc.y) * 0.5 * height as f32,
-        z: (ndc.z + 1.0) * 0.5,
+        x,
+        y,
+        z,
         inv_w,
         var: v.var,
     }
@@ -160,6 +172,18 @@ fn assemble_chunk(
             back,
             flat: flat.to_array(),
         };
+        let any = codes[0] | codes[1] | codes[2];
+        if !wire && any == 0 {
+            // Most triangles of a dense mesh cover no pixel center: find out
+            // before computing any varying.
+            let xy = v.map(|e| {
+                let (x, y, _, _) = window_position(e.pos_clip, width, height);
+                (x, y)
+            });
+            if snap_and_bound(xy, width, height).is_none() {
+                continue;
+            }
+        }
         let cv = v.map(|e| clip_vertex(e, &layout, back, draw.two_sided));
         if wire {
             for k in 0..3 {
@@ -171,18 +195,19 @@ fn assemble_chunk(
             }
             continue;
         }
-        let any = codes[0] | codes[1] | codes[2];
-        let poly = if any == 0 {
-            let mut p = ClipPolygon {
-                len: 3,
-                v: [cv[0]; crate::clip::MAX_POLY],
-            };
-            p.v[1] = cv[1];
-            p.v[2] = cv[2];
-            p
-        } else {
-            clip_triangle(cv, any, nvar)
-        };
+        if any == 0 {
+            let win = cv.map(|c| to_window(&c, width, height));
+            out.tris.extend(setup_triangle(
+                [&win[0], &win[1], &win[2]],
+                &layout,
+                width,
+                height,
+                info,
+                &mut out.planes,
+            ));
+            continue;
+        }
+        let poly = clip_triangle(cv, any, nvar);
         if poly.len < 3
             || poly.v[..poly.len]
                 .iter()

@@ -61,8 +61,15 @@ pub struct PrimInfo {
     pub flat: [f32; 3],
 }
 
+/// To the sub-pixel grid, rounding half away from zero (without a libm call).
+#[inline]
 fn snap(v: f32) -> i64 {
-    (v as f64 * SUBPIXEL_ONE as f64).round() as i64
+    let t = v as f64 * SUBPIXEL_ONE as f64;
+    if t >= 0.0 {
+        (t + 0.5) as i64
+    } else {
+        (t - 0.5) as i64
+    }
 }
 
 /// First pixel whose center lies at or after fixed-point coordinate `lo`.
@@ -73,6 +80,40 @@ fn first_pixel(lo: i64) -> i64 {
 /// Last pixel whose center lies at or before fixed-point coordinate `hi`.
 fn last_pixel(hi: i64) -> i64 {
     (hi - HALF).div_euclid(SUBPIXEL_ONE)
+}
+
+/// Snaps a triangle's image-space corners to the sub-pixel grid, orients
+/// them positively and bounds the pixel centers they may cover. None when
+/// the triangle has zero area or covers no pixel center of the picture: the
+/// cheap test that lets most of a million tiny triangles go before any
+/// varying is computed.
+pub fn snap_and_bound(
+    corners: [(f32, f32); 3],
+    width: u32,
+    height: u32,
+) -> Option<([i64; 3], [i64; 3], [i32; 4])> {
+    let mut x = corners.map(|c| snap(c.0));
+    let mut y = corners.map(|c| snap(c.1));
+    let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+    if area == 0 {
+        return None;
+    }
+    if area < 0 {
+        x.swap(1, 2);
+        y.swap(1, 2);
+    }
+    let min_x = first_pixel(x[0].min(x[1]).min(x[2])).max(0);
+    let max_x = last_pixel(x[0].max(x[1]).max(x[2])).min(width as i64 - 1);
+    let min_y = first_pixel(y[0].min(y[1]).min(y[2])).max(0);
+    let max_y = last_pixel(y[0].max(y[1]).max(y[2])).min(height as i64 - 1);
+    if min_x > max_x || min_y > max_y {
+        return None;
+    }
+    Some((
+        x,
+        y,
+        [min_x as i32, min_y as i32, max_x as i32, max_y as i32],
+    ))
 }
 
 /// Sets up one triangle. Returns None when it covers no pixel center of
@@ -86,23 +127,11 @@ pub fn setup_triangle(
     info: PrimInfo,
     arena: &mut Vec<Plane>,
 ) -> Option<RasterTri> {
-    let mut x = [snap(v[0].x), snap(v[1].x), snap(v[2].x)];
-    let mut y = [snap(v[0].y), snap(v[1].y), snap(v[2].y)];
-    let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-    if area == 0 {
-        return None;
-    }
-    if area < 0 {
-        x.swap(1, 2);
-        y.swap(1, 2);
-    }
-    let min_x = first_pixel(*x.iter().min().unwrap()).max(0);
-    let max_x = last_pixel(*x.iter().max().unwrap()).min(width as i64 - 1);
-    let min_y = first_pixel(*y.iter().min().unwrap()).max(0);
-    let max_y = last_pixel(*y.iter().max().unwrap()).min(height as i64 - 1);
-    if min_x > max_x || min_y > max_y {
-        return None;
-    }
+    let (x, y, bbox) = snap_and_bound(
+        [(v[0].x, v[0].y), (v[1].x, v[1].y), (v[2].x, v[2].y)],
+        width,
+        height,
+    )?;
     // Plane equations from the (unsnapped-order) vertices, in f64.
     let (x0, y0) = (v[0].x as f64, v[0].y as f64);
     let (e1x, e1y) = (v[1].x as f64 - x0, v[1].y as f64 - y0);
@@ -135,7 +164,7 @@ pub fn setup_triangle(
     Some(RasterTri {
         x,
         y,
-        bbox: [min_x as i32, min_y as i32, max_x as i32, max_y as i32],
+        bbox,
         ref_x: v[0].x,
         ref_y: v[0].y,
         z: plane(v[0].z as f64, v[1].z as f64, v[2].z as f64),
