@@ -38,6 +38,10 @@ pub enum Command {
     Render(RenderArgs),
     /// Time whole frames of a scene and print one JSON line.
     Bench(BenchArgs),
+    /// Fly the camera through a scene in a window (feature "window").
+    View(crate::window::ViewArgs),
+    /// Render a camera path (or an orbit) as numbered frames or a GIF.
+    Animate(crate::animate::AnimateArgs),
 }
 
 #[derive(Debug, Args)]
@@ -162,6 +166,8 @@ pub fn run() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::Bench(args) => bench(args),
+        Command::View(args) => crate::window::run(args).map_err(Failure::from),
+        Command::Animate(args) => crate::animate::run(args).map_err(Failure::from),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -191,9 +197,10 @@ fn load_scene(path: Option<&Path>) -> Result<Scene, Failure> {
     result.map_err(|err| Failure::Scene(format_sdl_error(&err)))
 }
 
-/// An SDL error as the user sees it.
+/// An SDL error as the user sees it: rustc-style, with the source line,
+/// a caret and the `use` chain.
 fn format_sdl_error(err: &tiler_sdl::SdlError) -> String {
-    err.to_string()
+    err.render().trim_end().to_string()
 }
 
 /// The picture's default name: the scene file's stem + `.png`, in the
