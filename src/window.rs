@@ -1,0 +1,765 @@
+//! `tiler view`: fly the unit's camera through a scene in a window (§4.5.1).
+//!
+//! Two halves. The [`Viewer`] is the program without the window: the scene,
+//! one `Renderer` kept while only the camera changes (its shadow buffers are
+//! made once), the camera, the keys' actions (`keys.rs`), snapshots, the
+//! recorded path and the reload of a changed scene file; it is compiled and
+//! tested in every build. The window (`winit` + `softbuffer`, feature
+//! `window`) only turns events into `Viewer` calls and presents its
+//! pictures: softbuffer's `present` swaps a finished frame in whole, the
+//! double buffering of the unit's `glutSwapBuffers`.
+//!
+//! The scene file is polled for a new modification time every half second
+//! rather than watched: no dependency, and it sees editors that save by
+//! writing a new file and renaming it over the old one. A reload that fails
+//! keeps the last good scene and picture and shows the message.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant, SystemTime};
+
+use anyhow::{anyhow, Context, Result};
+use clap::Args;
+use tiler_render::{Picture, RenderOptions, Renderer};
+use tiler_scene::camera_path::{key_line, KeyFrame};
+use tiler_scene::{Camera, Scene};
+
+use crate::cli::{parse_size, Size};
+use crate::keys::{self, Action, Move};
+use crate::output;
+
+/// How often the scene file's modification time is checked.
+pub const RELOAD_POLL: Duration = Duration::from_millis(500);
+
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// The scene file (.sdl or .dat); without it, the built-in lit teapot.
+    pub scene: Option<PathBuf>,
+    /// Window size, WIDTHxHEIGHT.
+    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+    pub size: Size,
+    /// Worker threads [default: the number of CPUs].
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+self_cell::self_cell!(
+    /// A scene and the renderer prepared from it (which borrows it).
+    struct Prepared {
+        owner: Scene,
+        #[not_covariant]
+        dependent: Renderer,
+    }
+);
+
+/// The program of `tiler view` without its window.
+pub struct Viewer {
+    scene_file: Option<PathBuf>,
+    /// Names snapshots (`NAME-001.png`) and the path file (`NAME.path`).
+    name: String,
+    /// `None` only when preparing the scene failed even at the old size.
+    prepared: Option<Prepared>,
+    options: RenderOptions,
+    camera: Camera,
+    /// Whether the camera has left the scene's own (a reload then keeps it).
+    flown: bool,
+    picture: Option<Picture>,
+    /// The camera or scene changed since the last render attempt.
+    stale: bool,
+    /// The picture shows the current camera and scene.
+    current: bool,
+    frame_time: Option<Duration>,
+    /// The last load or render error, shown until the next success.
+    error: Option<String>,
+    mtime: Option<SystemTime>,
+    /// Where snapshots and the path file go.
+    folder: PathBuf,
+}
+
+fn load(path: Option<&Path>) -> Result<Scene, String> {
+    match path {
+        Some(p) => tiler_sdl::load_file(p).map_err(|e| e.render().trim_end().to_string()),
+        None => {
+            let base = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+            tiler_sdl::parse_str(crate::cli::DEFAULT_SCENE, "<built-in teapot>", &base)
+                .map(|mut s| {
+                    s.name = crate::cli::DEFAULT_SCENE_NAME.into();
+                    s
+                })
+                .map_err(|e| e.render().trim_end().to_string())
+        }
+    }
+}
+
+fn prepare(scene: Scene, options: RenderOptions) -> Result<Prepared, String> {
+    Prepared::try_new(scene, |s| Renderer::new(s, options)).map_err(|e| e.to_string())
+}
+
+/// As `prepare`, but a failure gives the scene back.
+fn prepare_or_recover(
+    scene: Scene,
+    options: RenderOptions,
+) -> Result<Prepared, Box<(Scene, String)>> {
+    Prepared::try_new_or_recover(scene, |s| Renderer::new(s, options))
+        .map_err(|(scene, e)| Box::new((scene, e.to_string())))
+}
+
+fn modified(path: Option<&Path>) -> Option<SystemTime> {
+    std::fs::metadata(path?).and_then(|m| m.modified()).ok()
+}
+
+impl Viewer {
+    /// Loads the scene; snapshots and the path file go to `folder`.
+    pub fn new(
+        scene_file: Option<PathBuf>,
+        options: RenderOptions,
+        folder: PathBuf,
+    ) -> Result<Viewer> {
+        let mtime = modified(scene_file.as_deref());
+        let scene = load(scene_file.as_deref()).map_err(|e| anyhow!(e))?;
+        let name = scene_file
+            .as_deref()
+            .and_then(Path::file_stem)
+            .map(|s| s.to_string_lossy().into_owned())
+            .filter(|s| !s.is_empty())
+            .unwrap_or_else(|| crate::cli::DEFAULT_SCENE_NAME.into());
+        let prepared = prepare(scene, options)
+            .map_err(|e| anyhow!(e))
+            .context("cannot prepare the scene")?;
+        let camera = prepared.with_dependent(|_, r| r.scene_camera());
+        Ok(Viewer {
+            scene_file,
+            name,
+            prepared: Some(prepared),
+            options,
+            camera,
+            flown: false,
+            picture: None,
+            stale: true,
+            current: false,
+            frame_time: None,
+            error: None,
+            mtime,
+            folder,
+        })
+    }
+
+    pub fn camera(&self) -> &Camera {
+        &self.camera
+    }
+
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    #[cfg(test)]
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        (self.options.width, self.options.height)
+    }
+
+    /// The last good picture (`None` before the first).
+    pub fn picture(&self) -> Option<&Picture> {
+        self.picture.as_ref()
+    }
+
+    /// Whether the camera moved since the last picture.
+    pub fn needs_render(&self) -> bool {
+        self.stale
+    }
+
+    /// Applies one camera move.
+    pub fn apply(&mut self, m: Move) {
+        m.apply(&mut self.camera);
+        self.camera.orthonormalize();
+        self.flown = true;
+        self.changed();
+    }
+
+    fn changed(&mut self) {
+        self.stale = true;
+        self.current = false;
+    }
+
+    /// The scene's own camera at the current size.
+    fn scene_camera(&self) -> Camera {
+        match &self.prepared {
+            Some(p) => p.with_dependent(|_, r| r.scene_camera()),
+            None => self.camera,
+        }
+    }
+
+    /// A new window size: the renderer is prepared again for it.
+    pub fn resize(&mut self, width: u32, height: u32) {
+        if (width, height) == self.size() || width == 0 || height == 0 {
+            return;
+        }
+        let options = RenderOptions {
+            width,
+            height,
+            ..self.options
+        };
+        let Some(old) = self.prepared.take() else {
+            return;
+        };
+        match prepare_or_recover(old.into_owner(), options) {
+            Ok(p) => {
+                self.prepared = Some(p);
+                self.options = options;
+                self.camera = self.camera.with_aspect(width as f64 / height as f64);
+                self.changed();
+            }
+            Err(failed) => {
+                let (scene, e) = *failed;
+                // Too large, say: keep drawing at the old size.
+                self.error = Some(format!("cannot draw at {width}x{height}: {e}"));
+                match prepare(scene, self.options) {
+                    Ok(p) => self.prepared = Some(p),
+                    Err(e) => self.error = Some(e),
+                }
+            }
+        }
+    }
+
+    /// Renders the current view if the camera moved; a failure keeps the
+    /// last good picture and is kept in `error`.
+    pub fn render(&mut self) -> Result<(), String> {
+        if !self.stale {
+            return Ok(());
+        }
+        self.stale = false;
+        let start = Instant::now();
+        let camera = self.camera;
+        let result = match &self.prepared {
+            Some(p) => p
+                .with_dependent(|_, r| r.render(&camera))
+                .map_err(|e| e.to_string()),
+            None => Err("no scene is prepared".to_string()),
+        };
+        match result {
+            Ok(p) => {
+                self.frame_time = Some(start.elapsed());
+                self.picture = Some(p);
+                self.current = true;
+                self.error = None;
+                Ok(())
+            }
+            Err(e) => {
+                let msg = format!("cannot render: {e}");
+                self.error = Some(msg.clone());
+                Err(msg)
+            }
+        }
+    }
+
+    /// Reloads the scene if its file has a new modification time. Returns
+    /// `Some(Ok)` after a reload, `Some(Err(message))` after a failed one.
+    pub fn poll_reload(&mut self) -> Option<Result<(), String>> {
+        let file = self.scene_file.clone()?;
+        let now = modified(Some(&file));
+        if now.is_none() || now == self.mtime {
+            return None;
+        }
+        self.mtime = now;
+        let result = load(Some(&file)).and_then(|s| prepare(s, self.options));
+        Some(match result {
+            Ok(p) => {
+                self.prepared = Some(p);
+                if !self.flown {
+                    self.camera = self.scene_camera();
+                }
+                self.error = None;
+                self.changed();
+                Ok(())
+            }
+            Err(e) => {
+                self.error = Some(e.clone());
+                Err(e)
+            }
+        })
+    }
+
+    /// Back to the scene's own camera.
+    pub fn reset(&mut self) {
+        self.camera = self.scene_camera();
+        self.flown = false;
+        self.changed();
+    }
+
+    /// Saves the current view as `NAME-NNN.png` (the first number not taken)
+    /// and returns its path.
+    pub fn snapshot(&mut self) -> Result<PathBuf> {
+        let _ = self.render();
+        let picture = match &self.picture {
+            Some(p) if self.current => p,
+            _ => {
+                let why = self.error.as_deref().unwrap_or("nothing rendered yet");
+                return Err(anyhow!("the current view could not be rendered: {why}"));
+            }
+        };
+        let path = next_free(&self.folder, &self.name);
+        output::write_picture(&path, picture)?;
+        Ok(path)
+    }
+
+    /// Appends the camera as a key frame to `NAME.path` and returns the
+    /// file and the line.
+    pub fn record(&self) -> Result<(PathBuf, String)> {
+        use std::io::Write;
+        let path = self.folder.join(format!("{}.path", self.name));
+        let line = key_line(&KeyFrame::from_camera(&self.camera));
+        let new = !path.exists();
+        let mut file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .with_context(|| format!("cannot open '{}'", path.display()))?;
+        let mut text = String::new();
+        if new {
+            text.push_str(&format!(
+                "# camera path of {} (tiler view): ex ey ez  lx ly lz  ux uy uz  viewAngle\n",
+                self.name
+            ));
+        }
+        text.push_str(&line);
+        text.push('\n');
+        file.write_all(text.as_bytes())
+            .with_context(|| format!("cannot write '{}'", path.display()))?;
+        Ok((path, line))
+    }
+
+    /// The window title: scene, frame time, camera, and an error if any.
+    pub fn title(&self) -> String {
+        let c = &self.camera;
+        let ms = self
+            .frame_time
+            .map(|t| format!("{:.1} ms", t.as_secs_f64() * 1e3))
+            .unwrap_or_else(|| "-".into());
+        let mut t = format!(
+            "tiler view - {} - {ms} - eye ({:.2}, {:.2}, {:.2}) look ({:.2}, {:.2}, {:.2})",
+            self.name, c.eye.x, c.eye.y, c.eye.z, -c.n.x, -c.n.y, -c.n.z
+        );
+        if let Some(e) = &self.error {
+            let first = e.lines().next().unwrap_or("");
+            t.push_str(&format!(" - ERROR: {first}"));
+        }
+        t
+    }
+
+    /// Does what a key asks; returns false for Quit. Prints what happened
+    /// (the camera after every key, for tests and for the record).
+    pub fn act(&mut self, action: Action) -> bool {
+        match action {
+            Action::Camera(m) => self.apply(m),
+            Action::Reset => self.reset(),
+            Action::Snapshot => match self.snapshot() {
+                Ok(p) => println!("saved {}", p.display()),
+                Err(e) => eprintln!("tiler view: cannot save a snapshot: {e:#}"),
+            },
+            Action::Record => match self.record() {
+                Ok((p, line)) => println!("recorded {}: {line}", p.display()),
+                Err(e) => eprintln!("tiler view: cannot record: {e:#}"),
+            },
+            Action::Help => println!("{}", keys::HELP),
+            Action::Quit => return false,
+        }
+        println!("{}", keys::camera_line(&self.camera));
+        true
+    }
+}
+
+/// `folder/NAME-NNN.png` with the smallest NNN ≥ 1 not taken.
+pub fn next_free(folder: &Path, name: &str) -> PathBuf {
+    (1u64..)
+        .map(|i| folder.join(format!("{name}-{i:03}.png")))
+        .find(|p| !p.exists())
+        .unwrap_or_else(|| folder.join(format!("{name}.png")))
+}
+
+/// Runs `tiler view`.
+pub fn run(args: ViewArgs) -> Result<()> {
+    #[cfg(feature = "window")]
+    {
+        shell::run(args)
+    }
+    #[cfg(not(feature = "window"))]
+    {
+        let _ = args;
+        anyhow::bail!(
+            "this tiler was built without its window: build it with `cargo build --release --features window`"
+        )
+    }
+}
+
+#[cfg(feature = "window")]
+mod shell {
+    //! The window: winit events in, softbuffer frames out.
+
+    use std::num::NonZeroU32;
+    use std::rc::Rc;
+    use std::time::Instant;
+
+    use anyhow::{anyhow, Result};
+    use winit::application::ApplicationHandler;
+    use winit::dpi::PhysicalSize;
+    use winit::event::{ElementState, MouseButton, StartCause, WindowEvent};
+    use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+    use winit::keyboard::{KeyCode, ModifiersState, PhysicalKey};
+    use winit::window::{Window, WindowId};
+
+    use super::{ViewArgs, Viewer, RELOAD_POLL};
+    use crate::keys::{self, Key, Modifiers};
+    use tiler_render::RenderOptions;
+
+    struct Gfx {
+        window: Rc<Window>,
+        surface: softbuffer::Surface<Rc<Window>, Rc<Window>>,
+    }
+
+    struct App {
+        viewer: Viewer,
+        gfx: Option<Gfx>,
+        mods: ModifiersState,
+        drag: Option<(f64, f64)>,
+        cursor: (f64, f64),
+        next_poll: Instant,
+        shown_title: String,
+        failure: Option<anyhow::Error>,
+    }
+
+    fn key_of(code: KeyCode) -> Option<Key> {
+        use KeyCode as K;
+        let c = match code {
+            K::ArrowUp => return Some(Key::Up),
+            K::ArrowDown => return Some(Key::Down),
+            K::ArrowLeft => return Some(Key::Left),
+            K::ArrowRight => return Some(Key::Right),
+            K::Space => return Some(Key::Space),
+            K::Escape => return Some(Key::Escape),
+            K::Home => return Some(Key::Home),
+            K::Digit0 | K::Numpad0 => '0',
+            K::KeyA => 'a',
+            K::KeyD => 'd',
+            K::KeyF => 'f',
+            K::KeyH => 'h',
+            K::KeyP => 'p',
+            K::KeyR => 'r',
+            K::KeyS => 's',
+            K::KeyU => 'u',
+            K::KeyW => 'w',
+            K::KeyY => 'y',
+            _ => return None,
+        };
+        Some(Key::Char(c))
+    }
+
+    impl App {
+        fn present(&mut self) {
+            let Some(gfx) = &mut self.gfx else { return };
+            let size = gfx.window.inner_size();
+            let (Some(w), Some(h)) = (NonZeroU32::new(size.width), NonZeroU32::new(size.height))
+            else {
+                return;
+            };
+            if let Err(e) = gfx.surface.resize(w, h) {
+                eprintln!("tiler view: {e}");
+                return;
+            }
+            let mut buffer = match gfx.surface.buffer_mut() {
+                Ok(b) => b,
+                Err(e) => {
+                    eprintln!("tiler view: {e}");
+                    return;
+                }
+            };
+            let (bw, bh) = (size.width as usize, size.height as usize);
+            buffer.fill(0x0040_4040);
+            if let Some(p) = self.viewer.picture() {
+                let (pw, ph) = (p.width as usize, p.height as usize);
+                for y in 0..ph.min(bh) {
+                    let row = &p.rgb[y * pw * 3..(y + 1) * pw * 3];
+                    let out = &mut buffer[y * bw..y * bw + pw.min(bw)];
+                    for (o, px) in out.iter_mut().zip(row.chunks_exact(3)) {
+                        *o = (px[0] as u32) << 16 | (px[1] as u32) << 8 | px[2] as u32;
+                    }
+                }
+            }
+            if let Err(e) = buffer.present() {
+                eprintln!("tiler view: {e}");
+            }
+        }
+
+        fn update_title(&mut self) {
+            let Some(gfx) = &self.gfx else { return };
+            let title = self.viewer.title();
+            if title != self.shown_title {
+                gfx.window.set_title(&title);
+                self.shown_title = title;
+            }
+        }
+
+        fn redraw_if_needed(&mut self) {
+            if self.viewer.needs_render() {
+                if let Err(e) = self.viewer.render() {
+                    eprintln!("tiler view: {e}");
+                }
+                if let Some(gfx) = &self.gfx {
+                    gfx.window.request_redraw();
+                }
+            }
+            self.update_title();
+        }
+    }
+
+    impl ApplicationHandler for App {
+        fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+            if self.gfx.is_some() {
+                return;
+            }
+            let (w, h) = self.viewer.size();
+            let attrs = Window::default_attributes()
+                .with_title(self.viewer.title())
+                .with_inner_size(PhysicalSize::new(w, h));
+            let made = (|| -> Result<Gfx> {
+                let window = Rc::new(event_loop.create_window(attrs)?);
+                let context =
+                    softbuffer::Context::new(window.clone()).map_err(|e| anyhow!("{e}"))?;
+                let surface = softbuffer::Surface::new(&context, window.clone())
+                    .map_err(|e| anyhow!("{e}"))?;
+                Ok(Gfx { window, surface })
+            })();
+            match made {
+                Ok(gfx) => {
+                    self.gfx = Some(gfx);
+                    self.redraw_if_needed();
+                }
+                Err(e) => {
+                    self.failure = Some(e.context("cannot open the window"));
+                    event_loop.exit();
+                }
+            }
+        }
+
+        fn new_events(&mut self, _event_loop: &ActiveEventLoop, cause: StartCause) {
+            if matches!(cause, StartCause::ResumeTimeReached { .. })
+                || Instant::now() >= self.next_poll
+            {
+                self.next_poll = Instant::now() + RELOAD_POLL;
+                match self.viewer.poll_reload() {
+                    Some(Ok(())) => eprintln!("tiler view: reloaded {}", self.viewer.name()),
+                    Some(Err(e)) => {
+                        eprintln!("tiler view: reload failed, keeping the last good scene:\n{e}")
+                    }
+                    None => {}
+                }
+            }
+        }
+
+        fn window_event(
+            &mut self,
+            event_loop: &ActiveEventLoop,
+            _id: WindowId,
+            event: WindowEvent,
+        ) {
+            match event {
+                WindowEvent::CloseRequested => event_loop.exit(),
+                WindowEvent::Resized(size) => {
+                    self.viewer.resize(size.width, size.height);
+                    if let Some(gfx) = &self.gfx {
+                        gfx.window.request_redraw();
+                    }
+                }
+                WindowEvent::RedrawRequested => self.present(),
+                WindowEvent::ModifiersChanged(m) => self.mods = m.state(),
+                WindowEvent::KeyboardInput { event, .. } => {
+                    if event.state != ElementState::Pressed {
+                        return;
+                    }
+                    let PhysicalKey::Code(code) = event.physical_key else {
+                        return;
+                    };
+                    let Some(key) = key_of(code) else { return };
+                    let mods = Modifiers {
+                        ctrl: self.mods.control_key(),
+                        shift: self.mods.shift_key(),
+                    };
+                    if let Some(action) = keys::action(key, mods) {
+                        if !self.viewer.act(action) {
+                            event_loop.exit();
+                        }
+                    }
+                }
+                WindowEvent::MouseInput {
+                    state,
+                    button: MouseButton::Left,
+                    ..
+                } => {
+                    self.drag = (state == ElementState::Pressed).then_some(self.cursor);
+                }
+                WindowEvent::CursorMoved { position, .. } => {
+                    self.cursor = (position.x, position.y);
+                    if let Some((x0, y0)) = self.drag {
+                        let (dx, dy) = (position.x - x0, position.y - y0);
+                        if dx != 0.0 || dy != 0.0 {
+                            for m in keys::drag(dx, dy) {
+                                self.viewer.apply(m);
+                            }
+                            self.drag = Some(self.cursor);
+                            println!("{}", keys::camera_line(self.viewer.camera()));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+
+        fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+            self.redraw_if_needed();
+            event_loop.set_control_flow(ControlFlow::WaitUntil(self.next_poll));
+        }
+    }
+
+    pub fn run(args: ViewArgs) -> Result<()> {
+        let threads = args.threads.filter(|&n| n > 0).unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        });
+        let options = RenderOptions {
+            width: args.size.width,
+            height: args.size.height,
+            threads,
+        };
+        let folder = std::env::current_dir().unwrap_or_else(|_| ".".into());
+        let viewer = Viewer::new(args.scene, options, folder)?;
+        let event_loop = EventLoop::new().map_err(|e| anyhow!("cannot open the display: {e}"))?;
+        eprintln!(
+            "tiler view: {} - press H for the keys, Esc to quit",
+            viewer.name()
+        );
+        println!("{}", keys::camera_line(viewer.camera()));
+        let mut app = App {
+            viewer,
+            gfx: None,
+            mods: ModifiersState::empty(),
+            drag: None,
+            cursor: (0.0, 0.0),
+            next_poll: Instant::now() + RELOAD_POLL,
+            shown_title: String::new(),
+            failure: None,
+        };
+        event_loop
+            .run_app(&mut app)
+            .map_err(|e| anyhow!("the window failed: {e}"))?;
+        match app.failure {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("tiler-view-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    const SCENE: &str = "camera 4 4 4 0 0 0 0 1 0\nbackground 1 1 1\ncube\n";
+
+    fn viewer(dir: &Path) -> Viewer {
+        let file = dir.join("box.sdl");
+        std::fs::write(&file, SCENE).unwrap();
+        let options = RenderOptions {
+            width: 32,
+            height: 24,
+            threads: 1,
+        };
+        Viewer::new(Some(file), options, dir.to_path_buf()).unwrap()
+    }
+
+    #[test]
+    fn keys_move_the_camera_and_record_a_path() {
+        let dir = temp("record");
+        let mut v = viewer(&dir);
+        assert_eq!(v.name(), "box");
+        let start = v.camera().eye;
+        assert!(v.act(Action::Camera(Move::Slide(0.0, 0.0, -0.2))));
+        assert!(((start - v.camera().eye).length() - 0.2).abs() < 1e-12);
+        v.record().unwrap();
+        v.act(Action::Camera(Move::Yaw(10.0)));
+        let (file, line) = v.record().unwrap();
+        assert_eq!(file, dir.join("box.path"));
+        let text = std::fs::read_to_string(&file).unwrap();
+        assert!(text.ends_with(&format!("{line}\n")));
+        let path = tiler_scene::camera_path::CameraPath::parse(&text).unwrap();
+        assert_eq!(path.keys().len(), 2);
+        let back = path.sample(1.0).apply(v.camera());
+        assert!((back.n - v.camera().n).length() < 1e-12);
+        assert!((back.eye - v.camera().eye).length() < 1e-12);
+        assert!(!v.act(Action::Quit));
+        v.reset();
+        assert_eq!(v.camera().eye, start);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn snapshot_names_never_overwrite() {
+        let dir = temp("names");
+        assert_eq!(next_free(&dir, "s"), dir.join("s-001.png"));
+        std::fs::write(dir.join("s-001.png"), b"x").unwrap();
+        std::fs::write(dir.join("s-003.png"), b"x").unwrap();
+        assert_eq!(next_free(&dir, "s"), dir.join("s-002.png"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn reload_keeps_the_last_good_scene() {
+        let dir = temp("reload");
+        let mut v = viewer(&dir);
+        assert!(v.poll_reload().is_none(), "nothing changed yet");
+        let file = dir.join("box.sdl");
+        // A broken scene, with a different modification time.
+        std::fs::write(&file, "cube\nnotAKeyword\n").unwrap();
+        let f = std::fs::File::options().write(true).open(&file).unwrap();
+        f.set_modified(SystemTime::now() + Duration::from_secs(5))
+            .unwrap();
+        drop(f);
+        let err = v.poll_reload().unwrap().unwrap_err();
+        assert!(err.contains("box.sdl:2:1"), "{err}");
+        assert!(v.title().contains("ERROR"), "{}", v.title());
+        assert_eq!(v.camera().eye, tiler_scene::DVec3::new(4.0, 4.0, 4.0));
+        // Fixed: reloads, and the scene's new camera is taken (not flown yet).
+        std::fs::write(&file, "camera 0 0 9 0 0 0 0 1 0\ncube\n").unwrap();
+        let f = std::fs::File::options().write(true).open(&file).unwrap();
+        f.set_modified(SystemTime::now() + Duration::from_secs(10))
+            .unwrap();
+        drop(f);
+        v.poll_reload().unwrap().unwrap();
+        assert!(v.error().is_none());
+        assert_eq!(v.camera().eye, tiler_scene::DVec3::new(0.0, 0.0, 9.0));
+        assert!(v.needs_render());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn resize_prepares_again() {
+        let dir = temp("resize");
+        let mut v = viewer(&dir);
+        v.resize(64, 32);
+        assert_eq!(v.size(), (64, 32));
+        match v.camera().projection {
+            tiler_scene::Projection::Perspective { aspect, .. } => assert_eq!(aspect, 2.0),
+            _ => panic!("perspective expected"),
+        }
+        v.resize(100_000, 10);
+        assert_eq!(v.size(), (64, 32));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
