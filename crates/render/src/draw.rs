@@ -11,6 +11,8 @@
 //!    `fragment`)
 //! 6. assembly of the tiles into the picture (`framebuffer`)
 
+use std::time::Instant;
+
 use glam::Mat4;
 use rayon::prelude::*;
 use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
@@ -25,6 +27,7 @@ use crate::raster::{setup_triangle, Bins, Plane, PrimInfo, RasterTri, WinVertex,
 use crate::state::FrameState;
 use crate::varyings::{Layout, MAX_VARYINGS};
 use crate::vertex::{transform_vertices, EyeVertex, VertexLighting};
+use crate::FrameStats;
 
 /// Triangles per unit of parallel work in the assembly stage (a fixed
 /// number, so that the work split does not depend on the thread count).
@@ -236,7 +239,14 @@ fn assemble_chunk(
 }
 
 /// Renders one frame. Must run inside the renderer's thread pool.
-pub fn draw_frame(scene: &Scene, camera: &Camera, width: u32, height: u32) -> Vec<u8> {
+pub fn draw_frame(
+    scene: &Scene,
+    camera: &Camera,
+    width: u32,
+    height: u32,
+) -> (Vec<u8>, FrameStats) {
+    let mut stats = FrameStats::default();
+    let clock = Instant::now();
     let frame = FrameState::new(scene, camera, width, height);
     let draws: Vec<Draw> = scene
         .shapes
@@ -244,6 +254,7 @@ pub fn draw_frame(scene: &Scene, camera: &Camera, width: u32, height: u32) -> Ve
         .map(|s| prepare_draw(scene, &frame, s))
         .collect();
     let wire = scene.settings.draw_mode == DrawMode::Wire;
+    stats.vertex_ms = ms_since(clock);
 
     // Assembly, in fixed chunks of triangles, results kept in submission order.
     let mut jobs = Vec::new();
@@ -260,6 +271,8 @@ pub fn draw_frame(scene: &Scene, camera: &Camera, width: u32, height: u32) -> Ve
         .into_par_iter()
         .map(|(d, range)| assemble_chunk(d as u32, &draws[d], range, wire, width, height))
         .collect();
+
+    stats.assembly_ms = ms_since(clock) - stats.vertex_ms;
 
     // Merge and bin.
     let mut tris = Vec::with_capacity(parts.iter().map(|p| p.tris.len()).sum());
@@ -282,6 +295,10 @@ pub fn draw_frame(scene: &Scene, camera: &Camera, width: u32, height: u32) -> Ve
     for (i, l) in lines.iter().enumerate() {
         line_bins.insert(i as u32, l.bbox);
     }
+
+    stats.triangles_rasterized = tris.len();
+    stats.lines_rasterized = lines.len();
+    stats.binning_ms = ms_since(clock) - stats.vertex_ms - stats.assembly_ms;
 
     // Tiles.
     let bg = scene.settings.background;
@@ -316,5 +333,11 @@ pub fn draw_frame(scene: &Scene, camera: &Camera, width: u32, height: u32) -> Ve
             tile
         })
         .collect();
-    assemble(width, height, &tiles)
+    let rgb = assemble(width, height, &tiles);
+    stats.raster_ms = ms_since(clock) - stats.vertex_ms - stats.assembly_ms - stats.binning_ms;
+    (rgb, stats)
+}
+
+fn ms_since(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1000.0
 }

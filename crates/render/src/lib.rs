@@ -52,6 +52,23 @@ impl Picture {
     }
 }
 
+/// Where a frame's time went, and how much work it did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameStats {
+    /// Frame state and the vertex stage (transform, per-vertex lighting).
+    pub vertex_ms: f64,
+    /// Primitive assembly: culling, clipping, triangle setup.
+    pub assembly_ms: f64,
+    /// Merging the chunks and binning primitives into tiles.
+    pub binning_ms: f64,
+    /// Filling and shading the tiles, and putting the picture together.
+    pub raster_ms: f64,
+    /// Triangles that reached the tiles (covering at least one pixel box).
+    pub triangles_rasterized: usize,
+    /// Wire edges that reached the tiles.
+    pub lines_rasterized: usize,
+}
+
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RenderError {
     #[error("picture size {0}x{1} is out of range (1 to {MAX_SIZE} a side)")]
@@ -97,11 +114,16 @@ impl<'a> Renderer<'a> {
 
     /// Renders one frame through `camera`.
     pub fn render(&self, camera: &Camera) -> Result<Picture, RenderError> {
+        self.render_with_stats(camera).map(|(picture, _)| picture)
+    }
+
+    /// Renders one frame and says where its time went.
+    pub fn render_with_stats(&self, camera: &Camera) -> Result<(Picture, FrameStats), RenderError> {
         let RenderOptions { width, height, .. } = self.options;
-        let rgb = self
+        let (rgb, stats) = self
             .pool
             .install(|| draw::draw_frame(self.scene, camera, width, height));
-        Ok(Picture { width, height, rgb })
+        Ok((Picture { width, height, rgb }, stats))
     }
 }
 
