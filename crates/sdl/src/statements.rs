@@ -2,7 +2,7 @@
 //! signature and usage text, and the nearest-keyword suggestion for a word
 //! that is none of them.
 //!
-//! Takes a word; gives its [`Statement`] (what [`crate::build`] executes) or
+//! Takes a word; gives its [`Statement`] (what the reader's `build` module executes) or
 //! a suggestion. Argument errors ("expected a number (argument 2 of
 //! 'translate dx dy dz')") are written from this table, so a new statement
 //! is one line here and one handler in `build.rs`. The suggestion rule is
