@@ -208,3 +208,15 @@ fn messages_are_single_lines_and_carets_sit_under_the_token() {
     );
     assert!(!e.message.contains('\n'));
 }
+
+#[test]
+fn a_missing_scene_file_is_an_error_without_a_line() {
+    let e = tiler_sdl::load_file(std::path::Path::new("no/such/scene.sdl")).unwrap_err();
+    assert_eq!((e.file.as_str(), e.line), ("no/such/scene.sdl", 0));
+    assert!(
+        e.to_string()
+            .starts_with("no/such/scene.sdl: error: cannot open scene file"),
+        "{e}"
+    );
+    assert_eq!(e.render(), format!("{e}\n"));
+}
