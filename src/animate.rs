@@ -229,7 +229,10 @@ fn load_scene(path: Option<&Path>) -> Result<Scene> {
 pub fn load_path(path: &Path) -> Result<CameraPath> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read the camera path '{}'", path.display()))?;
-    CameraPath::parse(&text).map_err(|e| anyhow!("{}:{e}", path.display()))
+    CameraPath::parse(&text).map_err(|e| match e.line {
+        0 => anyhow!("{}: {}", path.display(), e.message),
+        n => anyhow!("{}:{n}: {}", path.display(), e.message),
+    })
 }
 
 /// Runs `tiler animate`.

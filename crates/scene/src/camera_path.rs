@@ -259,6 +259,13 @@ impl CameraPath {
         let x = t * (n - 1) as f64;
         let i = (x.floor() as usize).min(n - 2);
         let s = x - i as f64;
+        // On a key frame, exactly that key's camera (as `Camera::set` makes it).
+        if s == 0.0 {
+            return self.poses[i];
+        }
+        if s == 1.0 {
+            return self.poses[i + 1];
+        }
         let p1 = self.poses[i].eye;
         let p2 = self.poses[i + 1].eye;
         let p0 = if i > 0 {
@@ -482,6 +489,10 @@ mod tests {
         let path = CameraPath::new(keys.clone()).unwrap();
         for (i, k) in keys.iter().enumerate() {
             let want = k.pose().unwrap();
+            if i == 0 || i == 3 {
+                // The ends are the keys exactly.
+                assert_eq!(path.sample(i as f64 / 3.0), want);
+            }
             let got = path.sample(i as f64 / 3.0);
             assert!((got.eye - want.eye).length() < 1e-9);
             assert!((got.n - want.n).length() < 1e-9);
