@@ -65,7 +65,7 @@ pub fn parse_3vn(text: &str) -> Result<PolyMesh, String> {
         if k < 3 {
             return Err(format!("face {f} has {k} vertices (at least 3 are needed)"));
         }
-        let mut face = Vec::with_capacity(k);
+        let mut face = Vec::with_capacity(k.min(64));
         for _ in 0..k {
             let v = r.count(&what)?;
             if v as usize >= nv {

@@ -24,7 +24,7 @@ pub fn load_picture(path: &Path, name: &str) -> Result<Image, String> {
 fn from_dynamic(picture: &image::DynamicImage, ignore_alpha: bool, name: &str) -> Image {
     let rgba = picture.to_rgba16();
     let (w, h) = rgba.dimensions();
-    let mut texels = Vec::with_capacity((w * h) as usize);
+    let mut texels = Vec::with_capacity(w as usize * h as usize);
     for j in 0..h {
         for i in 0..w {
             let p = rgba.get_pixel(i, h - 1 - j).0;

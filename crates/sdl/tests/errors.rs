@@ -220,3 +220,54 @@ fn a_missing_scene_file_is_an_error_without_a_line() {
     );
     assert_eq!(e.render(), format!("{e}\n"));
 }
+
+/// Random statements, numbers, braces and words never panic: each text
+/// reads or gives an error with a place in the file.
+#[test]
+fn token_soup_never_panics() {
+    let words: Vec<&str> = tiler_sdl::statements::STATEMENTS
+        .iter()
+        .map(|s| s.keyword)
+        .chain([
+            "{",
+            "}",
+            "1",
+            "-1",
+            "0",
+            "2.5",
+            "1e999",
+            "T",
+            "F",
+            "x",
+            "a",
+            "b",
+            "none",
+            "flat",
+            "image",
+            "checker",
+            "quads.obj",
+            "neat.bmp",
+            "-3",
+            "7",
+            "64",
+            "4096",
+        ])
+        .collect();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
+    let mut seed: u64 = 0x5eed;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 33) as usize
+    };
+    for _ in 0..2000 {
+        let n = next() % 40;
+        let text: Vec<&str> = (0..n).map(|_| words[next() % words.len()]).collect();
+        let text = text.join(if next() % 2 == 0 { " " } else { "\n" });
+        if let Err(e) = parse_str(&text, "t.sdl", &dir) {
+            assert!(e.line >= 1 && e.column >= 1, "{text:?}: {e}");
+            let _ = e.render();
+        }
+    }
+}
