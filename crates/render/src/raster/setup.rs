@@ -82,6 +82,51 @@ fn last_pixel(hi: i64) -> i64 {
     (hi - HALF).div_euclid(SUBPIXEL_ONE)
 }
 
+/// Edge function coefficients: E(x, y) = a·x + b·y + c in fixed point,
+/// inside when E ≥ 0. The rule for centers exactly on an edge is folded
+/// into c: in image space (y down) a left edge (dy < 0) or a top edge
+/// (dy = 0, dx > 0) owns them, any other edge does not (c − 1).
+#[derive(Clone, Copy, Debug)]
+pub struct Edge {
+    pub a: i64,
+    pub b: i64,
+    pub c: i64,
+}
+
+impl Edge {
+    #[inline]
+    pub fn at(&self, x: i64, y: i64) -> i64 {
+        self.a * x + self.b * y + self.c
+    }
+}
+
+fn edge(x0: i64, y0: i64, x1: i64, y1: i64) -> Edge {
+    let (dx, dy) = (x1 - x0, y1 - y0);
+    // E(P) = dx·(Py − y0) − dy·(Px − x0); inside direction (−dy, dx).
+    let top_left = dy < 0 || (dy == 0 && dx > 0);
+    let bias = if top_left { 0 } else { -1 };
+    Edge {
+        a: -dy,
+        b: dx,
+        c: dy * x0 - dx * y0 + bias,
+    }
+}
+
+/// The three edges of a positively oriented fixed-point triangle.
+pub fn edges(x: &[i64; 3], y: &[i64; 3]) -> [Edge; 3] {
+    [
+        edge(x[0], y[0], x[1], y[1]),
+        edge(x[1], y[1], x[2], y[2]),
+        edge(x[2], y[2], x[0], y[0]),
+    ]
+}
+
+/// The fixed-point center of pixel `i`.
+#[inline]
+pub fn pixel_center(i: i64) -> i64 {
+    i * SUBPIXEL_ONE + HALF
+}
+
 /// Snaps a triangle's image-space corners to the sub-pixel grid, orients
 /// them positively and bounds the pixel centers they may cover. None when
 /// the triangle has zero area or covers no pixel center of the picture: the
@@ -108,6 +153,19 @@ pub fn snap_and_bound(
     let max_y = last_pixel(y[0].max(y[1]).max(y[2])).min(height as i64 - 1);
     if min_x > max_x || min_y > max_y {
         return None;
+    }
+    // A small box: test its few centers exactly.
+    if (max_x - min_x + 1) * (max_y - min_y + 1) <= 16 {
+        let e = edges(&x, &y);
+        let covered = (min_y..=max_y).any(|py| {
+            (min_x..=max_x).any(|px| {
+                let (cx, cy) = (pixel_center(px), pixel_center(py));
+                e.iter().all(|g| g.at(cx, cy) >= 0)
+            })
+        });
+        if !covered {
+            return None;
+        }
     }
     Some((
         x,

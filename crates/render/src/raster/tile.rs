@@ -8,7 +8,7 @@
 //! depth tested (`GL_LESS`) before the fragment is shaded.
 
 use crate::framebuffer::TileBuffer;
-use crate::raster::setup::{Plane, PrimInfo, RasterTri, SUBPIXEL_ONE};
+use crate::raster::setup::{edges, Plane, PrimInfo, RasterTri, SUBPIXEL_ONE};
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 
 pub const TILE_SIZE: u32 = 64;
@@ -42,29 +42,6 @@ impl Bins {
                 self.bins[(ty * self.tiles_x + tx) as usize].push(index);
             }
         }
-    }
-}
-
-/// Edge function coefficients: E(x, y) = a·x + b·y + c, inside when E ≥ 0
-/// (top-left edges) or E > 0 (others).
-#[derive(Clone, Copy)]
-struct Edge {
-    a: i64,
-    b: i64,
-    c: i64,
-}
-
-fn edge(x0: i64, y0: i64, x1: i64, y1: i64) -> Edge {
-    let (dx, dy) = (x1 - x0, y1 - y0);
-    // E(P) = dx·(Py − y0) − dy·(Px − x0); inside direction (−dy, dx).
-    // Top-left in image space (y down): a left edge (dy < 0) or a top edge
-    // (dy = 0, dx > 0) owns the centers exactly on it.
-    let top_left = dy < 0 || (dy == 0 && dx > 0);
-    let bias = if top_left { 0 } else { -1 };
-    Edge {
-        a: -dy,
-        b: dx,
-        c: dy * x0 - dx * y0 + bias,
     }
 }
 
@@ -117,11 +94,7 @@ pub fn fill_triangle<F>(
     if x0 > x1 || y0 > y1 {
         return;
     }
-    let edges = [
-        edge(tri.x[0], tri.y[0], tri.x[1], tri.y[1]),
-        edge(tri.x[1], tri.y[1], tri.x[2], tri.y[2]),
-        edge(tri.x[2], tri.y[2], tri.x[0], tri.y[0]),
-    ];
+    let edges = edges(&tri.x, &tri.y);
     let half = SUBPIXEL_ONE / 2;
     let px0 = x0 as i64 * SUBPIXEL_ONE + half;
     let mut var = [0.0f32; MAX_VARYINGS];
