@@ -271,21 +271,26 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
         (ms(times[times.len() / 2 - 1]) + ms(times[times.len() / 2])) / 2.0
     };
     let cpu_ms = match (cpu_before, cpu_after) {
-        (Some(a), Some(b)) => {
-            serde_json::json!(round3(ms(b.saturating_sub(a)) / args.frames as f64))
-        }
-        _ => serde_json::Value::Null,
+        (Some(a), Some(b)) => format!("{}", round3(ms(b.saturating_sub(a)) / args.frames as f64)),
+        _ => "null".into(),
     };
-    let line = serde_json::json!({
-        "scene": args.scene.display().to_string(),
-        "size": [args.size.width, args.size.height],
-        "frames": args.frames,
-        "threads": threads,
-        "ms_per_frame_median": round3(median),
-        "ms_per_frame_min": round3(ms(times[0])),
-        "cpu_ms_per_frame": cpu_ms,
-        "triangles": scene.triangle_count(),
-    });
+    // In glref's key order (serde_json alone would sort the keys).
+    let scene_name = args.scene.display().to_string();
+    let line = format!(
+        concat!(
+            r#"{{"scene":{},"size":[{},{}],"frames":{},"threads":{},"#,
+            r#""ms_per_frame_median":{},"ms_per_frame_min":{},"cpu_ms_per_frame":{},"triangles":{}}}"#
+        ),
+        serde_json::Value::from(scene_name),
+        args.size.width,
+        args.size.height,
+        args.frames,
+        threads,
+        round3(median),
+        round3(ms(times[0])),
+        cpu_ms,
+        scene.triangle_count(),
+    );
     println!("{line}");
     Ok(())
 }
