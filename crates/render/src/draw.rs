@@ -25,6 +25,7 @@ use crate::raster::setup::snap_and_bound;
 use crate::raster::tile::fill_triangle;
 use crate::raster::{setup_triangle, Bins, Plane, PrimInfo, RasterTri, WinVertex, TILE_SIZE};
 use crate::state::FrameState;
+use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
 use crate::varyings::{Layout, MAX_VARYINGS};
 use crate::vertex::{transform_vertices, EyeVertex, VertexLighting};
 use crate::FrameStats;
@@ -38,6 +39,8 @@ struct Draw<'a> {
     shape: &'a Shape,
     vertices: Vec<EyeVertex>,
     fragment: FragmentState<'a>,
+    /// The textured fragment program, when the shape needs one (`texture`).
+    texturing: Option<TexDraw<'a>>,
     cull_back: bool,
     two_sided: bool,
 }
@@ -55,17 +58,34 @@ fn layout_for(shade_model: ShadeModel) -> Layout {
     layout
 }
 
-fn prepare_draw<'a>(scene: &'a Scene, frame: &'a FrameState, shape: &'a Shape) -> Draw<'a> {
+fn prepare_draw<'a>(
+    scene: &'a Scene,
+    frame: &'a FrameState,
+    shape: &'a Shape,
+    textures: &'a ShapeTextures,
+) -> Draw<'a> {
     let settings = &scene.settings;
     let eye_from_object: Mat4 =
         (frame.eye_from_world.as_dmat4() * shape.world_from_object.as_dmat4()).as_mat4();
     let shade_model = settings.shade_model;
+    let texturing = TexDraw::new(
+        shape,
+        textures,
+        shade_model,
+        &frame.lighting,
+        settings.two_sided,
+        eye_from_object,
+    );
     let lighting = VertexLighting {
         state: &frame.lighting,
         material: &shape.material,
         two_sided: settings.two_sided,
+        separate_specular: texturing.as_ref().is_some_and(|t| t.separate_specular),
     };
-    let per_vertex = shade_model != ShadeModel::Phong;
+    let per_vertex = match &texturing {
+        Some(t) => !t.per_pixel,
+        None => shade_model != ShadeModel::Phong,
+    };
     let vertices = transform_vertices(
         &shape.mesh,
         eye_from_object,
@@ -77,11 +97,14 @@ fn prepare_draw<'a>(scene: &'a Scene, frame: &'a FrameState, shape: &'a Shape) -
         vertices,
         fragment: FragmentState {
             shade_model,
-            layout: layout_for(shade_model),
+            layout: texturing
+                .as_ref()
+                .map_or_else(|| layout_for(shade_model), |t| t.layout),
             material: shape.material,
             lighting: &frame.lighting,
             two_sided: settings.two_sided,
         },
+        texturing,
         cull_back: settings.cull_back_faces,
         two_sided: settings.two_sided,
     }
@@ -187,7 +210,10 @@ fn assemble_chunk(
                 continue;
             }
         }
-        let cv = v.map(|e| clip_vertex(e, &layout, back, draw.two_sided));
+        let mut cv = v.map(|e| clip_vertex(e, &layout, back, draw.two_sided));
+        if let Some(t) = &draw.texturing {
+            t.corners(&mut cv, v, *tri, &draw.shape.mesh, back);
+        }
         if wire {
             for k in 0..3 {
                 let (a, b) = (cv[k], cv[(k + 1) % 3]);
@@ -241,6 +267,7 @@ fn assemble_chunk(
 /// Renders one frame. Must run inside the renderer's thread pool.
 pub fn draw_frame(
     scene: &Scene,
+    textures: &SceneTextures,
     camera: &Camera,
     width: u32,
     height: u32,
@@ -248,10 +275,12 @@ pub fn draw_frame(
     let mut stats = FrameStats::default();
     let clock = Instant::now();
     let frame = FrameState::new(scene, camera, width, height);
+    let none = ShapeTextures::default();
     let draws: Vec<Draw> = scene
         .shapes
         .iter()
-        .map(|s| prepare_draw(scene, &frame, s))
+        .enumerate()
+        .map(|(i, s)| prepare_draw(scene, &frame, s, textures.shapes.get(i).unwrap_or(&none)))
         .collect();
     let wire = scene.settings.draw_mode == DrawMode::Wire;
     stats.vertex_ms = ms_since(clock);
@@ -318,14 +347,24 @@ pub fn draw_frame(
             );
             for &i in &tri_bins.bins[k] {
                 let t = &tris[i as usize];
-                let fs = &draws[t.info.draw as usize].fragment;
+                let d = &draws[t.info.draw as usize];
+                if let Some(tx) = &d.texturing {
+                    tx.fill(&mut tile, t, &planes);
+                    continue;
+                }
+                let fs = &d.fragment;
                 fill_triangle(&mut tile, t, &planes, &fs.layout, |prim, var, _, _| {
                     fs.shade_pixel(prim, var)
                 });
             }
             for &i in &line_bins.bins[k] {
                 let l = &lines[i as usize];
-                let fs = &draws[l.info.draw as usize].fragment;
+                let d = &draws[l.info.draw as usize];
+                if let Some(tx) = &d.texturing {
+                    tx.line(&mut tile, l);
+                    continue;
+                }
+                let fs = &d.fragment;
                 draw_line(&mut tile, l, &fs.layout, |prim, var, _, _| {
                     fs.shade_pixel(prim, var)
                 });

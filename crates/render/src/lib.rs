@@ -11,6 +11,7 @@ pub mod framebuffer;
 pub mod lighting;
 pub mod raster;
 pub mod state;
+pub mod texture;
 pub mod varyings;
 pub mod vertex;
 
@@ -86,6 +87,8 @@ pub struct Renderer<'a> {
     scene: &'a Scene,
     options: RenderOptions,
     pool: rayon::ThreadPool,
+    /// Every picture prepared once (procedural ones drawn, mipmaps built).
+    textures: texture::SceneTextures,
 }
 
 impl<'a> Renderer<'a> {
@@ -99,10 +102,12 @@ impl<'a> Renderer<'a> {
             .num_threads(threads)
             .build()
             .map_err(|e| RenderError::Threads(threads, e.to_string()))?;
+        let textures = pool.install(|| texture::SceneTextures::new(scene));
         Ok(Renderer {
             scene,
             options,
             pool,
+            textures,
         })
     }
 
@@ -122,7 +127,7 @@ impl<'a> Renderer<'a> {
         let RenderOptions { width, height, .. } = self.options;
         let (rgb, stats) = self
             .pool
-            .install(|| draw::draw_frame(self.scene, camera, width, height));
+            .install(|| draw::draw_frame(self.scene, &self.textures, camera, width, height));
         Ok((Picture { width, height, rgb }, stats))
     }
 }

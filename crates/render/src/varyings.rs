@@ -9,8 +9,10 @@ pub type Varyings = [f32; MAX_VARYINGS];
 /// Where each quantity sits in a draw's varyings (None: not carried).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Layout {
-    /// Clamped vertex color (Gouraud).
+    /// Clamped vertex color (Gouraud); the primary color under `modulate`.
     pub color: Option<usize>,
+    /// Clamped secondary (specular) vertex color (`modulate` with a texture).
+    pub specular: Option<usize>,
     /// Eye-space normal (Phong).
     pub normal: Option<usize>,
     /// Eye-space position, homogeneous (Phong): 4 values.
@@ -19,6 +21,9 @@ pub struct Layout {
     pub texcoord: Option<usize>,
     /// Sphere-map coordinates (s, t): 2 values.
     pub env: Option<usize>,
+    /// The triangle's bump-mapping tangents p_u, p_v in eye space: 6 values,
+    /// the same at every corner.
+    pub tangents: Option<usize>,
     /// How many varyings in all.
     pub count: usize,
     /// Bit k set: varying k is interpolated linearly in screen space

@@ -10,6 +10,7 @@ use tiler_scene::{MaterialPair, Mesh};
 
 use crate::lighting::{clamp_color, shade};
 use crate::state::LightingState;
+use crate::texture::shade_separate;
 
 /// A mesh vertex after the vertex stage.
 #[derive(Clone, Copy, Debug, Default)]
@@ -23,6 +24,10 @@ pub struct EyeVertex {
     /// The clamped color lit with the back material and the reversed normal
     /// (two-sided lighting only).
     pub back: Vec3,
+    /// With `separate_specular`: `front`/`back` are the clamped primary
+    /// colors and these the clamped secondary (specular) ones.
+    pub front_specular: Vec3,
+    pub back_specular: Vec3,
 }
 
 /// What the vertex stage needs to light vertices.
@@ -30,6 +35,9 @@ pub struct VertexLighting<'a> {
     pub state: &'a LightingState,
     pub material: &'a MaterialPair,
     pub two_sided: bool,
+    /// `GL_SEPARATE_SPECULAR_COLOR` (texture modulate): primary and
+    /// secondary colors clamped separately.
+    pub separate_specular: bool,
 }
 
 /// The normal matrix: the inverse transpose of the modelview's upper 3×3.
@@ -61,7 +69,14 @@ pub fn transform_vertices(
             texcoord: mesh.texcoords[i],
             ..EyeVertex::default()
         };
-        if let Some(l) = lighting {
+        if let Some(l) = lighting.filter(|l| l.separate_specular) {
+            let (p, s) = shade_separate(l.state, &l.material.front, pos_eye, normal_eye);
+            (v.front, v.front_specular) = (clamp_color(p), clamp_color(s));
+            if l.two_sided {
+                let (p, s) = shade_separate(l.state, &l.material.back, pos_eye, -normal_eye);
+                (v.back, v.back_specular) = (clamp_color(p), clamp_color(s));
+            }
+        } else if let Some(l) = lighting {
             v.front = clamp_color(shade(l.state, &l.material.front, pos_eye, normal_eye));
             if l.two_sided {
                 v.back = clamp_color(shade(l.state, &l.material.back, pos_eye, -normal_eye));

@@ -1,0 +1,183 @@
+//! Textures: pictures (loaded or procedural) prepared once per scene and
+//! sampled per fragment — scene-format.md's "Textures" section and the
+//! unit's §4.3.
+//!
+//! - [`SceneTextures::new`] (called by `Renderer::new`, camera-independent)
+//!   turns every distinct picture into a [`Texture`] once: procedural ones
+//!   are drawn into pictures (`procedural`), and the mipmap chain (`mipmap`)
+//!   is built when some shape samples the picture with `textureFilter
+//!   mipmap`. Pictures are keyed by their `Arc` pointer, procedures by their
+//!   parameters, so a picture used by a thousand shapes is prepared once.
+//! - `sample`: wrap modes and the nearest, linear and trilinear filters.
+//! - `envmap`: `GL_SPHERE_MAP` coordinates and the reflectivity blend.
+//! - `bump`: Blinn's perturbed normal.
+//! - `program`: the per-draw fragment program of a textured (or env-mapped,
+//!   bump-mapped, or `perspectiveCorrect F`) shape, specialized once per
+//!   triangle on its filter and wrap.
+//!
+//! The rejected alternative: sampling the scene's `Image`s directly with
+//! per-pixel `match`es on filter and wrap. It needed the chain rebuilt per
+//! frame (or a lock around a lazily built one), and per-pixel branching on
+//! state that is fixed for the whole draw.
+
+pub mod bump;
+pub mod envmap;
+pub mod mipmap;
+pub mod procedural;
+pub mod program;
+pub mod sample;
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use glam::{Vec3, Vec4};
+use tiler_scene::{Image, Material, Scene, TextureFilter, TextureSource};
+
+use crate::lighting::{base_color, light_terms};
+use crate::state::LightingState;
+
+pub use program::TexDraw;
+
+/// One level of a texture: 8-bit RGB, bottom row first (row j at t = (j + ½)/h).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Level {
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<[u8; 3]>,
+}
+
+impl Level {
+    #[inline]
+    pub fn texel(&self, i: u32, j: u32) -> [u8; 3] {
+        self.texels[(j * self.width + i) as usize]
+    }
+
+    /// Level 0 of a scene picture; None when it is empty or inconsistent.
+    pub fn from_image(image: &Image) -> Option<Level> {
+        let n = image.width as usize * image.height as usize;
+        (n > 0 && image.texels.len() == n).then(|| Level {
+            width: image.width,
+            height: image.height,
+            texels: image.texels.clone(),
+        })
+    }
+}
+
+/// A prepared texture: level 0, followed by the mipmap chain when some
+/// shape samples it with `textureFilter mipmap`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texture {
+    pub levels: Vec<Level>,
+}
+
+/// The prepared pictures of one shape.
+#[derive(Clone, Debug, Default)]
+pub struct ShapeTextures {
+    pub texture: Option<Arc<Texture>>,
+    pub env: Option<Arc<Texture>>,
+    pub bump: Option<Arc<Texture>>,
+}
+
+/// Every shape's prepared pictures, in the scene's shape order.
+#[derive(Clone, Debug, Default)]
+pub struct SceneTextures {
+    pub shapes: Vec<ShapeTextures>,
+    /// How many distinct textures were prepared.
+    pub distinct: usize,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+enum Key {
+    Image(usize),
+    Procedural(String),
+}
+
+enum Base<'a> {
+    Image(&'a Image),
+    Procedural(&'a tiler_scene::ProceduralKind),
+}
+
+impl SceneTextures {
+    /// Prepares every distinct picture of `scene` once.
+    pub fn new(scene: &Scene) -> SceneTextures {
+        let mut wanted: HashMap<Key, (Base<'_>, bool)> = HashMap::new();
+        let mut shape_keys: Vec<[Option<Key>; 3]> = Vec::with_capacity(scene.shapes.len());
+        for shape in &scene.shapes {
+            let tx = &shape.texturing;
+            let mip = tx.filter == TextureFilter::Mipmap;
+            let tex = tx.texture.as_ref().map(|src| match src {
+                TextureSource::Image(im) => (Key::Image(Arc::as_ptr(im) as usize), Base::Image(im)),
+                TextureSource::Procedural(k) => {
+                    (Key::Procedural(format!("{k:?}")), Base::Procedural(k))
+                }
+            });
+            let env = tx
+                .env_map
+                .as_ref()
+                .map(|im| (Key::Image(Arc::as_ptr(im) as usize), Base::Image(im)));
+            let bump = tx.bump_map.as_ref().map(|b| {
+                (
+                    Key::Image(Arc::as_ptr(&b.image) as usize),
+                    Base::Image(&b.image),
+                )
+            });
+            let mut ks: [Option<Key>; 3] = [None, None, None];
+            for (slot, (item, m)) in [(tex, mip), (env, mip), (bump, false)]
+                .into_iter()
+                .enumerate()
+            {
+                if let Some((key, base)) = item {
+                    let e = wanted.entry(key.clone()).or_insert((base, false));
+                    e.1 |= m;
+                    ks[slot] = Some(key);
+                }
+            }
+            shape_keys.push(ks);
+        }
+        let mut built: HashMap<Key, Option<Arc<Texture>>> = HashMap::new();
+        for (key, (base, mip)) in wanted {
+            let level0 = match base {
+                Base::Image(im) => Level::from_image(im),
+                Base::Procedural(k) => Some(procedural::picture(k)),
+            };
+            let tex = level0.map(|l| {
+                Arc::new(Texture {
+                    levels: if mip { mipmap::build_chain(l) } else { vec![l] },
+                })
+            });
+            built.insert(key, tex);
+        }
+        let get = |k: &Option<Key>| k.as_ref().and_then(|k| built.get(k).cloned().flatten());
+        let shapes = shape_keys
+            .iter()
+            .map(|ks| ShapeTextures {
+                texture: get(&ks[0]),
+                env: get(&ks[1]),
+                bump: get(&ks[2]),
+            })
+            .collect();
+        SceneTextures {
+            shapes,
+            distinct: built.values().filter(|t| t.is_some()).count(),
+        }
+    }
+}
+
+/// The lighting equation split as `GL_SEPARATE_SPECULAR_COLOR` does:
+/// (primary, secondary) = (emission + ambient + diffuse terms, specular
+/// terms), both unclamped.
+pub fn shade_separate(
+    state: &LightingState,
+    material: &Material,
+    pos: Vec4,
+    m: Vec3,
+) -> (Vec3, Vec3) {
+    let mut primary = base_color(state, material);
+    let mut secondary = Vec3::ZERO;
+    for light in &state.lights {
+        let t = light_terms(state, light, material, pos, m);
+        primary += t.ambient + t.diffuse;
+        secondary += t.specular;
+    }
+    (primary, secondary)
+}

@@ -1,0 +1,357 @@
+//! The fragment program of a textured draw: a shape with a texture, an env
+//! map, a bump map or `perspectiveCorrect F` (scene-format.md "Textures").
+//!
+//! Per vertex (flat, Gouraud): the clamped vertex colors — under
+//! `textureMode modulate` with a texture, primary (emission + ambient +
+//! diffuse) and secondary (specular) separately, as
+//! `GL_SEPARATE_SPECULAR_COLOR` — the texture coordinates (s, t, q) and the
+//! sphere-map coordinates are varyings; under flat shading the provoking
+//! vertex's colors are given to all three corners. Per pixel (Phong, and
+//! any bump-mapped shape): normal, position, (s, t, q) and the triangle's
+//! p_u, p_v are varyings, and the normal is perturbed, the sphere map
+//! evaluated and the lighting equation split per pixel.
+//!
+//! The color: modulate: texture·primary + secondary; replace: texture; no
+//! texture: primary + secondary; clamped; then (1 − k)·c + k·env.
+//! `perspectiveCorrect F` makes colors, texture and sphere-map coordinates
+//! screen-linear varyings. λ for `mipmap` comes from differences across the
+//! pixel's 2×2 quad (its top-left pixel's right and lower neighbours), as
+//! OpenGL implementations compute derivatives.
+
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use tiler_scene::{MaterialPair, Mesh, ShadeModel, Shape, TextureFilter, TextureMode, TextureWrap};
+
+use super::bump::{gradient, perturb, tangents, PLANE_TANGENTS};
+use super::envmap::{blend_weight, sphere_map};
+use super::sample::{lambda, Clamp, Linear, Mipmap, Nearest, Repeat, Sampler, Wrap};
+use super::{shade_separate, ShapeTextures, Texture};
+use crate::clip::ClipVertex;
+use crate::framebuffer::{to_unorm8, TileBuffer};
+use crate::lighting::clamp_color;
+use crate::raster::line::{draw_line, RasterLine};
+use crate::raster::tile::{fill_triangle, interpolate};
+use crate::raster::{Plane, PrimInfo, RasterTri};
+use crate::state::LightingState;
+use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
+use crate::vertex::EyeVertex;
+
+/// Per-draw state of a textured shape's fragments.
+pub struct TexDraw<'a> {
+    pub layout: Layout,
+    /// Lit per pixel (Phong or bump-mapped).
+    pub per_pixel: bool,
+    /// Flat shading: the provoking vertex's colors on every corner.
+    pub flat: bool,
+    /// Vertex colors split into primary and secondary (modulate with a texture).
+    pub separate_specular: bool,
+    texture: Option<&'a Texture>,
+    mode: TextureMode,
+    env: Option<(&'a Texture, f32)>,
+    bump: Option<(&'a Texture, f32)>,
+    filter: TextureFilter,
+    wrap: TextureWrap,
+    tangent_from_object: Mat3,
+    plane: bool,
+    lighting: &'a LightingState,
+    material: MaterialPair,
+    two_sided: bool,
+}
+
+/// The pixel a fragment is at, for derivatives across its quad.
+#[derive(Clone, Copy)]
+struct Quad<'t> {
+    tri: &'t RasterTri,
+    planes: &'t [Plane],
+    px: u32,
+    py: u32,
+}
+
+/// What the texture lookups of a fragment need.
+#[derive(Clone, Copy, Default)]
+struct Coords {
+    st: Vec2,
+    env: Vec2,
+    /// The (perturbed) unit normal, before two-sided flipping (per pixel).
+    m: Vec3,
+}
+
+#[inline]
+fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
+    Vec3::new(var[at], var[at + 1], var[at + 2])
+}
+
+impl<'a> TexDraw<'a> {
+    /// The program for `shape`, or None when it needs none of this (the
+    /// plain fragment stage then draws it).
+    pub fn new(
+        shape: &'a Shape,
+        textures: &'a ShapeTextures,
+        shade_model: ShadeModel,
+        lighting: &'a LightingState,
+        two_sided: bool,
+        eye_from_object: Mat4,
+    ) -> Option<TexDraw<'a>> {
+        let tx = &shape.texturing;
+        let texture = textures.texture.as_deref();
+        let env = textures
+            .env
+            .as_deref()
+            .map(|t| (t, blend_weight(shape.ray_trace.reflectivity)));
+        let bump = textures
+            .bump
+            .as_deref()
+            .zip(tx.bump_map.as_ref())
+            .map(|(t, b)| (t, b.strength));
+        if texture.is_none() && env.is_none() && bump.is_none() && tx.perspective_correct {
+            return None;
+        }
+        let per_pixel = shade_model == ShadeModel::Phong || bump.is_some();
+        let separate_specular = !per_pixel && texture.is_some() && tx.mode == TextureMode::Modulate;
+        let sl = !tx.perspective_correct;
+        let mut layout = Layout::default();
+        if per_pixel {
+            layout.normal = Some(layout.reserve(3, false));
+            layout.pos_eye = Some(layout.reserve(4, false));
+            if texture.is_some() || bump.is_some() {
+                layout.texcoord = Some(layout.reserve(3, sl));
+            }
+            if bump.is_some() {
+                layout.tangents = Some(layout.reserve(6, false));
+            }
+        } else {
+            layout.color = Some(layout.reserve(3, sl));
+            if separate_specular {
+                layout.specular = Some(layout.reserve(3, sl));
+            }
+            if texture.is_some() {
+                layout.texcoord = Some(layout.reserve(3, sl));
+            }
+            if env.is_some() {
+                layout.env = Some(layout.reserve(2, sl));
+            }
+        }
+        Some(TexDraw {
+            layout,
+            per_pixel,
+            flat: !per_pixel && shade_model == ShadeModel::Flat,
+            separate_specular,
+            texture,
+            mode: tx.mode,
+            env,
+            bump,
+            filter: tx.filter,
+            wrap: tx.wrap,
+            tangent_from_object: Mat3::from_mat4(eye_from_object),
+            plane: shape.is_plane,
+            lighting,
+            material: shape.material,
+            two_sided,
+        })
+    }
+
+    /// Fills this program's varyings of a triangle's three corners (after
+    /// the common ones: colors, normal, position).
+    pub fn corners(
+        &self,
+        cv: &mut [ClipVertex; 3],
+        v: [&EyeVertex; 3],
+        tri: [u32; 3],
+        mesh: &Mesh,
+        back: bool,
+    ) {
+        let layout = &self.layout;
+        for k in 0..3 {
+            let var = &mut cv[k].var;
+            if let Some(at) = layout.texcoord {
+                var[at] = v[k].texcoord.x;
+                var[at + 1] = v[k].texcoord.y;
+                var[at + 2] = v[k].pos_eye.w;
+            }
+            if let Some(at) = layout.specular {
+                let c = if back && self.two_sided {
+                    v[k].back_specular
+                } else {
+                    v[k].front_specular
+                };
+                var[at..at + 3].copy_from_slice(&c.to_array());
+            }
+            if let Some(at) = layout.env {
+                let st = sphere_map(v[k].pos_eye.truncate(), v[k].normal_eye);
+                var[at] = st.x;
+                var[at + 1] = st.y;
+            }
+        }
+        if self.flat {
+            for at in [layout.color, layout.specular].into_iter().flatten() {
+                for k in 0..2 {
+                    for c in 0..3 {
+                        cv[k].var[at + c] = cv[2].var[at + c];
+                    }
+                }
+            }
+        }
+        if let Some(at) = layout.tangents {
+            let (pu, pv) = if self.plane {
+                PLANE_TANGENTS
+            } else {
+                let p = tri.map(|i| mesh.positions[i as usize].truncate());
+                let st = tri.map(|i| mesh.texcoords[i as usize]);
+                tangents(p, st)
+            };
+            let (pu, pv) = (self.tangent_from_object * pu, self.tangent_from_object * pv);
+            for c in cv.iter_mut() {
+                c.var[at..at + 3].copy_from_slice(&pu.to_array());
+                c.var[at + 3..at + 6].copy_from_slice(&pv.to_array());
+            }
+        }
+    }
+
+    /// Fills `tri` into `tile`, the sampler chosen once for the triangle.
+    pub fn fill(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
+        use TextureFilter as F;
+        use TextureWrap as W;
+        match (self.filter, self.wrap) {
+            (F::Nearest, W::Repeat) => self.fill_with::<Nearest<Repeat>>(tile, tri, planes),
+            (F::Nearest, W::Clamp) => self.fill_with::<Nearest<Clamp>>(tile, tri, planes),
+            (F::Linear, W::Repeat) => self.fill_with::<Linear<Repeat>>(tile, tri, planes),
+            (F::Linear, W::Clamp) => self.fill_with::<Linear<Clamp>>(tile, tri, planes),
+            (F::Mipmap, W::Repeat) => self.fill_with::<Mipmap<Repeat>>(tile, tri, planes),
+            (F::Mipmap, W::Clamp) => self.fill_with::<Mipmap<Clamp>>(tile, tri, planes),
+        }
+    }
+
+    fn fill_with<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
+        fill_triangle(tile, tri, planes, &self.layout, |prim, var, px, py| {
+            self.shade::<S>(
+                prim,
+                var,
+                Some(Quad {
+                    tri,
+                    planes,
+                    px,
+                    py,
+                }),
+            )
+        });
+    }
+
+    /// Draws the part of a wire edge in `tile` (λ = 0: no quad to differentiate).
+    pub fn line(&self, tile: &mut TileBuffer, line: &RasterLine) {
+        use TextureFilter as F;
+        use TextureWrap as W;
+        let layout = &self.layout;
+        match (self.filter, self.wrap) {
+            (F::Nearest, W::Repeat) => draw_line(tile, line, layout, |p, v, _, _| {
+                self.shade::<Nearest<Repeat>>(p, v, None)
+            }),
+            (F::Nearest, W::Clamp) => draw_line(tile, line, layout, |p, v, _, _| {
+                self.shade::<Nearest<Clamp>>(p, v, None)
+            }),
+            (F::Linear | F::Mipmap, W::Repeat) => draw_line(tile, line, layout, |p, v, _, _| {
+                self.shade::<Linear<Repeat>>(p, v, None)
+            }),
+            (F::Linear | F::Mipmap, W::Clamp) => draw_line(tile, line, layout, |p, v, _, _| {
+                self.shade::<Linear<Clamp>>(p, v, None)
+            }),
+        }
+    }
+
+    /// Texture coordinates, sphere-map coordinates and normal of a fragment.
+    #[inline]
+    fn coords<W: Wrap>(&self, var: &Varyings) -> Coords {
+        let mut c = Coords::default();
+        if let Some(at) = self.layout.texcoord {
+            let q = var[at + 2];
+            if q != 0.0 {
+                c.st = Vec2::new(var[at] / q, var[at + 1] / q);
+            }
+        }
+        if self.per_pixel {
+            let n_at = self.layout.normal.unwrap_or(0);
+            let mut m = vec3_at(var, n_at).normalize_or_zero();
+            if let (Some((bump, strength)), Some(at)) = (self.bump, self.layout.tangents) {
+                let (tu, tv) = gradient::<W>(&bump.levels[0], c.st, strength);
+                m = perturb(m, vec3_at(var, at), vec3_at(var, at + 3), tu, tv);
+            }
+            c.m = m;
+            if self.env.is_some() {
+                c.env = sphere_map(self.position(var).truncate(), m);
+            }
+        } else if let Some(at) = self.layout.env {
+            c.env = Vec2::new(var[at], var[at + 1]);
+        }
+        c
+    }
+
+    /// The interpolated eye-space position, divided by its w.
+    #[inline]
+    fn position(&self, var: &Varyings) -> Vec4 {
+        let at = self.layout.pos_eye.unwrap_or(0);
+        let p = Vec4::new(var[at], var[at + 1], var[at + 2], var[at + 3]);
+        if p.w != 0.0 {
+            (p.truncate() / p.w).extend(1.0)
+        } else {
+            p
+        }
+    }
+
+    /// λ of the texture and of the env map across the fragment's quad.
+    fn lods<W: Wrap>(&self, q: Quad) -> (f32, f32) {
+        let (qx, qy) = (q.px & !1, q.py & !1);
+        let at = |x: u32, y: u32| {
+            let mut var = [0.0f32; MAX_VARYINGS];
+            let fx = x as f32 + 0.5 - q.tri.ref_x;
+            let fy = y as f32 + 0.5 - q.tri.ref_y;
+            interpolate(q.tri, q.planes, &self.layout, fx, fy, &mut var);
+            self.coords::<W>(&var)
+        };
+        let (c00, c10, c01) = (at(qx, qy), at(qx + 1, qy), at(qx, qy + 1));
+        let lt = self.texture.map_or(0.0, |t| {
+            lambda(&t.levels[0], c10.st - c00.st, c01.st - c00.st)
+        });
+        let le = self.env.map_or(0.0, |(t, _)| {
+            lambda(&t.levels[0], c10.env - c00.env, c01.env - c00.env)
+        });
+        (lt, le)
+    }
+
+    #[inline]
+    fn shade<S: Sampler>(&self, prim: &PrimInfo, var: &Varyings, quad: Option<Quad>) -> [u8; 3] {
+        let c = self.coords::<S::W>(var);
+        let (lt, le) = match quad {
+            Some(q) if S::NEEDS_LOD => self.lods::<S::W>(q),
+            _ => (0.0, 0.0),
+        };
+        let (primary, secondary) = if self.per_pixel {
+            let (m, material) = if prim.back && self.two_sided {
+                (-c.m, &self.material.back)
+            } else {
+                (c.m, &self.material.front)
+            };
+            let (p, s) = shade_separate(self.lighting, material, self.position(var), m);
+            (clamp_color(p), clamp_color(s))
+        } else {
+            let p = vec3_at(var, self.layout.color.unwrap_or(0));
+            let s = self
+                .layout
+                .specular
+                .map_or(Vec3::ZERO, |at| vec3_at(var, at));
+            (p, s)
+        };
+        let mut col = match self.texture {
+            None => primary + secondary,
+            Some(t) => {
+                let tc = S::sample(t, c.st, lt);
+                match self.mode {
+                    TextureMode::Modulate => tc * primary + secondary,
+                    TextureMode::Replace => tc,
+                }
+            }
+        };
+        col = clamp_color(col);
+        if let Some((env, k)) = self.env {
+            col = col.lerp(S::sample(env, c.env, le), k);
+        }
+        [to_unorm8(col.x), to_unorm8(col.y), to_unorm8(col.z)]
+    }
+}
