@@ -121,3 +121,126 @@ fn every_scene_has_a_reference() {
         );
     }
 }
+
+/// Together the foundation scenes use every statement of the foundation
+/// (and every generic shape), so that a statement the renderer gets wrong
+/// cannot go unseen.
+#[test]
+fn foundation_scenes_use_every_foundation_statement() {
+    const KEYWORDS: &[&str] = &[
+        "camera",
+        "cameraShape",
+        "cameraOrtho",
+        "slide",
+        "roll",
+        "pitch",
+        "yaw",
+        "background",
+        "globalAmbient",
+        "localViewer",
+        "twoSided",
+        "shading",
+        "specularModel",
+        "drawMode",
+        "cullBackFaces",
+        "tessellation",
+        "light",
+        "directionalLight",
+        "cameraLight",
+        "lightAmbient",
+        "lightDiffuse",
+        "lightSpecular",
+        "spot",
+        "attenuation",
+        "ambient",
+        "diffuse",
+        "specular",
+        "emissive",
+        "specularExponent",
+        "materialFace",
+        "defaultMaterials",
+        "def",
+        "use",
+        "push",
+        "pop",
+        "translate",
+        "rotate",
+        "scale",
+        "identityAffine",
+        "cube",
+        "sphere",
+        "cylinder",
+        "cone",
+        "taperedCylinder",
+        "torus",
+        "teapot",
+        "square",
+        "plane",
+        "tetrahedron",
+        "octahedron",
+        "dodecahedron",
+        "icosahedron",
+        "buckyball",
+        "diamond",
+        "mesh",
+    ];
+    // Statement pairs: keyword and argument, e.g. `shading flat`.
+    const FORMS: &[&str] = &[
+        "shading flat",
+        "shading gouraud",
+        "shading phong",
+        "localViewer T",
+        "localViewer F",
+        "twoSided T",
+        "twoSided F",
+        "specularModel mirror",
+        "specularModel blinn",
+        "drawMode wire",
+        "drawMode solid",
+        "cullBackFaces T",
+        "materialFace back",
+        "materialFace front",
+        "materialFace both",
+    ];
+    let dir = common::tests_dir().join("scenes").join("foundation");
+    let mut words = Vec::new();
+    let mut camera_free = false;
+    let mut lights_over_8 = false;
+    let mut meshes = Vec::new();
+    for row in common::manifest("foundation") {
+        let text = std::fs::read_to_string(dir.join(&row.scene)).unwrap();
+        let tokens: Vec<String> = text
+            .lines()
+            .map(|l| l.split('!').next().unwrap_or(""))
+            .flat_map(|l| l.split_whitespace().map(str::to_string).collect::<Vec<_>>())
+            .collect();
+        camera_free |= !tokens.iter().any(|t| t == "camera");
+        let lights = ["light", "directionalLight", "cameraLight"];
+        lights_over_8 |= tokens
+            .iter()
+            .filter(|t| lights.contains(&t.as_str()))
+            .count()
+            > 8;
+        for pair in tokens.windows(2) {
+            words.push(format!("{} {}", pair[0], pair[1]));
+            if pair[0] == "mesh" {
+                meshes.push(pair[1].clone());
+            }
+        }
+        words.extend(tokens);
+    }
+    let missing: Vec<_> = KEYWORDS
+        .iter()
+        .chain(FORMS)
+        .filter(|k| !words.iter().any(|w| w == *k))
+        .collect();
+    assert!(missing.is_empty(), "no foundation scene uses {missing:?}");
+    assert!(camera_free, "no scene without a camera (automatic framing)");
+    assert!(lights_over_8, "no scene with more than 8 lights");
+    for ext in [".obj", ".3vn"] {
+        assert!(
+            meshes.iter().any(|m| m.ends_with(ext)),
+            "no {ext} mesh in {meshes:?}"
+        );
+    }
+}
