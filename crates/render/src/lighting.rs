@@ -80,7 +80,10 @@ fn exp2(y: f32) -> f32 {
     if y < -126.0 {
         return 0.0;
     }
-    let i = y.floor();
+    // floor without a libm call: truncate, then step down for negatives.
+    let k = y as i32;
+    let k = if (k as f32) > y { k - 1 } else { k };
+    let i = k as f32;
     let t = y - i; // [0, 1)
                    // 2^t = e^(t ln2) by its Taylor series to degree 7 (error < 1e-7 on [0, 1)).
     let u = t * std::f32::consts::LN_2;
@@ -90,7 +93,7 @@ fn exp2(y: f32) -> f32 {
                 + u * (1.0 / 6.0
                     + u * (1.0 / 24.0
                         + u * (1.0 / 120.0 + u * (1.0 / 720.0 + u * (1.0 / 5040.0)))))));
-    p * f32::from_bits(((i as i32 + 127) as u32) << 23)
+    p * f32::from_bits(((k + 127) as u32) << 23)
 }
 
 /// The factors for one light at eye-space point `pos` (homogeneous) with
