@@ -18,13 +18,15 @@ use rayon::prelude::*;
 use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
 
 use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex};
-use crate::fragment::FragmentState;
+use crate::fragment::{FragmentShadow, FragmentState};
+use crate::frame::StencilTile;
 use crate::framebuffer::{assemble, to_unorm8, TileBuffer};
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::setup::snap_and_bound;
 use crate::raster::tile::fill_triangle;
 use crate::raster::{setup_triangle, Bins, Plane, PrimInfo, RasterTri, WinVertex, TILE_SIZE};
-use crate::state::FrameState;
+use crate::shadow::{ambient_only, FrameShadows, SceneShadows, VertexTerms};
+use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
 use crate::varyings::{Layout, MAX_VARYINGS};
 use crate::vertex::{transform_vertices, EyeVertex, VertexLighting};
@@ -43,6 +45,12 @@ struct Draw<'a> {
     texturing: Option<TexDraw<'a>>,
     cull_back: bool,
     two_sided: bool,
+    /// `shadows projected`: the stencil value the main pass writes where
+    /// this draw is the visible surface (a receiver's id, else 0).
+    stencil_id: u32,
+    /// A projected-shadow draw: the polygons of the receiver with this id,
+    /// filled only where it is the visible surface (`frame`).
+    shadow_of: Option<u32>,
 }
 
 fn layout_for(shade_model: ShadeModel) -> Layout {
@@ -63,6 +71,8 @@ fn prepare_draw<'a>(
     frame: &'a FrameState,
     shape: &'a Shape,
     textures: &'a ShapeTextures,
+    lighting_state: &'a LightingState,
+    shadows: Option<&'a FrameShadows<'a>>,
 ) -> Draw<'a> {
     let settings = &scene.settings;
     let eye_from_object: Mat4 =
@@ -72,19 +82,22 @@ fn prepare_draw<'a>(
         shape,
         textures,
         shade_model,
-        &frame.lighting,
+        lighting_state,
         settings.two_sided,
         eye_from_object,
     );
+    // Shadow buffers under flat/Gouraud: per-light terms per vertex instead
+    // of one color (`shadow::VertexTerms`).
+    let shadow_terms = shadows.is_some() && texturing.is_none() && shade_model != ShadeModel::Phong;
     let lighting = VertexLighting {
-        state: &frame.lighting,
+        state: lighting_state,
         material: &shape.material,
         two_sided: settings.two_sided,
         separate_specular: texturing.as_ref().is_some_and(|t| t.separate_specular),
     };
     let per_vertex = match &texturing {
         Some(t) => !t.per_pixel,
-        None => shade_model != ShadeModel::Phong,
+        None => shade_model != ShadeModel::Phong && !shadow_terms,
     };
     let vertices = transform_vertices(
         &shape.mesh,
@@ -92,21 +105,41 @@ fn prepare_draw<'a>(
         frame.clip_from_eye,
         per_vertex.then_some(&lighting),
     );
+    let mut layout = texturing
+        .as_ref()
+        .map_or_else(|| layout_for(shade_model), |t| t.layout);
+    if shadow_terms {
+        layout.shadow = Some(layout.reserve(3, false));
+        layout.reserve(1, true);
+    }
+    let shadow = shadows.map(|maps| FragmentShadow {
+        maps,
+        vertex_terms: shadow_terms.then(|| {
+            VertexTerms::new(
+                &vertices,
+                lighting_state,
+                &shape.material,
+                settings.two_sided,
+            )
+        }),
+        triangles: &shape.mesh.triangles,
+    });
     Draw {
         shape,
         vertices,
         fragment: FragmentState {
             shade_model,
-            layout: texturing
-                .as_ref()
-                .map_or_else(|| layout_for(shade_model), |t| t.layout),
+            layout,
             material: shape.material,
-            lighting: &frame.lighting,
+            lighting: lighting_state,
             two_sided: settings.two_sided,
+            shadow,
         },
         texturing,
         cull_back: settings.cull_back_faces,
         two_sided: settings.two_sided,
+        stencil_id: 0,
+        shadow_of: None,
     }
 }
 
@@ -170,7 +203,9 @@ fn assemble_chunk(
     let mut out = Assembled::default();
     let layout = draw.fragment.layout;
     let nvar = layout.count;
-    for tri in &draw.shape.mesh.triangles[range] {
+    let first = range.start;
+    let wire = wire && draw.shadow_of.is_none();
+    for (ti, tri) in draw.shape.mesh.triangles[range].iter().enumerate() {
         let v = tri.map(|i| &draw.vertices[i as usize]);
         let (p0, p1, p2) = (v[0].pos_clip, v[1].pos_clip, v[2].pos_clip);
         // Orientation of the projected triangle: det[x y w] (front = CCW).
@@ -213,6 +248,13 @@ fn assemble_chunk(
         let mut cv = v.map(|e| clip_vertex(e, &layout, back, draw.two_sided));
         if let Some(t) = &draw.texturing {
             t.corners(&mut cv, v, *tri, &draw.shape.mesh, back);
+        }
+        if let Some(at) = layout.shadow {
+            for (k, c) in cv.iter_mut().enumerate() {
+                c.var[at..at + 3].fill(0.0);
+                c.var[at + k] = 1.0;
+                c.var[at + 3] = (first + ti) as f32;
+            }
         }
         if wire {
             for k in 0..3 {
@@ -268,6 +310,7 @@ fn assemble_chunk(
 pub fn draw_frame(
     scene: &Scene,
     textures: &SceneTextures,
+    shadows: &SceneShadows,
     camera: &Camera,
     width: u32,
     height: u32,
@@ -276,12 +319,36 @@ pub fn draw_frame(
     let clock = Instant::now();
     let frame = FrameState::new(scene, camera, width, height);
     let none = ShapeTextures::default();
-    let draws: Vec<Draw> = scene
+    let ambient = ambient_only(&frame.lighting);
+    let frame_shadows = shadows
+        .buffers
+        .as_ref()
+        .map(|b| b.for_frame(camera.eye_from_world().inverse()));
+    let tex = |i: usize| textures.shapes.get(i).unwrap_or(&none);
+    let mut draws: Vec<Draw> = scene
         .shapes
         .iter()
         .enumerate()
-        .map(|(i, s)| prepare_draw(scene, &frame, s, textures.shapes.get(i).unwrap_or(&none)))
+        .map(|(i, s)| {
+            let mut d = prepare_draw(
+                scene,
+                &frame,
+                s,
+                tex(i),
+                &frame.lighting,
+                frame_shadows.as_ref(),
+            );
+            d.stencil_id = shadows.receiver_ids.get(i).copied().unwrap_or(0);
+            d
+        })
         .collect();
+    // Projected shadows: each receiver's polygons, drawn with the receiver's
+    // state under the lights' ambient terms only, after everything else.
+    for p in &shadows.projected {
+        let mut d = prepare_draw(scene, &frame, &p.shape, tex(p.receiver), &ambient, None);
+        d.shadow_of = Some(p.id);
+        draws.push(d);
+    }
     let wire = scene.settings.draw_mode == DrawMode::Wire;
     stats.vertex_ms = ms_since(clock);
 
@@ -345,29 +412,39 @@ pub fn draw_frame(
                 TILE_SIZE.min(height - y0),
                 clear,
             );
+            let mut stencil = shadows.stencil().then(|| StencilTile::new(&tile));
             for &i in &tri_bins.bins[k] {
                 let t = &tris[i as usize];
                 let d = &draws[t.info.draw as usize];
-                if let Some(tx) = &d.texturing {
-                    tx.fill(&mut tile, t, &planes);
-                    continue;
+                match (&mut stencil, d.shadow_of) {
+                    (None, _) => fill_one(&mut tile, t, d, &planes),
+                    (Some(s), None) => {
+                        s.record(&mut tile, t.bbox, d.stencil_id, |tile| {
+                            fill_one(tile, t, d, &planes)
+                        });
+                    }
+                    (Some(_), Some(_)) => {} // after the lines
                 }
-                let fs = &d.fragment;
-                fill_triangle(&mut tile, t, &planes, &fs.layout, |prim, var, _, _| {
-                    fs.shade_pixel(prim, var)
-                });
             }
             for &i in &line_bins.bins[k] {
                 let l = &lines[i as usize];
                 let d = &draws[l.info.draw as usize];
-                if let Some(tx) = &d.texturing {
-                    tx.line(&mut tile, l);
-                    continue;
+                match &mut stencil {
+                    None => line_one(&mut tile, l, d),
+                    Some(s) => {
+                        s.record(&mut tile, l.bbox, d.stencil_id, |tile| line_one(tile, l, d))
+                    }
                 }
-                let fs = &d.fragment;
-                draw_line(&mut tile, l, &fs.layout, |prim, var, _, _| {
-                    fs.shade_pixel(prim, var)
-                });
+            }
+            if let Some(s) = &mut stencil {
+                for &i in &tri_bins.bins[k] {
+                    let t = &tris[i as usize];
+                    let d = &draws[t.info.draw as usize];
+                    if let Some(id) = d.shadow_of {
+                        s.stenciled(&mut tile, t.bbox, id, |tile| fill_one(tile, t, d, &planes));
+                    }
+                }
+                s.finish(&mut tile);
             }
             tile
         })
@@ -375,6 +452,30 @@ pub fn draw_frame(
     let rgb = assemble(width, height, &tiles);
     stats.raster_ms = ms_since(clock) - stats.vertex_ms - stats.assembly_ms - stats.binning_ms;
     (rgb, stats)
+}
+
+/// Fills one triangle of a draw into a tile (textured or not).
+fn fill_one(tile: &mut TileBuffer, t: &RasterTri, d: &Draw, planes: &[Plane]) {
+    if let Some(tx) = &d.texturing {
+        tx.fill(tile, t, planes);
+        return;
+    }
+    let fs = &d.fragment;
+    fill_triangle(tile, t, planes, &fs.layout, |prim, var, _, _| {
+        fs.shade_pixel(prim, var)
+    });
+}
+
+/// Draws one wire edge of a draw into a tile (textured or not).
+fn line_one(tile: &mut TileBuffer, l: &RasterLine, d: &Draw) {
+    if let Some(tx) = &d.texturing {
+        tx.line(tile, l);
+        return;
+    }
+    let fs = &d.fragment;
+    draw_line(tile, l, &fs.layout, |prim, var, _, _| {
+        fs.shade_pixel(prim, var)
+    });
 }
 
 fn ms_since(t: Instant) -> f64 {

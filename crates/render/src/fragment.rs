@@ -10,6 +10,7 @@ use tiler_scene::{MaterialPair, ShadeModel};
 use crate::framebuffer::to_unorm8;
 use crate::lighting::{clamp_color, shade};
 use crate::raster::PrimInfo;
+use crate::shadow::{shade_shadowed, FrameShadows, VertexTerms};
 use crate::state::LightingState;
 use crate::varyings::{Layout, Varyings};
 
@@ -20,6 +21,17 @@ pub struct FragmentState<'a> {
     pub material: MaterialPair,
     pub lighting: &'a LightingState,
     pub two_sided: bool,
+    /// `shadows buffer`: the frame's maps, and under flat/Gouraud the
+    /// per-vertex terms of the draw's mesh (`layout.shadow` carries the
+    /// barycentrics and the triangle).
+    pub shadow: Option<FragmentShadow<'a>>,
+}
+
+/// What the fragment stage needs for shadow buffers.
+pub struct FragmentShadow<'a> {
+    pub maps: &'a FrameShadows<'a>,
+    pub vertex_terms: Option<VertexTerms>,
+    pub triangles: &'a [[u32; 3]],
 }
 
 fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
@@ -30,6 +42,15 @@ impl FragmentState<'_> {
     /// The final, clamped color of a fragment.
     #[inline]
     pub fn color(&self, prim: &PrimInfo, var: &Varyings) -> Vec3 {
+        if let (Some(sh), Some(at)) = (&self.shadow, self.layout.shadow) {
+            if let Some(terms) = &sh.vertex_terms {
+                let tri = sh.triangles.get(var[at + 3] as usize).copied();
+                let bary = vec3_at(var, at);
+                let back = prim.back && self.two_sided;
+                let flat = self.shade_model == ShadeModel::Flat;
+                return tri.map_or(Vec3::ZERO, |t| terms.color(t, bary, back, flat, sh.maps));
+            }
+        }
         match self.shade_model {
             ShadeModel::Flat => Vec3::from(prim.flat),
             ShadeModel::Gouraud => vec3_at(var, self.layout.color.unwrap_or(0)),
@@ -44,7 +65,12 @@ impl FragmentState<'_> {
                 } else {
                     &self.material.front
                 };
-                clamp_color(shade(self.lighting, material, pos, m))
+                match &self.shadow {
+                    Some(sh) => {
+                        clamp_color(shade_shadowed(self.lighting, material, pos, m, sh.maps))
+                    }
+                    None => clamp_color(shade(self.lighting, material, pos, m)),
+                }
             }
         }
     }

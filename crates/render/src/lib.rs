@@ -7,9 +7,11 @@
 pub mod clip;
 pub mod draw;
 pub mod fragment;
+pub mod frame;
 pub mod framebuffer;
 pub mod lighting;
 pub mod raster;
+pub mod shadow;
 pub mod state;
 pub mod texture;
 pub mod varyings;
@@ -89,6 +91,8 @@ pub struct Renderer<'a> {
     pool: rayon::ThreadPool,
     /// Every picture prepared once (procedural ones drawn, mipmaps built).
     textures: texture::SceneTextures,
+    /// Projected-shadow polygons or shadow maps, made once.
+    shadows: shadow::SceneShadows,
 }
 
 impl<'a> Renderer<'a> {
@@ -103,12 +107,34 @@ impl<'a> Renderer<'a> {
             .build()
             .map_err(|e| RenderError::Threads(threads, e.to_string()))?;
         let textures = pool.install(|| texture::SceneTextures::new(scene));
+        let shadows = pool.install(|| shadow::SceneShadows::new(scene));
         Ok(Renderer {
             scene,
             options,
             pool,
             textures,
+            shadows,
         })
+    }
+
+    /// How many times this renderer rendered its shadow maps (`shadows
+    /// buffer`): once, in [`Renderer::new`], however many frames follow.
+    pub fn shadow_map_builds(&self) -> usize {
+        self.shadows.map_builds
+    }
+
+    /// How many shadow maps the scene has (six per point light).
+    pub fn shadow_maps(&self) -> usize {
+        self.shadows.buffers.as_ref().map_or(0, |b| b.map_count())
+    }
+
+    /// How many projected-shadow triangles are drawn per frame.
+    pub fn shadow_triangles(&self) -> usize {
+        self.shadows
+            .projected
+            .iter()
+            .map(|p| p.shape.mesh.triangles.len())
+            .sum()
     }
 
     /// The scene's own camera for this picture's aspect ratio.
@@ -125,9 +151,16 @@ impl<'a> Renderer<'a> {
     /// Renders one frame and says where its time went.
     pub fn render_with_stats(&self, camera: &Camera) -> Result<(Picture, FrameStats), RenderError> {
         let RenderOptions { width, height, .. } = self.options;
-        let (rgb, stats) = self
-            .pool
-            .install(|| draw::draw_frame(self.scene, &self.textures, camera, width, height));
+        let (rgb, stats) = self.pool.install(|| {
+            draw::draw_frame(
+                self.scene,
+                &self.textures,
+                &self.shadows,
+                camera,
+                width,
+                height,
+            )
+        });
         Ok((Picture { width, height, rgb }, stats))
     }
 }

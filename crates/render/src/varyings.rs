@@ -24,6 +24,11 @@ pub struct Layout {
     /// The triangle's bump-mapping tangents p_u, p_v in eye space: 6 values,
     /// the same at every corner.
     pub tangents: Option<usize>,
+    /// Shadow buffers under flat/Gouraud: the barycentric coordinates of
+    /// the fragment in its unclipped mesh triangle (3 values,
+    /// perspective-correct), then the triangle's index (screen-linear, the
+    /// same at every corner, so exact).
+    pub shadow: Option<usize>,
     /// How many varyings in all.
     pub count: usize,
     /// Bit k set: varying k is interpolated linearly in screen space

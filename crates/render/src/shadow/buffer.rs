@@ -1,0 +1,430 @@
+//! Shadow buffers (the unit's §4.4.2), as scene-format.md defines them.
+//!
+//! Each light gets depth maps rendered from it with the same rasterizer as
+//! the picture (`raster::setup`, `raster::tile`: the same coverage rules,
+//! depth test `GL_LESS`, no culling, every shape casting):
+//!
+//! * a spotlight with cutoff ≤ 80°: one perspective map of field 2·cutoff
+//!   along its direction;
+//! * a point light (or a wider spotlight): six 90° maps along +x, −x, +y,
+//!   −y, +z, −z; a point is tested in the map of the major axis of its
+//!   direction from the light (the map where max(|x|, |y|)/w is least);
+//! * a directional light: one orthographic map along its direction,
+//!   covering the scene's bounding sphere (c, r of the automatic framing,
+//!   with glref's 1.01 margin).
+//!
+//! Near and far enclose the sphere. The maps hold window depth; the test
+//! compares linear depths along the map's view axis: a point is in shadow
+//! when its distance exceeds the stored one by more than `shadowBias`.
+//! Lookups are nearest; beside a map or beyond its far plane is lit. With
+//! `shadowSoftness k` the test is done on the (2k+1)² texels around the
+//! nearest one (percentage-closer filtering; texels outside the map count
+//! as lit) and the visibility is the lit fraction.
+//!
+//! The maps depend on the scene only, never on the camera: [`ShadowBuffers`]
+//! is built once per [`crate::Renderer`]; [`FrameShadows`] carries them into
+//! one frame's eye space.
+
+use glam::{DMat4, DVec3, Mat4, Vec3, Vec4};
+use rayon::prelude::*;
+use tiler_scene::{Camera, Light, Projection, Scene};
+
+use crate::clip::{clip_triangle, outcode, ClipVertex, MAX_POLY};
+use crate::framebuffer::TileBuffer;
+use crate::raster::tile::fill_triangle;
+use crate::raster::{setup_triangle, Bins, PrimInfo, RasterTri, WinVertex, TILE_SIZE};
+use crate::varyings::{Layout, MAX_VARYINGS};
+
+/// Triangles per unit of parallel work (fixed: independent of threads).
+const CHUNK: usize = 4096;
+
+/// A spotlight wider than this gets six maps.
+pub const MAX_SPOT_CUTOFF: f32 = 80.0;
+
+/// One depth map and the light camera it was rendered through.
+#[derive(Clone, Debug)]
+pub struct ShadowMap {
+    /// Light clip coordinates from world coordinates (projection × view).
+    pub clip_from_world: DMat4,
+    pub ortho: bool,
+    pub near: f64,
+    pub far: f64,
+    pub size: u32,
+    /// Window depth in [0, 1] (1 where nothing was drawn), top row first.
+    pub depth: Vec<f32>,
+}
+
+/// The maps of every light (None: a light that moves with the camera,
+/// which casts no visible shadow and is never shadowed).
+#[derive(Clone, Debug)]
+pub struct ShadowBuffers {
+    pub lights: Vec<Option<Vec<ShadowMap>>>,
+    pub bias: f32,
+    pub softness: u32,
+}
+
+/// glref's up vector for a light camera looking along `d`.
+fn any_up(d: DVec3) -> DVec3 {
+    if d.y.abs() > 0.9 * d.length() {
+        DVec3::X
+    } else {
+        DVec3::Y
+    }
+}
+
+/// The light cameras of one light: (clip_from_world, ortho, near, far).
+pub fn light_cameras(scene: &Scene, light: &Light) -> Vec<(DMat4, bool, f64, f64)> {
+    let (c, r) = scene.bounding_sphere();
+    let r = r * 1.01 + 1e-6;
+    let p = light.position.as_dvec4();
+    // Hill's Camera::set (gluLookAt) and gluPerspective / glOrtho.
+    let matrix = |eye: DVec3, dir: DVec3, projection: Projection| {
+        let cam = Camera::looking_at(eye, eye + dir, any_up(dir), projection);
+        cam.clip_from_eye() * cam.eye_from_world()
+    };
+    if p.w == 0.0 {
+        let d = p.truncate().normalize_or_zero();
+        let eye = c + d * (r + 1.0);
+        let (near, far) = (0.5, 2.0 * r + 1.5);
+        let ortho = Projection::Ortho {
+            left: -r,
+            right: r,
+            bottom: -r,
+            top: r,
+            near,
+            far,
+        };
+        return vec![(matrix(eye, -d, ortho), true, near, far)];
+    }
+    let eye = p.truncate() / p.w;
+    let dc = (c - eye).length();
+    let far = dc + r;
+    let near = (dc - r).max(far / 500.0);
+    let omni = !light.is_spot() || light.spot_cutoff > MAX_SPOT_CUTOFF;
+    let dirs: Vec<(DVec3, f64)> = if omni {
+        [
+            DVec3::X,
+            DVec3::NEG_X,
+            DVec3::Y,
+            DVec3::NEG_Y,
+            DVec3::Z,
+            DVec3::NEG_Z,
+        ]
+        .into_iter()
+        .map(|d| (d, 90.0))
+        .collect()
+    } else {
+        vec![(
+            light.spot_direction.as_dvec3().normalize_or_zero(),
+            2.0 * light.spot_cutoff as f64,
+        )]
+    };
+    dirs.into_iter()
+        .map(|(d, fov)| {
+            let persp = Projection::Perspective {
+                view_angle: fov,
+                aspect: 1.0,
+                near,
+                far,
+            };
+            (matrix(eye, d, persp), false, near, far)
+        })
+        .collect()
+}
+
+fn to_window(pos: Vec4, size: u32) -> WinVertex {
+    let inv_w = 1.0 / pos.w;
+    let ndc = pos.truncate() * inv_w;
+    let s = size as f32;
+    WinVertex {
+        x: (ndc.x + 1.0) * 0.5 * s,
+        y: (1.0 - ndc.y) * 0.5 * s,
+        z: (ndc.z + 1.0) * 0.5,
+        inv_w,
+        var: [0.0; MAX_VARYINGS],
+    }
+}
+
+/// The triangles of `positions` (light clip space) ready for the tiles.
+fn assemble(positions: &[Vec4], triangles: &[[u32; 3]], size: u32) -> Vec<RasterTri> {
+    let layout = Layout::default();
+    let mut arena = Vec::new();
+    let mut out = Vec::new();
+    let info = PrimInfo::default();
+    for tri in triangles {
+        let p = tri.map(|i| positions[i as usize]);
+        let codes = p.map(outcode);
+        if codes[0] & codes[1] & codes[2] != 0 {
+            continue;
+        }
+        let any = codes[0] | codes[1] | codes[2];
+        if any == 0 {
+            let w = p.map(|q| to_window(q, size));
+            out.extend(setup_triangle(
+                [&w[0], &w[1], &w[2]],
+                &layout,
+                size,
+                size,
+                info,
+                &mut arena,
+            ));
+            continue;
+        }
+        let cv = p.map(|pos| ClipVertex {
+            pos,
+            var: [0.0; MAX_VARYINGS],
+        });
+        let poly = clip_triangle(cv, any, 0);
+        if poly.len < 3
+            || poly.v[..poly.len]
+                .iter()
+                .any(|v| v.pos.w.is_nan() || v.pos.w <= 0.0)
+        {
+            continue;
+        }
+        let mut win = [to_window(poly.v[0].pos, size); MAX_POLY];
+        for k in 1..poly.len {
+            win[k] = to_window(poly.v[k].pos, size);
+        }
+        for k in 1..poly.len - 1 {
+            out.extend(setup_triangle(
+                [&win[0], &win[k], &win[k + 1]],
+                &layout,
+                size,
+                size,
+                info,
+                &mut arena,
+            ));
+        }
+    }
+    out
+}
+
+/// Renders the depth of every shape of the scene through `clip_from_world`
+/// into a `size`×`size` map (the depth-only path of the rasterizer).
+pub fn render_depth(scene: &Scene, clip_from_world: DMat4, size: u32) -> Vec<f32> {
+    let mut jobs = Vec::new();
+    let transformed: Vec<Vec<Vec4>> = scene
+        .shapes
+        .iter()
+        .map(|s| {
+            let m = (clip_from_world * s.world_from_object.as_dmat4()).as_mat4();
+            s.mesh.positions.iter().map(|&p| m * p).collect()
+        })
+        .collect();
+    for (d, s) in scene.shapes.iter().enumerate() {
+        let n = s.mesh.triangles.len();
+        let mut start = 0;
+        while start < n {
+            let end = (start + CHUNK).min(n);
+            jobs.push((d, start..end));
+            start = end;
+        }
+    }
+    let parts: Vec<Vec<RasterTri>> = jobs
+        .into_par_iter()
+        .map(|(d, range)| {
+            assemble(
+                &transformed[d],
+                &scene.shapes[d].mesh.triangles[range],
+                size,
+            )
+        })
+        .collect();
+    let tris: Vec<RasterTri> = parts.into_iter().flatten().collect();
+    let mut bins = Bins::new(size, size);
+    for (i, t) in tris.iter().enumerate() {
+        bins.insert(i as u32, t.bbox);
+    }
+    let layout = Layout::default();
+    let tiles_x = bins.tiles_x;
+    let tiles: Vec<TileBuffer> = (0..bins.bins.len())
+        .into_par_iter()
+        .map(|k| {
+            let (tx, ty) = (k as u32 % tiles_x, k as u32 / tiles_x);
+            let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
+            let mut tile = TileBuffer::new(
+                x0,
+                y0,
+                TILE_SIZE.min(size - x0),
+                TILE_SIZE.min(size - y0),
+                [0; 3],
+            );
+            for &i in &bins.bins[k] {
+                fill_triangle(&mut tile, &tris[i as usize], &[], &layout, |_, _, _, _| {
+                    [0; 3]
+                });
+            }
+            tile
+        })
+        .collect();
+    let mut depth = vec![1.0f32; (size * size) as usize];
+    for t in &tiles {
+        for row in 0..t.height {
+            let dst = ((t.y0 + row) * size + t.x0) as usize;
+            let src = (row * t.width) as usize;
+            depth[dst..dst + t.width as usize]
+                .copy_from_slice(&t.depth[src..src + t.width as usize]);
+        }
+    }
+    depth
+}
+
+impl ShadowBuffers {
+    /// Renders every light's maps. Must run inside the renderer's pool.
+    pub fn build(scene: &Scene) -> ShadowBuffers {
+        let size = scene.settings.shadow_buffer_size.clamp(1, 8192);
+        let lights = scene
+            .lights
+            .iter()
+            .map(|light| {
+                (!light.moves_with_camera).then(|| {
+                    light_cameras(scene, light)
+                        .into_iter()
+                        .map(|(clip_from_world, ortho, near, far)| ShadowMap {
+                            clip_from_world,
+                            ortho,
+                            near,
+                            far,
+                            size,
+                            depth: render_depth(scene, clip_from_world, size),
+                        })
+                        .collect()
+                })
+            })
+            .collect();
+        ShadowBuffers {
+            lights,
+            bias: scene.settings.shadow_bias,
+            softness: scene.settings.shadow_softness,
+        }
+    }
+
+    /// How many depth maps there are.
+    pub fn map_count(&self) -> usize {
+        self.lights.iter().flatten().map(Vec::len).sum()
+    }
+
+    /// The maps carried into the eye space of a frame.
+    pub fn for_frame(&self, world_from_eye: DMat4) -> FrameShadows<'_> {
+        FrameShadows {
+            lights: self
+                .lights
+                .iter()
+                .map(|maps| {
+                    maps.as_ref().map(|maps| {
+                        maps.iter()
+                            .map(|m| FrameMap {
+                                clip_from_eye: (m.clip_from_world * world_from_eye).as_mat4(),
+                                ortho: m.ortho,
+                                near: m.near as f32,
+                                far: m.far as f32,
+                                size: m.size as i32,
+                                depth: &m.depth,
+                            })
+                            .collect()
+                    })
+                })
+                .collect(),
+            bias: self.bias,
+            softness: self.softness.min(64) as i32,
+        }
+    }
+}
+
+/// One map as a frame sees it.
+#[derive(Clone, Debug)]
+pub struct FrameMap<'a> {
+    /// Light clip coordinates from this frame's eye coordinates.
+    pub clip_from_eye: Mat4,
+    pub ortho: bool,
+    pub near: f32,
+    pub far: f32,
+    pub size: i32,
+    pub depth: &'a [f32],
+}
+
+/// Every light's maps for one frame.
+#[derive(Clone, Debug)]
+pub struct FrameShadows<'a> {
+    pub lights: Vec<Option<Vec<FrameMap<'a>>>>,
+    pub bias: f32,
+    pub softness: i32,
+}
+
+impl FrameMap<'_> {
+    /// The lit fraction at light clip position `lc` (w > 0).
+    fn visibility(&self, lc: Vec4, bias: f32, softness: i32) -> f32 {
+        let nd = lc.truncate() / lc.w;
+        let (u, v) = (nd.x * 0.5 + 0.5, nd.y * 0.5 + 0.5);
+        if !(0.0..=1.0).contains(&u) || !(0.0..=1.0).contains(&v) || nd.z > 1.0 {
+            return 1.0;
+        }
+        let (n, f) = (self.near, self.far);
+        let zf = if self.ortho {
+            n + (nd.z * 0.5 + 0.5) * (f - n)
+        } else {
+            lc.w
+        };
+        let size = self.size;
+        // GL_NEAREST with GL_CLAMP_TO_EDGE; texel rows from the bottom.
+        let i = ((u * size as f32) as i32).min(size - 1);
+        let j = ((v * size as f32) as i32).min(size - 1);
+        let shadowed = |i: i32, j: i32| -> bool {
+            if i < 0 || j < 0 || i >= size || j >= size {
+                return false;
+            }
+            let d = self.depth[((size - 1 - j) * size + i) as usize];
+            let zs = if self.ortho {
+                n + d * (f - n)
+            } else {
+                n * f / (f - d * (f - n))
+            };
+            zf > zs + bias
+        };
+        if softness == 0 {
+            return if shadowed(i, j) { 0.0 } else { 1.0 };
+        }
+        let mut lit = 0u32;
+        for dj in -softness..=softness {
+            for di in -softness..=softness {
+                lit += u32::from(!shadowed(i + di, j + dj));
+            }
+        }
+        let side = (2 * softness + 1) as f32;
+        lit as f32 / (side * side)
+    }
+}
+
+impl FrameShadows<'_> {
+    /// How much of light `light` reaches eye-space point `p`: 1 lit, 0 in
+    /// shadow (between with `shadowSoftness`).
+    pub fn visibility(&self, light: usize, p: Vec3) -> f32 {
+        let Some(Some(maps)) = self.lights.get(light) else {
+            return 1.0;
+        };
+        let p = p.extend(1.0);
+        if maps.len() == 1 {
+            let lc = maps[0].clip_from_eye * p;
+            if lc.w <= 0.0 {
+                return 1.0;
+            }
+            return maps[0].visibility(lc, self.bias, self.softness);
+        }
+        // Six faces: the one whose axis is the major axis of the direction.
+        let mut best: Option<(f32, &FrameMap, Vec4)> = None;
+        for m in maps {
+            let lc = m.clip_from_eye * p;
+            if lc.w > 0.0 {
+                let k = lc.x.abs().max(lc.y.abs()) / lc.w;
+                if best.is_none_or(|(b, _, _)| k < b) {
+                    best = Some((k, m, lc));
+                }
+            }
+        }
+        match best {
+            Some((_, m, lc)) => m.visibility(lc, self.bias, self.softness),
+            None => 1.0,
+        }
+    }
+}

@@ -1,0 +1,248 @@
+//! Shadows (the unit's §4.4; scene-format.md, "Shadows"): projected
+//! polygons on receivers (`projected`) and shadow buffers (`buffer`), plus
+//! the lighting equation with each light's diffuse and specular gated by
+//! its shadow test.
+//!
+//! What does not depend on the camera — the projected polygons, the depth
+//! maps — is built once in [`SceneShadows::new`] (from `Renderer::new`) and
+//! reused by every frame.
+
+pub mod buffer;
+pub mod projected;
+
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
+use tiler_scene::{Material, MaterialPair, Scene, Shadows};
+
+use crate::lighting::{base_color, clamp_color, light_terms};
+use crate::state::LightingState;
+use crate::vertex::EyeVertex;
+
+pub use buffer::{FrameShadows, ShadowBuffers};
+pub use projected::ProjectedShadow;
+
+/// A scene's camera-independent shadow data.
+#[derive(Clone, Debug, Default)]
+pub struct SceneShadows {
+    /// `shadows projected`: every receiver's shadow polygons.
+    pub projected: Vec<ProjectedShadow>,
+    /// `shadows projected`: the stencil value each shape writes (receivers
+    /// 1, 2, …; others 0); empty otherwise.
+    pub receiver_ids: Vec<u32>,
+    /// `shadows buffer`: every light's depth maps.
+    pub buffers: Option<ShadowBuffers>,
+    /// How many times the depth maps were rendered (once per renderer).
+    pub map_builds: usize,
+}
+
+impl SceneShadows {
+    /// Builds what the scene's `shadows` statement asks for. Must run inside
+    /// the renderer's thread pool.
+    pub fn new(scene: &Scene) -> SceneShadows {
+        match scene.settings.shadows {
+            Shadows::None => SceneShadows::default(),
+            Shadows::Projected => SceneShadows {
+                projected: projected::build(scene),
+                receiver_ids: projected::receiver_ids(scene),
+                ..SceneShadows::default()
+            },
+            Shadows::Buffer => SceneShadows {
+                buffers: Some(ShadowBuffers::build(scene)),
+                map_builds: 1,
+                ..SceneShadows::default()
+            },
+        }
+    }
+
+    /// Whether the main pass writes receiver ids (a stencil).
+    pub fn stencil(&self) -> bool {
+        !self.projected.is_empty()
+    }
+}
+
+/// The lights as the projected-shadow pass sees them: diffuse and specular
+/// zero, ambient kept (glref's `set_lights(1)`).
+pub fn ambient_only(state: &LightingState) -> LightingState {
+    let mut s = state.clone();
+    for l in &mut s.lights {
+        l.diffuse = Vec3::ZERO;
+        l.specular = Vec3::ZERO;
+    }
+    s
+}
+
+/// The eye-space point of a homogeneous position (finite, or the direction
+/// itself at infinity).
+#[inline]
+fn point(pos: Vec4) -> Vec3 {
+    if pos.w != 0.0 {
+        pos.truncate() / pos.w
+    } else {
+        pos.truncate()
+    }
+}
+
+/// The lighting equation at one point with every light's diffuse and
+/// specular scaled by its visibility (Phong, per pixel), unclamped.
+pub fn shade_shadowed(
+    state: &LightingState,
+    material: &Material,
+    pos: Vec4,
+    m: Vec3,
+    shadows: &FrameShadows,
+) -> Vec3 {
+    let mut c = base_color(state, material);
+    let p = point(pos);
+    for (i, light) in state.lights.iter().enumerate() {
+        let t = light_terms(state, light, material, pos, m);
+        c += t.ambient;
+        let ds = t.diffuse + t.specular;
+        if ds != Vec3::ZERO {
+            c += ds * shadows.visibility(i, p);
+        }
+    }
+    c
+}
+
+/// Flat and Gouraud shading under shadow buffers: per vertex and per face
+/// side, the part no shadow changes (emission, global ambient, every
+/// light's ambient) and each light's diffuse + specular, kept apart so that
+/// each pixel can add those of the lights it finds unshadowed and clamp per
+/// vertex (the interpolation of the per-vertex clamped colors of that set
+/// of lights, as scene-format.md says).
+#[derive(Clone, Debug, Default)]
+pub struct VertexTerms {
+    lights: usize,
+    sides: usize,
+    /// Per vertex, per side: [fixed, ds_0, …, ds_{L−1}].
+    terms: Vec<Vec3>,
+    /// Eye-space positions (for the shadow test at a pixel).
+    pos: Vec<Vec4>,
+}
+
+/// Most lights whose visibility is fractional at one pixel that are
+/// weighed exactly (2^n subsets); the others are rounded.
+const MAX_SOFT_LIGHTS: usize = 6;
+
+impl VertexTerms {
+    pub fn new(
+        vertices: &[EyeVertex],
+        state: &LightingState,
+        material: &MaterialPair,
+        two_sided: bool,
+    ) -> VertexTerms {
+        let lights = state.lights.len();
+        let sides = if two_sided { 2 } else { 1 };
+        let stride = sides * (1 + lights);
+        let one = |v: &EyeVertex| {
+            let mut out = Vec::with_capacity(stride);
+            for side in 0..sides {
+                let (mat, m) = if side == 0 {
+                    (&material.front, v.normal_eye)
+                } else {
+                    (&material.back, -v.normal_eye)
+                };
+                let at = out.len();
+                out.push(base_color(state, mat));
+                for light in &state.lights {
+                    let t = light_terms(state, light, mat, v.pos_eye, m);
+                    out[at] += t.ambient;
+                    out.push(t.diffuse + t.specular);
+                }
+            }
+            out
+        };
+        let terms: Vec<Vec3> = if vertices.len() >= 8192 {
+            vertices
+                .par_iter()
+                .with_min_len(1024)
+                .flat_map_iter(one)
+                .collect()
+        } else {
+            vertices.iter().flat_map(one).collect()
+        };
+        VertexTerms {
+            lights,
+            sides,
+            terms,
+            pos: vertices.iter().map(|v| v.pos_eye).collect(),
+        }
+    }
+
+    /// The color at a pixel of mesh triangle `tri` with barycentric
+    /// coordinates `bary` (perspective-correct, relative to the unclipped
+    /// triangle); `flat`: the provoking (last) vertex's color only.
+    pub fn color(
+        &self,
+        tri: [u32; 3],
+        bary: Vec3,
+        back: bool,
+        flat: bool,
+        shadows: &FrameShadows,
+    ) -> Vec3 {
+        let (Some(&p0), Some(&p1), Some(&p2)) = (
+            self.pos.get(tri[0] as usize),
+            self.pos.get(tri[1] as usize),
+            self.pos.get(tri[2] as usize),
+        ) else {
+            return Vec3::ZERO;
+        };
+        let p = point(p0 * bary.x + p1 * bary.y + p2 * bary.z);
+        let side = usize::from(back && self.sides == 2);
+        let n = 1 + self.lights;
+        let stride = self.sides * n;
+        let at = |k: usize| (tri[k] as usize) * stride + side * n;
+        // Visibility of each light that gives anything at these vertices.
+        let mut lit = 0u64;
+        let mut soft: [(usize, f32); MAX_SOFT_LIGHTS] = [(0, 0.0); MAX_SOFT_LIGHTS];
+        let mut nsoft = 0;
+        let corners: &[usize] = if flat { &[2] } else { &[0, 1, 2] };
+        for i in 0..self.lights.min(64) {
+            let gives = corners
+                .iter()
+                .any(|&k| self.terms[at(k) + 1 + i] != Vec3::ZERO);
+            if !gives {
+                continue;
+            }
+            let v = shadows.visibility(i, p);
+            if v >= 1.0 || (v > 0.0 && nsoft == MAX_SOFT_LIGHTS && v >= 0.5) {
+                lit |= 1 << i;
+            } else if v > 0.0 && nsoft < MAX_SOFT_LIGHTS {
+                soft[nsoft] = (i, v);
+                nsoft += 1;
+            }
+        }
+        let weights = if flat {
+            [0.0, 0.0, 1.0]
+        } else {
+            bary.to_array()
+        };
+        let mut c = Vec3::ZERO;
+        for subset in 0u32..(1 << nsoft) {
+            let mut mask = lit;
+            let mut w = 1.0;
+            for (b, &(i, v)) in soft[..nsoft].iter().enumerate() {
+                if subset & (1 << b) != 0 {
+                    mask |= 1 << i;
+                    w *= v;
+                } else {
+                    w *= 1.0 - v;
+                }
+            }
+            for (k, &bk) in weights.iter().enumerate() {
+                if bk == 0.0 {
+                    continue;
+                }
+                let base = at(k);
+                let mut sum = self.terms[base];
+                for i in 0..self.lights.min(64) {
+                    if mask & (1 << i) != 0 {
+                        sum += self.terms[base + 1 + i];
+                    }
+                }
+                c += clamp_color(sum) * (bk * w);
+            }
+        }
+        c
+    }
+}
