@@ -42,6 +42,8 @@ pub enum Command {
     View(crate::window::ViewArgs),
     /// Render a camera path (or an orbit) as numbered frames or a GIF.
     Animate(crate::animate::AnimateArgs),
+    /// Render a scene once per value of a statement, as a captioned grid.
+    Compare(crate::compare::CompareArgs),
 }
 
 #[derive(Debug, Args)]
@@ -168,6 +170,7 @@ pub fn run() -> ExitCode {
         Command::Bench(args) => bench(args),
         Command::View(args) => crate::window::run(args).map_err(Failure::from),
         Command::Animate(args) => crate::animate::run(args).map_err(Failure::from),
+        Command::Compare(args) => crate::compare::run(args).map_err(Failure::from),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,407 @@
+//! `tiler compare SCENE --vary STATEMENT=V1,V2,… [--vary …] -o grid.png`:
+//! the scene rendered once per value (per pair of values for two `--vary`s:
+//! the first varies down the rows, the second across the columns), laid out
+//! in a grid, each cell captioned with what it varies (`shading=flat`).
+//!
+//! How a value gets into the scene, by what STATEMENT names:
+//! - a **scene-wide** statement (`shading`, `background`, `drawMode`, the
+//!   camera's, the shadows'…: the last one wins) is appended on a line of
+//!   its own: `\nshading flat\n`;
+//! - `STATEMENT.ARG` (an argument's name from the statement's usage, or
+//!   its 1-based number) replaces that argument of every such statement in
+//!   the file: `spot.cutoff=15,30,45` — this is how a statement that
+//!   belongs to one light or shape (a spot's cutoff) is varied;
+//! - a **macro** the scene defines (`def shape { sphere }`, then
+//!   `use shape`) has its body replaced;
+//! - any other statement is **current state** (`tessellation`,
+//!   `textureFilter`, `perspectiveCorrect`…): it is put in front of the
+//!   first line (same line, so error messages keep their line numbers). A
+//!   scene that sets that statement itself would override it, so that is
+//!   an error.
+//!
+//! In values, `x` between numbers stands for a space (`tessellation=8x4`
+//! is `tessellation 8 4`). Cells are rendered by the same `Renderer` as
+//! `tiler render`, so each equals a separate render of the edited scene.
+//!
+//! The grid is `cols·w` wide and `rows·(h + caption)` high: each cell's
+//! picture with a white caption band under it, the text in black with
+//! the built-in 5×7 font (`font`), at scale 2 when the cell is at least
+//! 320 pixels wide, else 1.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{anyhow, bail, Context, Result};
+use clap::Args;
+use tiler_render::{Picture, RenderOptions, Renderer};
+
+use crate::cli::{parse_size, Size};
+use crate::font;
+use crate::output;
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The scene file (.sdl or .dat).
+    pub scene: PathBuf,
+    /// STATEMENT=V1,V2,…: one cell per value (two --vary: rows × columns).
+    #[arg(long = "vary", value_name = "STATEMENT=V1,V2,…", required = true, value_parser = parse_vary)]
+    pub vary: Vec<Vary>,
+    /// The grid picture to write (.png or .ppm).
+    #[arg(short, long, value_name = "OUT", default_value = "compare.png")]
+    pub output: PathBuf,
+    /// Size of each cell's picture, WIDTHxHEIGHT.
+    #[arg(long, value_name = "WxH", default_value = "320x240", value_parser = parse_size)]
+    pub size: Size,
+    /// Worker threads [default: the number of CPUs].
+    #[arg(long, value_name = "N", value_parser = parse_threads)]
+    pub threads: Option<usize>,
+}
+
+/// One `--vary`: a statement (or macro) name and its values as written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vary {
+    pub statement: String,
+    pub values: Vec<String>,
+}
+
+/// Statements whose last occurrence wins wherever it stands (scene-format.md).
+const SCENE_WIDE: &[&str] = &[
+    "background",
+    "globalAmbient",
+    "localViewer",
+    "twoSided",
+    "shading",
+    "specularModel",
+    "drawMode",
+    "cullBackFaces",
+    "maxRecursionDepth",
+    "minReflectivity",
+    "minTransparency",
+    "camera",
+    "cameraShape",
+    "cameraOrtho",
+    "shadows",
+    "shadowBufferSize",
+    "shadowBias",
+    "shadowSoftness",
+];
+
+/// Most cells in one grid.
+const MAX_CELLS: usize = 64;
+
+pub fn parse_vary(text: &str) -> Result<Vary, String> {
+    let (name, values) = text.split_once('=').ok_or_else(|| {
+        format!("expected STATEMENT=V1,V2,… such as shading=flat,phong, found '{text}'")
+    })?;
+    let name = name.trim();
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.')
+    {
+        return Err(format!("'{name}' is not a statement or macro name"));
+    }
+    let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).collect();
+    if values.iter().any(|v| v.is_empty()) {
+        return Err(format!("--vary {name}: an empty value in '{text}'"));
+    }
+    Ok(Vary {
+        statement: name.to_string(),
+        values,
+    })
+}
+
+fn parse_threads(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=1024).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a number of threads from 1 to 1024, found '{text}'"
+        )),
+    }
+}
+
+/// A value as SDL text: `8x4` → `8 4` (an `x` between numbers).
+pub fn value_text(value: &str) -> String {
+    let numeric = |s: &str| !s.is_empty() && s.parse::<f64>().is_ok();
+    if value.contains('x') && value.split('x').all(numeric) {
+        value.replace('x', " ")
+    } else {
+        value.to_string()
+    }
+}
+
+/// The words of SDL text outside comments (`!` to the end of the line),
+/// with `{` and `}` as words of their own, and their byte ranges.
+fn words(src: &str) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let bytes = src.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        let b = bytes[i];
+        if b == b'!' {
+            while i < bytes.len() && bytes[i] != b'\n' {
+                i += 1;
+            }
+        } else if b.is_ascii_whitespace() {
+            i += 1;
+        } else if b == b'{' || b == b'}' {
+            out.push((i, i + 1));
+            i += 1;
+        } else {
+            let start = i;
+            while i < bytes.len()
+                && !bytes[i].is_ascii_whitespace()
+                && !matches!(bytes[i], b'!' | b'{' | b'}')
+            {
+                i += 1;
+            }
+            out.push((start, i));
+        }
+    }
+    out
+}
+
+/// The scene text with one statement (or macro, or statement argument)
+/// set to `value`.
+pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
+    let value = value_text(value);
+    let w = words(src);
+    let word = |k: usize| &src[w[k].0..w[k].1];
+    // STATEMENT.ARG: that argument of every such statement.
+    if let Some((keyword, arg)) = statement.split_once('.') {
+        let st = tiler_sdl::statements::lookup(keyword)
+            .ok_or_else(|| anyhow!("--vary {statement}: '{keyword}' is not a statement"))?;
+        let names: Vec<&str> = st.usage.split_whitespace().collect();
+        let index = match arg.parse::<usize>() {
+            Ok(n) if (1..=names.len()).contains(&n) => n,
+            _ => {
+                1 + names.iter().position(|n| *n == arg).ok_or_else(|| {
+                    anyhow!(
+                        "--vary {statement}: '{keyword} {}' has no argument '{arg}'",
+                        st.usage
+                    )
+                })?
+            }
+        };
+        let mut out = String::new();
+        let mut last = 0;
+        let mut found = false;
+        for k in (0..w.len()).filter(|&k| word(k) == keyword) {
+            if let Some(&(from, to)) = w.get(k + index) {
+                if from >= last {
+                    out.push_str(&src[last..from]);
+                    out.push_str(&value);
+                    last = to;
+                    found = true;
+                }
+            }
+        }
+        if !found {
+            bail!("--vary {statement}: the scene has no '{keyword}' statement");
+        }
+        out.push_str(&src[last..]);
+        return Ok(out);
+    }
+    // A macro the scene defines: replace its body.
+    for k in 0..w.len().saturating_sub(2) {
+        if word(k) == "def" && word(k + 1) == statement && word(k + 2) == "{" {
+            let close = (k + 3..w.len())
+                .find(|&j| word(j) == "}")
+                .ok_or_else(|| anyhow!("the macro '{statement}' has no closing '}}'"))?;
+            let (from, to) = (w[k + 2].1, w[close].0);
+            return Ok(format!("{} {value} {}", &src[..from], &src[to..]));
+        }
+    }
+    if SCENE_WIDE.contains(&statement) {
+        return Ok(format!("{src}\n{statement} {value}\n"));
+    }
+    if (0..w.len()).any(|k| word(k) == statement) {
+        bail!(
+            "the scene sets '{statement}' itself: a current-state statement is varied by putting it \
+             first, and the scene's own would override it (define a macro and vary that instead)"
+        );
+    }
+    Ok(format!("{statement} {value} {src}"))
+}
+
+/// One cell of the grid: its caption and the scene text it renders.
+pub struct Cell {
+    pub caption: String,
+    pub text: String,
+}
+
+/// The cells, row by row: the first `--vary` down, the second across.
+pub fn cells(src: &str, vary: &[Vary]) -> Result<(usize, usize, Vec<Cell>)> {
+    let (rows, cols): (&Vary, Option<&Vary>) = match vary {
+        [a] => (a, None),
+        [a, b] => (a, Some(b)),
+        _ => bail!("give one or two --vary options (rows, then columns)"),
+    };
+    let mut out = Vec::new();
+    let ncols = cols.map_or(1, |c| c.values.len());
+    for r in &rows.values {
+        let text = edit_scene(src, &rows.statement, r)?;
+        let caption = format!("{}={r}", rows.statement);
+        match cols {
+            None => out.push(Cell { caption, text }),
+            Some(c) => {
+                for v in &c.values {
+                    out.push(Cell {
+                        caption: format!("{caption} {}={v}", c.statement),
+                        text: edit_scene(&text, &c.statement, v)?,
+                    });
+                }
+            }
+        }
+    }
+    let (nrows, ncols) = if cols.is_none() {
+        (1, out.len())
+    } else {
+        (rows.values.len(), ncols)
+    };
+    if out.len() > MAX_CELLS {
+        bail!("{} cells: at most {MAX_CELLS}", out.len());
+    }
+    Ok((nrows, ncols, out))
+}
+
+/// The caption band's height for a cell width.
+pub fn caption_scale(width: u32) -> u32 {
+    if width >= 320 {
+        2
+    } else {
+        1
+    }
+}
+
+pub fn caption_height(width: u32) -> u32 {
+    let s = caption_scale(width);
+    font::GLYPH_H * s + 6 * s
+}
+
+/// Lays the pictures out, `cols` a row, each with its caption under it.
+pub fn grid(pictures: &[(Picture, String)], cols: usize) -> Picture {
+    let (w, h) = (pictures[0].0.width, pictures[0].0.height);
+    let cap = caption_height(w);
+    let scale = caption_scale(w);
+    let rows = pictures.len().div_ceil(cols);
+    let (gw, gh) = (w * cols as u32, (h + cap) * rows as u32);
+    let mut rgb = vec![255u8; (gw * gh * 3) as usize];
+    for (k, (p, caption)) in pictures.iter().enumerate() {
+        let (cx, cy) = ((k % cols) as u32 * w, (k / cols) as u32 * (h + cap));
+        for y in 0..h {
+            let s = (y * w * 3) as usize;
+            let d = (((cy + y) * gw + cx) * 3) as usize;
+            rgb[d..d + (w * 3) as usize].copy_from_slice(&p.rgb[s..s + (w * 3) as usize]);
+        }
+        // The caption, centered, cut to the cell's width.
+        let room = (w.saturating_sub(2 * scale) / (font::ADVANCE * scale)) as usize;
+        let text: String = caption.chars().take(room.max(1)).collect();
+        let tw = font::text_width(&text, scale);
+        let tx = cx + w.saturating_sub(tw) / 2;
+        let ty = cy + h + 3 * scale;
+        // Clip the text to its own cell by drawing into the grid row only.
+        font::draw_text(&mut rgb, gw, gh, (tx, ty), &text, scale, [0, 0, 0]);
+    }
+    Picture {
+        width: gw,
+        height: gh,
+        rgb,
+    }
+}
+
+pub fn run(args: CompareArgs) -> Result<()> {
+    let src = std::fs::read(&args.scene)
+        .with_context(|| format!("cannot read {}", args.scene.display()))?;
+    let src = String::from_utf8_lossy(&src).into_owned();
+    let base = args
+        .scene
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
+    let name = args.scene.display().to_string();
+    let (_, cols, cells) = cells(&src, &args.vary)?;
+    let threads = args.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let options = RenderOptions {
+        width: args.size.width,
+        height: args.size.height,
+        threads,
+    };
+    let mut pictures = Vec::with_capacity(cells.len());
+    for cell in cells {
+        let scene = tiler_sdl::parse_str(&cell.text, &name, &base)
+            .map_err(|e| anyhow!("{}\n(with {})", e.render().trim_end(), cell.caption))?;
+        let renderer = Renderer::new(&scene, options).map_err(|e| anyhow!(e))?;
+        let picture = renderer
+            .render(&renderer.scene_camera())
+            .map_err(|e| anyhow!(e))
+            .with_context(|| format!("cannot render {}", cell.caption))?;
+        pictures.push((picture, cell.caption));
+    }
+    output::write_picture(&args.output, &grid(&pictures, cols))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_and_edits() {
+        assert_eq!(value_text("8x4"), "8 4");
+        assert_eq!(value_text("mix"), "mix");
+        assert_eq!(value_text("1x"), "1x");
+        let src = "! a scene\nsphere\n";
+        assert_eq!(
+            edit_scene(src, "shading", "flat").unwrap(),
+            "! a scene\nsphere\n\nshading flat\n"
+        );
+        assert_eq!(
+            edit_scene(src, "tessellation", "8x4").unwrap(),
+            "tessellation 8 4 ! a scene\nsphere\n"
+        );
+        assert!(edit_scene("tessellation 4 4 sphere", "tessellation", "8x4").is_err());
+        let m = "def cut { 30 } ! def cut { 1 }\nlight 0 5 0 1 1 1 spot 0 -1 0 use cut 8\n";
+        let e = edit_scene(m, "cut", "12").unwrap();
+        assert!(e.starts_with("def cut { 12 } ! def cut { 1 }"), "{e}");
+        let s = "light 0 5 0 1 1 1 spot 0 -1 0 30 8 ! spot 1 2 3 4 5\nspot 0 0 -1 45 2";
+        let e = edit_scene(s, "spot.cutoff", "12").unwrap();
+        assert_eq!(
+            e,
+            "light 0 5 0 1 1 1 spot 0 -1 0 12 8 ! spot 1 2 3 4 5\nspot 0 0 -1 12 2"
+        );
+        let e = edit_scene(s, "spot.5", "0").unwrap();
+        assert!(e.contains("30 0 !") && e.ends_with("45 0"), "{e}");
+        assert!(edit_scene(s, "spot.exponent", "0")
+            .unwrap()
+            .ends_with("45 0"));
+        assert!(edit_scene(s, "spot.size", "0").is_err());
+        assert!(edit_scene(s, "spott.cutoff", "0").is_err());
+        assert!(edit_scene(s, "attenuation.kc", "0").is_err());
+    }
+
+    #[test]
+    fn vary_parsing() {
+        let v = parse_vary("shading=flat, gouraud,phong").unwrap();
+        assert_eq!(v.statement, "shading");
+        assert_eq!(v.values, ["flat", "gouraud", "phong"]);
+        assert!(parse_vary("shading").is_err());
+        assert!(parse_vary("shading=flat,,phong").is_err());
+        assert!(parse_vary("=flat").is_err());
+    }
+
+    #[test]
+    fn cells_are_rows_by_columns() {
+        let a = parse_vary("shading=flat,phong").unwrap();
+        let b = parse_vary("tessellation=8x4,16x8,32x16").unwrap();
+        let (r, c, cells) = cells("sphere", &[a.clone(), b]).unwrap();
+        assert_eq!((r, c, cells.len()), (2, 3, 6));
+        assert_eq!(cells[1].caption, "shading=flat tessellation=16x8");
+        assert!(cells[1].text.starts_with("tessellation 16 8 sphere"));
+        assert!(cells[1].text.ends_with("shading flat\n"));
+        let (r, c, _) = super::cells("sphere", &[a]).unwrap();
+        assert_eq!((r, c), (1, 2));
+    }
+}

@@ -1,0 +1,190 @@
+//! `tiler compare`: the grid's size is cols·w × rows·(h + caption), each
+//! cell equals a separate `tiler render` of the scene with the statement
+//! set, and every cell has its caption. And the unit's figures in
+//! docs/unit-figures/ are in step with the code (one is re-rendered here
+//! with the command docs/unit.md shows beside it and compared byte for byte).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const TILER: &str = env!("CARGO_BIN_EXE_tiler");
+
+struct Png {
+    width: u32,
+    height: u32,
+    rgb: Vec<u8>,
+}
+
+fn read_png(path: &Path) -> Png {
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
+    ));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    buf.truncate(info.buffer_size());
+    Png {
+        width: info.width,
+        height: info.height,
+        rgb: buf,
+    }
+}
+
+/// The w×h block of `p` at (x, y).
+fn crop(p: &Png, x: u32, y: u32, w: u32, h: u32) -> Vec<u8> {
+    let mut out = Vec::new();
+    for row in y..y + h {
+        let s = ((row * p.width + x) * 3) as usize;
+        out.extend_from_slice(&p.rgb[s..s + (w * 3) as usize]);
+    }
+    out
+}
+
+fn tiler(args: &[&str]) {
+    let out = Command::new(TILER).args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "tiler {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tiler-compare-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const SCENE: &str = "! a lit sphere\n\
+    camera 12 9 15  0 0 0  0 1 0\n\
+    light 3 4 5 .8 .8 .8\n\
+    background 1 1 1\n\
+    ambient .2 .6 0 diffuse .8 .2 1 specular 1 1 1 specularExponent 20\n\
+    scale 4 4 4 sphere\n";
+
+#[test]
+fn grid_is_the_separate_renders_with_captions() {
+    let dir = temp_dir("grid");
+    let scene = dir.join("s.sdl");
+    std::fs::write(&scene, SCENE).unwrap();
+    let grid = dir.join("grid.png");
+    let (w, h) = (180u32, 40u32);
+    tiler(&[
+        "compare",
+        scene.to_str().unwrap(),
+        "--vary",
+        "shading=flat,phong",
+        "--vary",
+        "tessellation=8x4,16x8,32x16",
+        "-o",
+        grid.to_str().unwrap(),
+        "--size",
+        "180x40",
+        "--threads",
+        "2",
+    ]);
+    let g = read_png(&grid);
+    // Captions at scale 1 (cells narrower than 320): 7 + 6 pixels.
+    let cap = 13;
+    assert_eq!((g.width, g.height), (3 * w, 2 * (h + cap)));
+    let mut captions = Vec::new();
+    for (r, shading) in ["flat", "phong"].iter().enumerate() {
+        for (c, tess) in ["8 4", "16 8", "32 16"].iter().enumerate() {
+            // The rule compare documents: current state first, scene-wide last.
+            let text = format!("tessellation {tess} {SCENE}\nshading {shading}\n");
+            let one = dir.join(format!("cell{r}{c}.sdl"));
+            std::fs::write(&one, text).unwrap();
+            let png = dir.join(format!("cell{r}{c}.png"));
+            tiler(&[
+                "render",
+                one.to_str().unwrap(),
+                "-o",
+                png.to_str().unwrap(),
+                "--size",
+                "180x40",
+                "--threads",
+                "1",
+            ]);
+            let single = read_png(&png);
+            let (x, y) = (c as u32 * w, r as u32 * (h + cap));
+            assert!(
+                crop(&g, x, y, w, h) == single.rgb,
+                "cell ({r}, {c}) differs from its own render"
+            );
+            let band = crop(&g, x, y + h, w, cap);
+            assert!(
+                band.chunks(3).any(|p| p == [0, 0, 0]),
+                "cell ({r}, {c}) has a caption"
+            );
+            assert!(band
+                .chunks(3)
+                .all(|p| p == [0, 0, 0] || p == [255, 255, 255]));
+            captions.push(band);
+        }
+    }
+    // Each caption is different (their texts are).
+    for (i, a) in captions.iter().enumerate() {
+        assert!(
+            captions[i + 1..].iter().all(|b| b != a),
+            "caption {i} repeats"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_vary_is_an_error() {
+    let dir = temp_dir("bad");
+    let scene = dir.join("s.sdl");
+    std::fs::write(&scene, format!("tessellation 8 4 {SCENE}")).unwrap();
+    let run = |vary: &str| {
+        Command::new(TILER)
+            .args(["compare", scene.to_str().unwrap(), "--vary", vary])
+            .args(["-o", dir.join("x.png").to_str().unwrap(), "--size", "8x8"])
+            .output()
+            .unwrap()
+    };
+    // The scene sets tessellation itself: prepending it would be overridden.
+    let out = run("tessellation=4x4,8x8");
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("sets 'tessellation' itself"));
+    // A bad value is the SDL reader's error, naming the cell.
+    let out = run("shading=flat,shiny");
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("shading=shiny"));
+    assert!(!dir.join("x.png").exists(), "no picture on error");
+    let out = run("shading");
+    assert!(!out.status.success());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn unit_figure_is_in_step_with_the_code() {
+    // The command beside the Mach-band figure in docs/unit.md.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let figure = root.join("docs/unit-figures/mach-bands.png");
+    let dir = temp_dir("figure");
+    let out = dir.join("mach-bands.png");
+    tiler(&[
+        "compare",
+        root.join("docs/unit-figures/mach-bands.sdl")
+            .to_str()
+            .unwrap(),
+        "--vary",
+        "shape=sphere,buckyball",
+        "--vary",
+        "shading=flat,gouraud,phong",
+        "--size",
+        "240x180",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let want = std::fs::read(&figure).expect("the figure exists (scripts/unit-figures.sh)");
+    let got = std::fs::read(&out).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(
+        want == got,
+        "docs/unit-figures/mach-bands.png is out of date: run scripts/unit-figures.sh"
+    );
+}
