@@ -15,8 +15,10 @@ use std::path::{Path, PathBuf};
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use tiler_render::{Picture, RenderOptions, Renderer};
-use tiler_scene::camera_path::{view_angle_of, CameraPath, Orbit, Pose};
-use tiler_scene::{Camera, Projection, Scene};
+use tiler_scene::camera_path::{
+    automatic_depth_range, fit_depth_range, view_angle_of, CameraPath, Orbit, Pose,
+};
+use tiler_scene::Scene;
 
 use crate::cli::{parse_size, Size};
 use crate::output;
@@ -198,19 +200,6 @@ impl Flight {
     }
 }
 
-/// The camera an orbit flies: the scene's projection with near and far made
-/// to hold the sphere from the orbit's distance (the automatic camera's rule
-/// of scene-format.md).
-fn orbit_base(base: &Camera, orbit: &Orbit, radius: f64) -> Camera {
-    let mut cam = *base;
-    if let Projection::Perspective { near, far, .. } = &mut cam.projection {
-        let d = orbit.distance;
-        *near = (d - 1.1 * radius).max(0.001 * d);
-        *far = d + 1.1 * radius;
-    }
-    cam
-}
-
 fn load_scene(path: Option<&Path>) -> Result<Scene> {
     match path {
         Some(path) => tiler_sdl::load_file(path).map_err(|e| anyhow!("{}", e.render().trim_end())),
@@ -258,13 +247,14 @@ pub fn run(args: AnimateArgs) -> Result<()> {
         .context("cannot prepare the scene")?;
     let scene_camera = renderer.scene_camera();
     let aspect = args.size.width as f64 / args.size.height as f64;
-    let (flight, base) = match flight_path {
-        Some(p) => (Flight::Path(p), scene_camera),
+    // Near and far follow the eye where the scene leaves them automatic,
+    // and always on an orbit (it is not the scene's camera).
+    let (flight, depth) = match flight_path {
+        Some(p) => (Flight::Path(p), automatic_depth_range(&scene)),
         None => {
             let (center, radius) = scene.bounding_sphere();
             let orbit = Orbit::around(center, radius, view_angle_of(&scene_camera), aspect);
-            let base = orbit_base(&scene_camera, &orbit, radius);
-            (Flight::Orbit(orbit), base)
+            (Flight::Orbit(orbit), Some((center, radius)))
         }
     };
     let count = flight.frame_count(args.fps, args.duration);
@@ -292,7 +282,10 @@ pub fn run(args: AnimateArgs) -> Result<()> {
         bar.set_style(style);
     }
     let render = |k: usize| -> Result<Picture> {
-        let camera = flight.pose(k, count).apply(&base);
+        let mut camera = flight.pose(k, count).apply(&scene_camera);
+        if let Some((center, radius)) = depth {
+            fit_depth_range(&mut camera, center, radius);
+        }
         renderer
             .render(&camera)
             .map_err(|e| anyhow!(e))

@@ -20,8 +20,8 @@ use std::time::{Duration, Instant, SystemTime};
 use anyhow::{anyhow, Context, Result};
 use clap::Args;
 use tiler_render::{Picture, RenderOptions, Renderer};
-use tiler_scene::camera_path::{key_line, KeyFrame};
-use tiler_scene::{Camera, Scene};
+use tiler_scene::camera_path::{automatic_depth_range, fit_depth_range, key_line, KeyFrame};
+use tiler_scene::{Camera, DVec3, Scene};
 
 use crate::cli::{parse_size, Size};
 use crate::keys::{self, Action, Move};
@@ -62,6 +62,8 @@ pub struct Viewer {
     camera: Camera,
     /// Whether the camera has left the scene's own (a reload then keeps it).
     flown: bool,
+    /// The sphere near and far follow when the scene leaves them automatic.
+    depth_sphere: Option<(DVec3, f64)>,
     picture: Option<Picture>,
     /// The camera or scene changed since the last render attempt.
     stale: bool,
@@ -126,6 +128,7 @@ impl Viewer {
             .map_err(|e| anyhow!(e))
             .context("cannot prepare the scene")?;
         let camera = prepared.with_dependent(|_, r| r.scene_camera());
+        let depth_sphere = automatic_depth_range(prepared.borrow_owner());
         Ok(Viewer {
             scene_file,
             name,
@@ -133,6 +136,7 @@ impl Viewer {
             options,
             camera,
             flown: false,
+            depth_sphere,
             picture: None,
             stale: true,
             current: false,
@@ -174,6 +178,9 @@ impl Viewer {
     pub fn apply(&mut self, m: Move) {
         m.apply(&mut self.camera);
         self.camera.orthonormalize();
+        if let Some((center, radius)) = self.depth_sphere {
+            fit_depth_range(&mut self.camera, center, radius);
+        }
         self.flown = true;
         self.changed();
     }
@@ -266,6 +273,7 @@ impl Viewer {
         let result = load(Some(&file)).and_then(|s| prepare(s, self.options));
         Some(match result {
             Ok(p) => {
+                self.depth_sphere = automatic_depth_range(p.borrow_owner());
                 self.prepared = Some(p);
                 if !self.flown {
                     self.camera = self.scene_camera();
@@ -706,6 +714,32 @@ mod tests {
         assert!(!v.act(Action::Quit));
         v.reset();
         assert_eq!(v.camera().eye, start);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn near_and_far_follow_an_automatic_camera() {
+        let dir = temp("depth");
+        let file = dir.join("auto.sdl");
+        std::fs::write(&file, "cube\n").unwrap();
+        let options = RenderOptions {
+            width: 32,
+            height: 24,
+            threads: 1,
+        };
+        let mut v = Viewer::new(Some(file), options, dir.clone()).unwrap();
+        let near = |v: &Viewer| match v.camera().projection {
+            tiler_scene::Projection::Perspective { near, .. } => near,
+            _ => panic!("perspective expected"),
+        };
+        let before = near(&v);
+        v.apply(Move::Slide(0.0, 0.0, -1.0));
+        assert!((near(&v) - (before - 1.0)).abs() < 1e-9);
+        // A scene with its own camera keeps its near and far.
+        let mut w = viewer(&dir);
+        let before = near(&w);
+        w.apply(Move::Slide(0.0, 0.0, -1.0));
+        assert_eq!(near(&w), before);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -22,6 +22,7 @@
 //! bounding sphere, looking at its center.
 
 use crate::camera::{Camera, Projection};
+use crate::scene::{ProjectionSpec, Scene};
 use glam::{DMat3, DQuat, DVec3};
 use std::fmt;
 
@@ -329,6 +330,37 @@ fn catmull_rom(p0: DVec3, p1: DVec3, p2: DVec3, p3: DVec3, s: f64) -> DVec3 {
         + (3.0 * p1 - p0 - 3.0 * p2 + p3) * s3)
 }
 
+/// The sphere that near and far should follow as the camera flies: the
+/// scene's bounding sphere when its near and far are automatic (no `camera`
+/// statement and no near/far in `cameraShape`, scene-format.md), else `None`
+/// (the scene's own near and far stay).
+pub fn automatic_depth_range(scene: &Scene) -> Option<(DVec3, f64)> {
+    match scene.camera.projection {
+        ProjectionSpec::Perspective { near_far: None, .. } if scene.camera.set.is_none() => {
+            Some(scene.bounding_sphere())
+        }
+        _ => None,
+    }
+}
+
+/// Sets a perspective camera's near and far to hold the sphere from where
+/// the eye is now, by the automatic camera's rule of scene-format.md:
+/// near = max(d − 1.1r, 0.001d), far = d + 1.1r (d: eye to center). An
+/// orthographic camera is left alone.
+pub fn fit_depth_range(camera: &mut Camera, center: DVec3, radius: f64) {
+    if let Projection::Perspective { near, far, .. } = &mut camera.projection {
+        let d = (camera.eye - center).length();
+        let f = d + 1.1 * radius;
+        let mut n = (d - 1.1 * radius).max(0.001 * d);
+        if n.is_nan() || n <= 0.0 {
+            n = 0.001 * f;
+        }
+        if n > 0.0 && f > n && f.is_finite() {
+            (*near, *far) = (n, f);
+        }
+    }
+}
+
 /// A circle around a sphere, looking at its center, up = +y.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Orbit {
@@ -543,6 +575,43 @@ mod tests {
         c.yaw(180.0);
         assert!((path.sample(0.5).n - c.n).length() < 1e-9);
         assert!((path.sample(0.5).u - c.u).length() < 1e-9);
+    }
+
+    #[test]
+    fn depth_range_follows_the_eye() {
+        let mut scene = Scene::default();
+        assert!(automatic_depth_range(&scene).is_some());
+        let (c, r) = scene.bounding_sphere();
+        // At the automatic camera's eye it is that camera's near and far.
+        let auto = scene.camera(4.0 / 3.0);
+        let mut cam = auto;
+        fit_depth_range(&mut cam, c, r);
+        match (cam.projection, auto.projection) {
+            (
+                Projection::Perspective { near, far, .. },
+                Projection::Perspective {
+                    near: n0, far: f0, ..
+                },
+            ) => assert!((near - n0).abs() < 1e-12 && (far - f0).abs() < 1e-12),
+            _ => panic!("perspective expected"),
+        }
+        // Nearer, near and far come nearer; inside the sphere near stays > 0.
+        cam.eye = c + DVec3::new(0.0, 0.0, 3.0 * r);
+        fit_depth_range(&mut cam, c, r);
+        match cam.projection {
+            Projection::Perspective { near, far, .. } => {
+                assert!((near - 1.9 * r).abs() < 1e-12 && (far - 4.1 * r).abs() < 1e-12)
+            }
+            _ => panic!(),
+        }
+        cam.eye = c;
+        fit_depth_range(&mut cam, c, r);
+        match cam.projection {
+            Projection::Perspective { near, far, .. } => assert!(near > 0.0 && far > near),
+            _ => panic!(),
+        }
+        scene.camera.set = Some((DVec3::ONE, DVec3::ZERO, DVec3::Y));
+        assert!(automatic_depth_range(&scene).is_none());
     }
 
     #[test]
