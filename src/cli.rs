@@ -44,6 +44,35 @@ pub enum Command {
     Animate(crate::animate::AnimateArgs),
     /// Render a scene once per value of a statement, as a captioned grid.
     Compare(crate::compare::CompareArgs),
+    /// Take the lighting equation apart at one pixel of a rendered scene.
+    Probe(ProbeArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ProbeArgs {
+    /// The scene file (.sdl or .dat); without it, the built-in lit teapot.
+    pub scene: Option<PathBuf>,
+    /// The pixel, X,Y from the top-left corner of the picture.
+    #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
+    pub pixel: (u32, u32),
+    /// Picture size, WIDTHxHEIGHT (1 to 16384 a side).
+    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+    pub size: Size,
+    /// Worker threads [default: the number of CPUs].
+    #[arg(long, value_name = "N", value_parser = parse_threads)]
+    pub threads: Option<usize>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_pixel(text: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("expected a pixel X,Y such as 320,240, found '{text}'");
+    let (x, y) = text.split_once(',').ok_or_else(bad)?;
+    Ok((
+        x.trim().parse().map_err(|_| bad())?,
+        y.trim().parse().map_err(|_| bad())?,
+    ))
 }
 
 #[derive(Debug, Args)]
@@ -171,6 +200,7 @@ pub fn run() -> ExitCode {
         Command::View(args) => crate::window::run(args).map_err(Failure::from),
         Command::Animate(args) => crate::animate::run(args).map_err(Failure::from),
         Command::Compare(args) => crate::compare::run(args).map_err(Failure::from),
+        Command::Probe(args) => probe(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -232,6 +262,29 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
         .map_err(|e| anyhow!(e))
         .context("cannot render the scene")?;
     output::write_picture(&out, &picture)?;
+    Ok(())
+}
+
+fn probe(args: ProbeArgs) -> Result<(), Failure> {
+    let scene = load_scene(args.scene.as_deref())?;
+    let options = RenderOptions {
+        width: args.size.width,
+        height: args.size.height,
+        threads: args.threads.unwrap_or_else(default_threads),
+    };
+    let renderer = Renderer::new(&scene, options)
+        .map_err(|e| anyhow!(e))
+        .context("cannot prepare the scene")?;
+    let (x, y) = args.pixel;
+    let report = renderer
+        .probe(&renderer.scene_camera(), x, y)
+        .map_err(|e| anyhow!(e))
+        .context("cannot probe the scene")?;
+    if args.json {
+        println!("{}", report.to_json());
+    } else {
+        print!("{}", report.to_text());
+    }
     Ok(())
 }
 

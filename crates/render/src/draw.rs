@@ -21,6 +21,7 @@ use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex};
 use crate::fragment::{FragmentShadow, FragmentState};
 use crate::frame::StencilTile;
 use crate::framebuffer::{assemble, to_unorm8, TileBuffer};
+use crate::probe::Captured;
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::setup::snap_and_bound;
 use crate::raster::tile::fill_triangle;
@@ -230,6 +231,7 @@ fn assemble_chunk(
         };
         let info = PrimInfo {
             draw: draw_index,
+            triangle: (first + ti) as u32,
             back,
             flat: flat.to_array(),
         };
@@ -314,7 +316,8 @@ pub fn draw_frame(
     camera: &Camera,
     width: u32,
     height: u32,
-) -> (Vec<u8>, FrameStats) {
+    probe: Option<(u32, u32)>,
+) -> (Vec<u8>, FrameStats, Option<Captured>) {
     let mut stats = FrameStats::default();
     let clock = Instant::now();
     let frame = FrameState::new(scene, camera, width, height);
@@ -400,7 +403,7 @@ pub fn draw_frame(
     let bg = scene.settings.background;
     let clear = [to_unorm8(bg.x), to_unorm8(bg.y), to_unorm8(bg.z)];
     let tiles_x = tri_bins.tiles_x;
-    let tiles: Vec<TileBuffer> = (0..tri_bins.bins.len())
+    let tiles: Vec<(TileBuffer, Option<Captured>)> = (0..tri_bins.bins.len())
         .into_par_iter()
         .map(|k| {
             let (tx, ty) = (k as u32 % tiles_x, k as u32 / tiles_x);
@@ -413,14 +416,46 @@ pub fn draw_frame(
                 clear,
             );
             let mut stencil = shadows.stencil().then(|| StencilTile::new(&tile));
+            // The probed pixel, if in this tile: a primitive is the visible
+            // one there when it lowered the depth (it passed GL_LESS).
+            let probe_at = probe
+                .filter(|&(px, py)| {
+                    px >= x0 && py >= y0 && px < x0 + tile.width && py < y0 + tile.height
+                })
+                .map(|(px, py)| ((py - y0) * tile.width + (px - x0)) as usize);
+            let mut captured: Option<Captured> = None;
+            let mut watch =
+                |tile: &mut TileBuffer, info: &PrimInfo, fill: &mut dyn FnMut(&mut TileBuffer)| {
+                    let before = probe_at.map(|i| tile.depth[i]);
+                    fill(tile);
+                    if let (Some(i), Some(b)) = (probe_at, before) {
+                        if tile.depth[i] != b {
+                            match &mut captured {
+                                Some(c) if draws[info.draw as usize].shadow_of.is_some() => {
+                                    c.projected_shadow = true
+                                }
+                                _ => {
+                                    captured = Some(Captured {
+                                        draw: info.draw,
+                                        triangle: info.triangle,
+                                        back: info.back,
+                                        projected_shadow: false,
+                                    })
+                                }
+                            }
+                        }
+                    }
+                };
             for &i in &tri_bins.bins[k] {
                 let t = &tris[i as usize];
                 let d = &draws[t.info.draw as usize];
                 match (&mut stencil, d.shadow_of) {
-                    (None, _) => fill_one(&mut tile, t, d, &planes),
+                    (None, _) => watch(&mut tile, &t.info, &mut |tile| {
+                        fill_one(tile, t, d, &planes)
+                    }),
                     (Some(s), None) => {
                         s.record(&mut tile, t.bbox, d.stencil_id, |tile| {
-                            fill_one(tile, t, d, &planes)
+                            watch(tile, &t.info, &mut |tile| fill_one(tile, t, d, &planes))
                         });
                     }
                     (Some(_), Some(_)) => {} // after the lines
@@ -430,10 +465,10 @@ pub fn draw_frame(
                 let l = &lines[i as usize];
                 let d = &draws[l.info.draw as usize];
                 match &mut stencil {
-                    None => line_one(&mut tile, l, d),
-                    Some(s) => {
-                        s.record(&mut tile, l.bbox, d.stencil_id, |tile| line_one(tile, l, d))
-                    }
+                    None => watch(&mut tile, &l.info, &mut |tile| line_one(tile, l, d)),
+                    Some(s) => s.record(&mut tile, l.bbox, d.stencil_id, |tile| {
+                        watch(tile, &l.info, &mut |tile| line_one(tile, l, d))
+                    }),
                 }
             }
             if let Some(s) = &mut stencil {
@@ -441,17 +476,21 @@ pub fn draw_frame(
                     let t = &tris[i as usize];
                     let d = &draws[t.info.draw as usize];
                     if let Some(id) = d.shadow_of {
-                        s.stenciled(&mut tile, t.bbox, id, |tile| fill_one(tile, t, d, &planes));
+                        s.stenciled(&mut tile, t.bbox, id, |tile| {
+                            watch(tile, &t.info, &mut |tile| fill_one(tile, t, d, &planes))
+                        });
                     }
                 }
                 s.finish(&mut tile);
             }
-            tile
+            (tile, captured)
         })
         .collect();
+    let captured = tiles.iter().find_map(|(_, c)| *c);
+    let tiles: Vec<TileBuffer> = tiles.into_iter().map(|(t, _)| t).collect();
     let rgb = assemble(width, height, &tiles);
     stats.raster_ms = ms_since(clock) - stats.vertex_ms - stats.assembly_ms - stats.binning_ms;
-    (rgb, stats)
+    (rgb, stats, captured)
 }
 
 /// Fills one triangle of a draw into a tile (textured or not).

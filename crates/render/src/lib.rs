@@ -10,6 +10,7 @@ pub mod fragment;
 pub mod frame;
 pub mod framebuffer;
 pub mod lighting;
+pub mod probe;
 pub mod raster;
 pub mod shadow;
 pub mod state;
@@ -80,6 +81,8 @@ pub enum RenderError {
     Threads(usize, String),
     #[error("{0}")]
     Unsupported(String),
+    #[error("pixel {0},{1} is outside the {2}x{3} picture")]
+    OutsidePicture(u32, u32, u32, u32),
 }
 
 /// A scene prepared for drawing: everything that does not depend on the
@@ -151,7 +154,7 @@ impl<'a> Renderer<'a> {
     /// Renders one frame and says where its time went.
     pub fn render_with_stats(&self, camera: &Camera) -> Result<(Picture, FrameStats), RenderError> {
         let RenderOptions { width, height, .. } = self.options;
-        let (rgb, stats) = self.pool.install(|| {
+        let (rgb, stats, _) = self.pool.install(|| {
             draw::draw_frame(
                 self.scene,
                 &self.textures,
@@ -159,9 +162,47 @@ impl<'a> Renderer<'a> {
                 camera,
                 width,
                 height,
+                None,
             )
         });
         Ok((Picture { width, height, rgb }, stats))
+    }
+
+    /// Renders one frame and takes the lighting equation apart at pixel
+    /// (x, y) (x right, y down from the top-left corner): what `tiler probe`
+    /// prints.
+    pub fn probe(&self, camera: &Camera, x: u32, y: u32) -> Result<probe::Probe, RenderError> {
+        let RenderOptions { width, height, .. } = self.options;
+        if x >= width || y >= height {
+            return Err(RenderError::OutsidePicture(x, y, width, height));
+        }
+        let (rgb, _, captured) = self.pool.install(|| {
+            draw::draw_frame(
+                self.scene,
+                &self.textures,
+                &self.shadows,
+                camera,
+                width,
+                height,
+                Some((x, y)),
+            )
+        });
+        let picture = Picture { width, height, rgb };
+        let frame_shadows = self
+            .shadows
+            .buffers
+            .as_ref()
+            .map(|b| b.for_frame(camera.eye_from_world().inverse()));
+        Ok(probe::explain(
+            self.scene,
+            camera,
+            width,
+            height,
+            (x, y),
+            picture.pixel(x, y),
+            captured,
+            frame_shadows.as_ref(),
+        ))
     }
 }
 

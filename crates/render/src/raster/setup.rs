@@ -55,6 +55,8 @@ pub struct RasterTri {
 pub struct PrimInfo {
     /// The draw (shape) it belongs to.
     pub draw: u32,
+    /// The index of the mesh triangle it came from.
+    pub triangle: u32,
     /// Seen from behind (clockwise on screen).
     pub back: bool,
     /// The provoking vertex's color, for flat shading.

@@ -1,0 +1,531 @@
+//! `probe`: the lighting equation taken apart at one pixel.
+//!
+//! The frame is drawn by the same pipeline as every other frame; the tile
+//! holding the probed pixel also records the fragment that finally won the
+//! depth test there (its draw, its mesh triangle, its side). This module
+//! then explains that fragment: the triangle's three vertices through the
+//! vertex stage again, the perspective-correct weights of the pixel in the
+//! triangle, and for the point(s) where the equation was evaluated — the
+//! pixel's own point under Phong, the provoking vertex under flat shading,
+//! the three vertices under Gouraud — the unit's vectors m, s, v, h, r and
+//! every term of the equation per light and per channel.
+
+use std::fmt::Write as _;
+
+use glam::{Mat3, Vec2, Vec3, Vec4};
+use tiler_scene::{Camera, Material, Mesh, Scene, ShadeModel};
+
+use crate::lighting::{base_color, clamp_color, light_terms};
+use crate::shadow::FrameShadows;
+use crate::state::{FrameState, LightingState};
+use crate::vertex::{transform_vertices, EyeVertex};
+
+/// What the tile stage recorded at the probed pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Captured {
+    pub draw: u32,
+    pub triangle: u32,
+    pub back: bool,
+    /// A projected-shadow polygon was drawn over it.
+    pub projected_shadow: bool,
+}
+
+/// One light's part of the equation at one point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightReport {
+    pub index: usize,
+    /// Unit vector to the light.
+    pub s: Vec3,
+    /// Halfway vector normalize(s + v) (Blinn) and mirror direction
+    /// −s + 2(s·m)m (the unit's r).
+    pub h: Vec3,
+    pub r: Vec3,
+    pub lambert: f32,
+    /// phong^f as the specular model computes it (0 where s·m ≤ 0).
+    pub phong_f: f32,
+    pub attenuation: f32,
+    pub spot: f32,
+    /// `None` without shadows; else the fraction of this light that reaches
+    /// the pixel's point (1 lit, 0 in shadow; between with `shadowSoftness`).
+    pub visibility: Option<f32>,
+    pub ambient: Vec3,
+    pub diffuse: Vec3,
+    pub specular: Vec3,
+}
+
+/// The equation at one point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LitPoint {
+    /// "pixel", "provoking vertex", "vertex 0"…
+    pub label: String,
+    pub pos_eye: Vec3,
+    /// The unit normal used (reversed for a back face under two-sided lighting).
+    pub m: Vec3,
+    /// The unit vector to the viewer.
+    pub v: Vec3,
+    pub emission: Vec3,
+    /// ambient · globalAmbient.
+    pub global_ambient: Vec3,
+    pub lights: Vec<LightReport>,
+    /// emission + global ambient + Σ lights, unclamped.
+    pub sum: Vec3,
+    /// The sum clamped to [0, 1] (OpenGL).
+    pub clamped: Vec3,
+}
+
+/// Everything `tiler probe` says about a pixel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probe {
+    pub pixel: (u32, u32),
+    /// What the frame shows there.
+    pub rendered: [u8; 3],
+    pub hit: Option<ProbeHit>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProbeHit {
+    pub shape: usize,
+    pub shape_name: String,
+    pub origin: String,
+    pub triangle: u32,
+    pub vertices: [u32; 3],
+    pub back_face: bool,
+    pub shade_model: ShadeModel,
+    /// Perspective-correct weights of the pixel's point in the triangle.
+    pub weights: [f32; 3],
+    pub point_eye: Vec3,
+    pub point_world: Vec3,
+    pub texcoord: Vec2,
+    /// Clamped vertex colors of the face's side (flat and Gouraud).
+    pub vertex_colors: [Vec3; 3],
+    /// Where the equation was evaluated.
+    pub lit: Vec<LitPoint>,
+    /// Σ weights · vertex colors (Gouraud), the provoking vertex's color
+    /// (flat), or the clamped sum at the pixel (Phong), with each light
+    /// gated by its shadow: what the equation predicts for the pixel before
+    /// texturing.
+    pub predicted: Vec3,
+    /// A projected shadow covers the point: every light's diffuse and
+    /// specular are removed (their ambient terms stay).
+    pub projected_shadow: bool,
+    /// The shape is textured: the rendered pixel combines `predicted` with
+    /// the texture by the texture mode.
+    pub textured: bool,
+}
+
+fn lit_point(
+    label: String,
+    lighting: &LightingState,
+    material: &Material,
+    pos: Vec4,
+    m: Vec3,
+    visibility: &[Option<f32>],
+) -> LitPoint {
+    let p = if pos.w != 0.0 {
+        pos.truncate() / pos.w
+    } else {
+        pos.truncate()
+    };
+    let v = if lighting.local_viewer {
+        (-p).normalize_or_zero()
+    } else {
+        Vec3::Z
+    };
+    let mut sum = base_color(lighting, material);
+    let mut lights = Vec::new();
+    for (index, light) in lighting.lights.iter().enumerate() {
+        let t = light_terms(lighting, light, material, pos, m);
+        let vis = visibility.get(index).copied().flatten();
+        let k = vis.unwrap_or(1.0);
+        sum += t.ambient + (t.diffuse + t.specular) * k;
+        lights.push(LightReport {
+            index,
+            s: t.s,
+            h: (t.s + v).normalize_or_zero(),
+            r: -t.s + 2.0 * t.s.dot(m) * m,
+            lambert: t.lambert,
+            phong_f: t.specular_power,
+            attenuation: t.attenuation,
+            spot: t.spot,
+            visibility: vis,
+            ambient: t.ambient,
+            diffuse: t.diffuse * k,
+            specular: t.specular * k,
+        });
+    }
+    LitPoint {
+        label,
+        pos_eye: p,
+        m,
+        v,
+        emission: material.emission,
+        global_ambient: material.ambient * lighting.global_ambient,
+        lights,
+        sum,
+        clamped: clamp_color(sum),
+    }
+}
+
+/// Perspective-correct weights of the image point (x, y) (pixel units,
+/// y down) in the triangle with clip-space corners `p`.
+fn weights(p: [Vec4; 3], x: f32, y: f32, width: u32, height: u32) -> [f32; 3] {
+    let xn = 2.0 * x / width as f32 - 1.0;
+    let yn = 1.0 - 2.0 * y / height as f32;
+    let m = Mat3::from_cols(
+        Vec3::new(p[0].x, p[0].y, p[0].w),
+        Vec3::new(p[1].x, p[1].y, p[1].w),
+        Vec3::new(p[2].x, p[2].y, p[2].w),
+    );
+    if m.determinant() == 0.0 {
+        return [1.0 / 3.0; 3];
+    }
+    let b = m.inverse() * Vec3::new(xn, yn, 1.0);
+    let s = b.x + b.y + b.z;
+    if s == 0.0 {
+        return [1.0 / 3.0; 3];
+    }
+    [b.x / s, b.y / s, b.z / s]
+}
+
+/// Explains the captured fragment at `pixel`.
+#[allow(clippy::too_many_arguments)]
+pub fn explain(
+    scene: &Scene,
+    camera: &Camera,
+    width: u32,
+    height: u32,
+    pixel: (u32, u32),
+    rendered: [u8; 3],
+    captured: Option<Captured>,
+    shadows: Option<&FrameShadows>,
+) -> Probe {
+    let hit = captured.and_then(|c| explain_hit(scene, camera, width, height, pixel, c, shadows));
+    Probe {
+        pixel,
+        rendered,
+        hit,
+    }
+}
+
+fn explain_hit(
+    scene: &Scene,
+    camera: &Camera,
+    width: u32,
+    height: u32,
+    pixel: (u32, u32),
+    c: Captured,
+    shadows: Option<&FrameShadows>,
+) -> Option<ProbeHit> {
+    let shape = scene.shapes.get(c.draw as usize)?;
+    let tri = *shape.mesh.triangles.get(c.triangle as usize)?;
+    let frame = FrameState::new(scene, camera, width, height);
+    let eye_from_object =
+        (frame.eye_from_world.as_dmat4() * shape.world_from_object.as_dmat4()).as_mat4();
+    // The three corners through the vertex stage again, unlit.
+    let corners = Mesh {
+        positions: tri
+            .iter()
+            .map(|&i| shape.mesh.positions[i as usize])
+            .collect(),
+        normals: tri
+            .iter()
+            .map(|&i| shape.mesh.normals[i as usize])
+            .collect(),
+        texcoords: tri
+            .iter()
+            .map(|&i| shape.mesh.texcoords[i as usize])
+            .collect(),
+        triangles: vec![[0, 1, 2]],
+    };
+    let ev: Vec<EyeVertex> =
+        transform_vertices(&corners, eye_from_object, frame.clip_from_eye, None);
+    let b = weights(
+        [ev[0].pos_clip, ev[1].pos_clip, ev[2].pos_clip],
+        pixel.0 as f32 + 0.5,
+        pixel.1 as f32 + 0.5,
+        width,
+        height,
+    );
+    let mix4 =
+        |f: &dyn Fn(&EyeVertex) -> Vec4| f(&ev[0]) * b[0] + f(&ev[1]) * b[1] + f(&ev[2]) * b[2];
+    let pos = mix4(&|e| e.pos_eye);
+    let normal = mix4(&|e| e.normal_eye.extend(0.0))
+        .truncate()
+        .normalize_or_zero();
+    let texcoord = ev[0].texcoord * b[0] + ev[1].texcoord * b[1] + ev[2].texcoord * b[2];
+    let settings = &scene.settings;
+    let flip = c.back && settings.two_sided;
+    let material = if flip {
+        &shape.material.back
+    } else {
+        &shape.material.front
+    };
+    let side = |m: Vec3| if flip { -m } else { m };
+    let lighting = &frame.lighting;
+    let shade_model = settings.shade_model;
+    // Each light's visibility at the pixel's point gates it everywhere the
+    // equation is evaluated for this pixel (per pixel, as the renderer does).
+    let point = if pos.w != 0.0 {
+        pos.truncate() / pos.w
+    } else {
+        pos.truncate()
+    };
+    let visibility: Vec<Option<f32>> = (0..lighting.lights.len())
+        .map(|i| {
+            if c.projected_shadow {
+                Some(0.0)
+            } else {
+                shadows.map(|f| f.visibility(i, point))
+            }
+        })
+        .collect();
+    let vertex_point = |k: usize, label: String| {
+        lit_point(
+            label,
+            lighting,
+            material,
+            ev[k].pos_eye,
+            side(ev[k].normal_eye),
+            &visibility,
+        )
+    };
+    let vertex_colors = [0, 1, 2].map(|k| vertex_point(k, String::new()).clamped);
+    let (lit, predicted) = match shade_model {
+        ShadeModel::Phong => {
+            let p = lit_point(
+                "pixel".into(),
+                lighting,
+                material,
+                pos,
+                side(normal),
+                &visibility,
+            );
+            let predicted = p.clamped;
+            (vec![p], predicted)
+        }
+        ShadeModel::Flat => {
+            let p = vertex_point(2, "provoking vertex (the last)".into());
+            let predicted = p.clamped;
+            (vec![p], predicted)
+        }
+        ShadeModel::Gouraud => {
+            let pts: Vec<LitPoint> = (0..3)
+                .map(|k| vertex_point(k, format!("vertex {k}")))
+                .collect();
+            let predicted = pts[0].clamped * b[0] + pts[1].clamped * b[1] + pts[2].clamped * b[2];
+            (pts, predicted)
+        }
+    };
+    let world = shape.world_from_object.as_dmat4()
+        * ((shape.mesh.positions[tri[0] as usize] * b[0]
+            + shape.mesh.positions[tri[1] as usize] * b[1]
+            + shape.mesh.positions[tri[2] as usize] * b[2])
+            .as_dvec4());
+    let point_world = if world.w != 0.0 {
+        (world.truncate() / world.w).as_vec3()
+    } else {
+        world.truncate().as_vec3()
+    };
+    Some(ProbeHit {
+        shape: c.draw as usize,
+        shape_name: shape.name.clone(),
+        origin: shape.origin.clone(),
+        triangle: c.triangle,
+        vertices: tri,
+        back_face: c.back,
+        shade_model,
+        weights: b,
+        point_eye: point,
+        point_world,
+        texcoord,
+        vertex_colors,
+        lit,
+        predicted,
+        projected_shadow: c.projected_shadow,
+        textured: shape.texturing.texture.is_some()
+            || shape.texturing.env_map.is_some()
+            || shape.texturing.bump_map.is_some(),
+    })
+}
+
+fn to8(c: f32) -> u8 {
+    crate::framebuffer::to_unorm8(c)
+}
+
+fn v3(v: Vec3) -> String {
+    format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z)
+}
+
+/// A JSON number (null when not finite).
+fn jf(x: f32) -> String {
+    if x.is_finite() {
+        x.to_string()
+    } else {
+        "null".into()
+    }
+}
+
+fn j3(v: Vec3) -> String {
+    format!("[{},{},{}]", jf(v.x), jf(v.y), jf(v.z))
+}
+
+fn jstr(s: &str) -> String {
+    let mut out = String::from("\"");
+    for ch in s.chars() {
+        match ch {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => {
+                let _ = write!(out, "\\u{:04x}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+impl Probe {
+    /// The report as text, one fact a line.
+    pub fn to_text(&self) -> String {
+        let mut o = String::new();
+        let (x, y) = self.pixel;
+        let r = self.rendered;
+        let _ = writeln!(
+            o,
+            "pixel {x},{y}: rendered rgb ({}, {}, {})",
+            r[0], r[1], r[2]
+        );
+        let Some(h) = &self.hit else {
+            let _ = writeln!(o, "background: no surface is seen through this pixel");
+            return o;
+        };
+        let _ = writeln!(
+            o,
+            "shape {} `{}` ({}), triangle {} (vertices {:?}), {} face",
+            h.shape,
+            h.shape_name,
+            h.origin,
+            h.triangle,
+            h.vertices,
+            if h.back_face { "back" } else { "front" }
+        );
+        let _ = writeln!(
+            o,
+            "point: eye {}  world {}  texture (s, t) = ({:.4}, {:.4})",
+            v3(h.point_eye),
+            v3(h.point_world),
+            h.texcoord.x,
+            h.texcoord.y
+        );
+        let _ = writeln!(
+            o,
+            "shading {:?}; weights of the pixel in the triangle {:.4} {:.4} {:.4}",
+            h.shade_model, h.weights[0], h.weights[1], h.weights[2]
+        );
+        if h.shade_model != ShadeModel::Phong {
+            for (k, c) in h.vertex_colors.iter().enumerate() {
+                let _ = writeln!(o, "  vertex {k} color {}", v3(*c));
+            }
+        }
+        for p in &h.lit {
+            let _ = writeln!(
+                o,
+                "at the {}: position {}  m {}  v {}",
+                p.label,
+                v3(p.pos_eye),
+                v3(p.m),
+                v3(p.v)
+            );
+            let _ = writeln!(o, "  emission            {}", v3(p.emission));
+            let _ = writeln!(o, "  ambient·global      {}", v3(p.global_ambient));
+            for l in &p.lights {
+                let _ = writeln!(
+                    o,
+                    "  light {}: s {}  h {}  r {}",
+                    l.index,
+                    v3(l.s),
+                    v3(l.h),
+                    v3(l.r)
+                );
+                let shadow = match l.visibility {
+                    None => "no shadows".to_string(),
+                    Some(v) if v >= 1.0 => "lit (shadow test passed)".to_string(),
+                    Some(v) if v <= 0.0 => "in shadow: diffuse and specular removed".to_string(),
+                    Some(v) => format!("{:.0}% lit (percentage-closer filtering)", v * 100.0),
+                };
+                let _ = writeln!(
+                    o,
+                    "    lambert {:.4}  phong^f {:.4}  attenuation {:.4}  spot {:.4}  ({shadow})",
+                    l.lambert, l.phong_f, l.attenuation, l.spot
+                );
+                let _ = writeln!(o, "    ambient  {}", v3(l.ambient));
+                let _ = writeln!(o, "    diffuse  {}", v3(l.diffuse));
+                let _ = writeln!(o, "    specular {}", v3(l.specular));
+            }
+            let _ = writeln!(o, "  sum {}  clamped {}", v3(p.sum), v3(p.clamped));
+        }
+        if h.projected_shadow {
+            let _ = writeln!(
+                o,
+                "in a projected shadow: drawn again with ambient light only"
+            );
+        }
+        let note = if h.textured {
+            " (textured: the texture mode combines the texture with this color)"
+        } else {
+            ""
+        };
+        let p = h.predicted;
+        let _ = writeln!(
+            o,
+            "predicted by the equation {} = 8 bits ({}, {}, {}); rendered ({}, {}, {}){note}",
+            v3(p),
+            to8(p.x),
+            to8(p.y),
+            to8(p.z),
+            r[0],
+            r[1],
+            r[2]
+        );
+        o
+    }
+
+    /// The report as one JSON object.
+    pub fn to_json(&self) -> String {
+        let mut o = String::new();
+        let r = self.rendered;
+        let _ = write!(
+            o,
+            "{{\"pixel\":[{},{}],\"rendered\":[{},{},{}],\"hit\":",
+            self.pixel.0, self.pixel.1, r[0], r[1], r[2]
+        );
+        match &self.hit {
+            None => o.push_str("null"),
+            Some(h) => {
+                let _ = write!(o, "{{\"shape\":{},\"shape_name\":{},\"origin\":{},\"triangle\":{},\"vertices\":[{},{},{}],\"back_face\":{},\"shading\":{},\"weights\":[{},{},{}],\"point_eye\":{},\"point_world\":{},\"texcoord\":[{},{}],\"vertex_colors\":[{},{},{}],\"predicted\":{},\"projected_shadow\":{},\"textured\":{},\"lit\":[",
+                    h.shape, jstr(&h.shape_name), jstr(&h.origin), h.triangle, h.vertices[0], h.vertices[1], h.vertices[2], h.back_face, jstr(&format!("{:?}", h.shade_model).to_lowercase()), jf(h.weights[0]), jf(h.weights[1]), jf(h.weights[2]), j3(h.point_eye), j3(h.point_world), jf(h.texcoord.x), jf(h.texcoord.y), j3(h.vertex_colors[0]), j3(h.vertex_colors[1]), j3(h.vertex_colors[2]), j3(h.predicted), h.projected_shadow, h.textured);
+                for (i, p) in h.lit.iter().enumerate() {
+                    if i > 0 {
+                        o.push(',');
+                    }
+                    let _ = write!(o, "{{\"at\":{},\"position\":{},\"m\":{},\"v\":{},\"emission\":{},\"global_ambient\":{},\"sum\":{},\"clamped\":{},\"lights\":[", jstr(&p.label), j3(p.pos_eye), j3(p.m), j3(p.v), j3(p.emission), j3(p.global_ambient), j3(p.sum), j3(p.clamped));
+                    for (k, l) in p.lights.iter().enumerate() {
+                        if k > 0 {
+                            o.push(',');
+                        }
+                        let shadow = match l.visibility {
+                            None => "null".to_string(),
+                            Some(v) => jf(v),
+                        };
+                        let _ = write!(o, "{{\"light\":{},\"s\":{},\"h\":{},\"r\":{},\"lambert\":{},\"phong_f\":{},\"attenuation\":{},\"spot\":{},\"visibility\":{},\"ambient\":{},\"diffuse\":{},\"specular\":{}}}", l.index, j3(l.s), j3(l.h), j3(l.r), jf(l.lambert), jf(l.phong_f), jf(l.attenuation), jf(l.spot), shadow, j3(l.ambient), j3(l.diffuse), j3(l.specular));
+                    }
+                    o.push_str("]}");
+                }
+                o.push_str("]}");
+            }
+        }
+        o.push('}');
+        o
+    }
+}

@@ -1,0 +1,181 @@
+//! `probe`'s account of a pixel adds up to the pixel tiler rendered there:
+//! the sum of the equation's terms (Phong), the weighted vertex colors
+//! (Gouraud) or the provoking vertex's color (flat), each light gated by
+//! its shadow, within 1/255 per channel.
+
+use std::path::Path;
+
+use tiler_render::{RenderOptions, Renderer};
+
+const LIT: &str = "
+camera 3 2.5 4 0 0 0 0 1 0
+cameraShape 35 1 20
+background .1 .1 .1
+globalAmbient .15 .1 .1
+light 4 5 3 .8 .8 .7
+light -3 2 -1 .2 .3 .6
+lightAmbient .05 .05 .1
+spot 3 -2 1 25 8
+attenuation 1 .05 .01
+materialFace front
+ambient .3 .1 .1 diffuse .8 .3 .2 specular .7 .7 .7 specularExponent 30
+materialFace back
+diffuse .2 .7 .3
+materialFace both
+push translate -0.8 0 0 sphere pop
+push translate 0.9 -0.2 0.2 scale .6 .6 .6 teapot pop
+push translate 0 -1 0 rotate -90 1 0 0 scale 3 3 1 square pop
+";
+
+fn check(source: &str, extra: &str, (w, h): (u32, u32), step: usize) -> usize {
+    let text = format!("{source}\n{extra}\n");
+    let scene = tiler_sdl::parse_str(&text, "probe-test.sdl", Path::new(".")).unwrap();
+    let renderer = Renderer::new(
+        &scene,
+        RenderOptions {
+            width: w,
+            height: h,
+            threads: 2,
+        },
+    )
+    .unwrap();
+    let camera = renderer.scene_camera();
+    let picture = renderer.render(&camera).unwrap();
+    let mut hits = 0;
+    for y in (0..h).step_by(step) {
+        for x in (0..w).step_by(step) {
+            let p = renderer.probe(&camera, x, y).unwrap();
+            assert_eq!(
+                p.rendered,
+                picture.pixel(x, y),
+                "probe frame differs at {x},{y}"
+            );
+            let Some(hit) = &p.hit else { continue };
+            hits += 1;
+            let predicted = hit
+                .predicted
+                .to_array()
+                .map(|c| (c.clamp(0.0, 1.0) * 255.0 + 0.5) as i32);
+            for c in 0..3 {
+                assert!(
+                    (predicted[c] - p.rendered[c] as i32).abs() <= 1,
+                    "{extra}: pixel {x},{y}: predicted {predicted:?}, rendered {:?}\n{}",
+                    p.rendered,
+                    p.to_text()
+                );
+            }
+        }
+    }
+    hits
+}
+
+#[test]
+fn probe_adds_up_under_flat_gouraud_and_phong() {
+    for shading in ["flat", "gouraud", "phong"] {
+        for two in ["F", "T"] {
+            let hits = check(
+                LIT,
+                &format!("shading {shading}\ntwoSided {two}"),
+                (96, 72),
+                3,
+            );
+            assert!(hits > 300, "{shading}: only {hits} pixels hit");
+        }
+    }
+}
+
+#[test]
+fn probe_adds_up_with_local_viewer_and_mirror_specular() {
+    let hits = check(
+        LIT,
+        "shading phong\nlocalViewer T\nspecularModel mirror",
+        (96, 72),
+        3,
+    );
+    assert!(hits > 300);
+    let hits = check(
+        LIT,
+        "shading gouraud\nlocalViewer T\nspecularModel mirror",
+        (96, 72),
+        3,
+    );
+    assert!(hits > 300);
+}
+
+#[test]
+fn probe_adds_up_with_shadow_buffers() {
+    for shading in ["phong", "gouraud", "flat"] {
+        let hits = check(
+            LIT,
+            &format!("shading {shading}\nshadows buffer\nshadowBufferSize 512"),
+            (96, 72),
+            3,
+        );
+        assert!(hits > 300, "{shading}: only {hits} pixels hit");
+    }
+}
+
+#[test]
+fn probe_sees_projected_shadows() {
+    let scene = "
+camera 0 4 6 0 0 0 0 1 0
+background 0 0 0
+globalAmbient .2 .2 .2
+light 1 6 2 1 1 1
+lightAmbient .1 .1 .1
+shadows projected
+diffuse .9 .9 .9
+shadowReceiver
+push rotate -90 1 0 0 scale 4 4 1 square pop
+push translate 0 1 0 scale .6 .6 .6 cube pop
+";
+    for shading in ["gouraud", "phong"] {
+        let hits = check(scene, &format!("shading {shading}"), (96, 72), 2);
+        assert!(hits > 500, "{shading}: only {hits} pixels hit");
+    }
+    // The point under the cube is reported as in a projected shadow.
+    let text = format!("{scene}\nshading phong\n");
+    let s = tiler_sdl::parse_str(&text, "p.sdl", Path::new(".")).unwrap();
+    let r = Renderer::new(
+        &s,
+        RenderOptions {
+            width: 96,
+            height: 72,
+            threads: 1,
+        },
+    )
+    .unwrap();
+    let cam = r.scene_camera();
+    let mut shadowed = 0;
+    for y in (0..72).step_by(2) {
+        for x in (0..96).step_by(2) {
+            if let Some(h) = r.probe(&cam, x, y).unwrap().hit {
+                shadowed += usize::from(h.projected_shadow);
+            }
+        }
+    }
+    assert!(shadowed > 10, "no pixel reported in a projected shadow");
+}
+
+#[test]
+fn probe_reports_background_and_json() {
+    let scene = tiler_sdl::parse_str(LIT, "p.sdl", Path::new(".")).unwrap();
+    let r = Renderer::new(
+        &scene,
+        RenderOptions {
+            width: 64,
+            height: 48,
+            threads: 1,
+        },
+    )
+    .unwrap();
+    let cam = r.scene_camera();
+    let corner = r.probe(&cam, 0, 0).unwrap();
+    assert!(corner.hit.is_none());
+    assert!(corner.to_text().contains("background"));
+    let center = r.probe(&cam, 40, 24).unwrap();
+    let json = center.to_json();
+    let v: serde_json::Value = serde_json::from_str(&json).expect("valid JSON");
+    assert!(v["hit"]["lit"][0]["lights"].as_array().unwrap().len() == 2);
+    assert!(r.probe(&cam, 64, 0).is_err());
+}
