@@ -19,7 +19,11 @@
 //! Lookups are nearest; beside a map or beyond its far plane is lit. With
 //! `shadowSoftness k` the test is done on the (2k+1)² texels around the
 //! nearest one (percentage-closer filtering; texels outside the map count
-//! as lit) and the visibility is the lit fraction.
+//! as lit) and the visibility is the lit fraction. A neighbour d texels
+//! away (Chebyshev distance) is tested with the bias grown by
+//! [`PCF_SLOPE`]·d texel widths (the texel's size in world units at the
+//! point's depth), so that a surface tilted up to ~63° from the light does
+//! not shadow itself through the wider kernel.
 //!
 //! The maps depend on the scene only, never on the camera: [`ShadowBuffers`]
 //! is built once per [`crate::Renderer`]; [`FrameShadows`] carries them into
@@ -41,6 +45,9 @@ const CHUNK: usize = 4096;
 /// A spotlight wider than this gets six maps.
 pub const MAX_SPOT_CUTOFF: f32 = 80.0;
 
+/// Bias growth of a PCF sample per texel of offset, in texel widths.
+pub const PCF_SLOPE: f32 = 2.0;
+
 /// One depth map and the light camera it was rendered through.
 #[derive(Clone, Debug)]
 pub struct ShadowMap {
@@ -49,6 +56,9 @@ pub struct ShadowMap {
     pub ortho: bool,
     pub near: f64,
     pub far: f64,
+    /// A texel's width in world units: orthographic, everywhere; perspective,
+    /// at unit distance along the view axis.
+    pub texel: f64,
     pub size: u32,
     /// Window depth in [0, 1] (1 where nothing was drawn), top row first.
     pub depth: Vec<f32>,
@@ -72,8 +82,9 @@ fn any_up(d: DVec3) -> DVec3 {
     }
 }
 
-/// The light cameras of one light: (clip_from_world, ortho, near, far).
-pub fn light_cameras(scene: &Scene, light: &Light) -> Vec<(DMat4, bool, f64, f64)> {
+/// The light cameras of one light: (clip_from_world, ortho, near, far,
+/// width of the view at unit distance (perspective) or in all (ortho)).
+pub fn light_cameras(scene: &Scene, light: &Light) -> Vec<(DMat4, bool, f64, f64, f64)> {
     let (c, r) = scene.bounding_sphere();
     let r = r * 1.01 + 1e-6;
     let p = light.position.as_dvec4();
@@ -94,7 +105,7 @@ pub fn light_cameras(scene: &Scene, light: &Light) -> Vec<(DMat4, bool, f64, f64
             near,
             far,
         };
-        return vec![(matrix(eye, -d, ortho), true, near, far)];
+        return vec![(matrix(eye, -d, ortho), true, near, far, 2.0 * r)];
     }
     let eye = p.truncate() / p.w;
     let dc = (c - eye).length();
@@ -127,7 +138,8 @@ pub fn light_cameras(scene: &Scene, light: &Light) -> Vec<(DMat4, bool, f64, f64
                 near,
                 far,
             };
-            (matrix(eye, d, persp), false, near, far)
+            let width = 2.0 * (fov.to_radians() / 2.0).tan();
+            (matrix(eye, d, persp), false, near, far, width)
         })
         .collect()
 }
@@ -281,11 +293,12 @@ impl ShadowBuffers {
                 (!light.moves_with_camera).then(|| {
                     light_cameras(scene, light)
                         .into_iter()
-                        .map(|(clip_from_world, ortho, near, far)| ShadowMap {
+                        .map(|(clip_from_world, ortho, near, far, width)| ShadowMap {
                             clip_from_world,
                             ortho,
                             near,
                             far,
+                            texel: width / size as f64,
                             size,
                             depth: render_depth(scene, clip_from_world, size),
                         })
@@ -319,6 +332,7 @@ impl ShadowBuffers {
                                 ortho: m.ortho,
                                 near: m.near as f32,
                                 far: m.far as f32,
+                                texel: m.texel as f32,
                                 size: m.size as i32,
                                 depth: &m.depth,
                             })
@@ -340,6 +354,7 @@ pub struct FrameMap<'a> {
     pub ortho: bool,
     pub near: f32,
     pub far: f32,
+    pub texel: f32,
     pub size: i32,
     pub depth: &'a [f32],
 }
@@ -370,7 +385,7 @@ impl FrameMap<'_> {
         // GL_NEAREST with GL_CLAMP_TO_EDGE; texel rows from the bottom.
         let i = ((u * size as f32) as i32).min(size - 1);
         let j = ((v * size as f32) as i32).min(size - 1);
-        let shadowed = |i: i32, j: i32| -> bool {
+        let shadowed = |i: i32, j: i32, bias: f32| -> bool {
             if i < 0 || j < 0 || i >= size || j >= size {
                 return false;
             }
@@ -383,12 +398,18 @@ impl FrameMap<'_> {
             zf > zs + bias
         };
         if softness == 0 {
-            return if shadowed(i, j) { 0.0 } else { 1.0 };
+            return if shadowed(i, j, bias) { 0.0 } else { 1.0 };
         }
+        let texel = if self.ortho {
+            self.texel
+        } else {
+            self.texel * zf
+        };
         let mut lit = 0u32;
         for dj in -softness..=softness {
             for di in -softness..=softness {
-                lit += u32::from(!shadowed(i + di, j + dj));
+                let d = di.abs().max(dj.abs()) as f32;
+                lit += u32::from(!shadowed(i + di, j + dj, bias + PCF_SLOPE * d * texel));
             }
         }
         let side = (2 * softness + 1) as f32;

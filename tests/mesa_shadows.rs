@@ -1,0 +1,121 @@
+//! Shadows against Mesa: every scene of `tests/scenes/shadows/manifest.tsv`
+//! (projected shadows from point, spot and directional lights on plain and
+//! textured receivers; shadow buffers from spot, point and directional
+//! lights under flat, Gouraud and Phong shading) is read with `tiler_sdl`,
+//! rendered with `tiler_render` at the manifest's size on 2 threads and
+//! compared with the committed llvmpipe picture `tests/ref/shadows/NAME.png`
+//! (made by glref: `scripts/make-refs.sh shadows`).
+//!
+//! Pass: PSNR ≥ 45 dB and at most 0.1 % of the pixels off by more than 8
+//! (the foundation's bar; the two Mesa drivers agree at 52–∞ dB on these,
+//! `tests/ref/shadows/noise.tsv`, softpipe failing `buffer_flat`). On
+//! failure the picture and a heat map are written to
+//! `target/test-output/mesa_shadows/`.
+
+mod common;
+
+use tiler_render::{RenderOptions, Renderer};
+
+const MIN_PSNR_DB: f64 = 45.0;
+const MAX_FRAC_GT8: f64 = 0.001;
+
+#[test]
+fn shadows_match_mesa() {
+    let rows = common::manifest("shadows");
+    assert!(rows.len() >= 9, "the manifest lists {} scenes", rows.len());
+    let scenes = common::tests_dir().join("scenes").join("shadows");
+    let refs = common::tests_dir().join("ref").join("shadows");
+    let out = common::output_dir("mesa_shadows");
+    let mut failures = Vec::new();
+    let mut report = Vec::new();
+    for row in &rows {
+        let name = row.name().to_string();
+        let result = (|| -> Result<common::Diff, String> {
+            let scene = tiler_sdl::load_file(&scenes.join(&row.scene)).map_err(|e| e.render())?;
+            let options = RenderOptions {
+                width: row.width,
+                height: row.height,
+                threads: 2,
+            };
+            let renderer = Renderer::new(&scene, options).map_err(|e| e.to_string())?;
+            let picture = renderer
+                .render(&renderer.scene_camera())
+                .map_err(|e| e.to_string())?;
+            let reference = common::read_png(&refs.join(format!("{name}.png")))?;
+            let diff = common::compare(&picture, &reference)
+                .ok_or_else(|| "size differs from the reference".to_string())?;
+            if diff.psnr_db < MIN_PSNR_DB || diff.frac_gt8 > MAX_FRAC_GT8 {
+                let tiler_png = out.join(format!("{name}.tiler.png"));
+                let heat_png = out.join(format!("{name}.heat.png"));
+                common::write_png(&tiler_png, &picture);
+                common::write_png(&heat_png, &common::heat_map(&picture, &reference));
+                return Err(format!(
+                    "PSNR {:.2} dB (≥ {MIN_PSNR_DB}), frac_gt8 {:.6} (≤ {MAX_FRAC_GT8}), max_abs {}; see {} and {}",
+                    diff.psnr_db,
+                    diff.frac_gt8,
+                    diff.max_abs,
+                    tiler_png.display(),
+                    heat_png.display()
+                ));
+            }
+            Ok(diff)
+        })();
+        match result {
+            Ok(d) => report.push(format!(
+                "{name:28} {:>8.2} dB  frac_gt8 {:.6}  max_abs {:3}",
+                d.psnr_db, d.frac_gt8, d.max_abs
+            )),
+            Err(msg) => {
+                report.push(format!("{name:28} FAILED"));
+                failures.push(format!("{name} ({}): {msg}", row.purpose));
+            }
+        }
+    }
+    eprintln!("{}", report.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} of {} shadow scenes differ from Mesa:\n{}",
+        failures.len(),
+        rows.len(),
+        failures.join("\n")
+    );
+}
+
+/// The shadows are really there: each scene with its shadows turned off
+/// differs from the reference (so the comparison above cannot pass on a
+/// renderer that ignores `shadows`).
+#[test]
+fn shadow_scenes_need_their_shadows() {
+    let scenes = common::tests_dir().join("scenes").join("shadows");
+    let refs = common::tests_dir().join("ref").join("shadows");
+    for row in common::manifest("shadows") {
+        let mut scene = tiler_sdl::load_file(&scenes.join(&row.scene)).unwrap();
+        scene.settings.shadows = tiler_scene::Shadows::None;
+        let options = RenderOptions {
+            width: row.width,
+            height: row.height,
+            threads: 2,
+        };
+        let renderer = Renderer::new(&scene, options).unwrap();
+        let picture = renderer.render(&renderer.scene_camera()).unwrap();
+        let reference = common::read_png(&refs.join(format!("{}.png", row.name()))).unwrap();
+        let diff = common::compare(&picture, &reference).unwrap();
+        assert!(
+            diff.frac_gt8 > 0.01,
+            "{}: without shadows only {:.4} of the pixels change",
+            row.scene,
+            diff.frac_gt8
+        );
+    }
+}
+
+/// Every listed scene has its reference picture, of the manifest's size.
+#[test]
+fn every_shadow_scene_has_a_reference() {
+    let refs = common::tests_dir().join("ref").join("shadows");
+    for row in common::manifest("shadows") {
+        let path = refs.join(format!("{}.png", row.name()));
+        let picture = common::read_png(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!((picture.width, picture.height), (row.width, row.height));
+    }
+}
