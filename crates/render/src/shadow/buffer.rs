@@ -18,8 +18,10 @@
 //! when its distance exceeds the stored one by more than `shadowBias`.
 //! Lookups are nearest; beside a map or beyond its far plane is lit. With
 //! `shadowSoftness k` the test is done on the (2k+1)² texels around the
-//! nearest one (percentage-closer filtering; texels outside the map count
-//! as lit) and the visibility is the lit fraction. A neighbour d texels
+//! nearest one (percentage-closer filtering; neighbours beyond the map's
+//! edge read the edge texel, `GL_CLAMP_TO_EDGE`, so that the seams of a
+//! point light's six maps do not leak light) and the visibility is the lit
+//! fraction. A neighbour d texels
 //! away (Chebyshev distance) is tested with the bias grown by
 //! [`PCF_SLOPE`]·d texel widths (the texel's size in world units at the
 //! point's depth), so that a surface tilted up to ~63° from the light does
@@ -386,9 +388,7 @@ impl FrameMap<'_> {
         let i = ((u * size as f32) as i32).min(size - 1);
         let j = ((v * size as f32) as i32).min(size - 1);
         let shadowed = |i: i32, j: i32, bias: f32| -> bool {
-            if i < 0 || j < 0 || i >= size || j >= size {
-                return false;
-            }
+            let (i, j) = (i.clamp(0, size - 1), j.clamp(0, size - 1));
             let d = self.depth[((size - 1 - j) * size + i) as usize];
             let zs = if self.ortho {
                 n + d * (f - n)

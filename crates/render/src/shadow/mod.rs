@@ -104,6 +104,31 @@ pub fn shade_shadowed(
     c
 }
 
+/// [`shade_shadowed`] split as `GL_SEPARATE_SPECULAR_COLOR` splits it
+/// (textures under `modulate`): (emission + ambient + v·diffuse, v·specular),
+/// unclamped — for the textured fragment program, per pixel.
+pub fn shade_separate_shadowed(
+    state: &LightingState,
+    material: &Material,
+    pos: Vec4,
+    m: Vec3,
+    shadows: &FrameShadows,
+) -> (Vec3, Vec3) {
+    let mut primary = base_color(state, material);
+    let mut secondary = Vec3::ZERO;
+    let p = point(pos);
+    for (i, light) in state.lights.iter().enumerate() {
+        let t = light_terms(state, light, material, pos, m);
+        primary += t.ambient;
+        if t.diffuse != Vec3::ZERO || t.specular != Vec3::ZERO {
+            let v = shadows.visibility(i, p);
+            primary += t.diffuse * v;
+            secondary += t.specular * v;
+        }
+    }
+    (primary, secondary)
+}
+
 /// Flat and Gouraud shading under shadow buffers: per vertex and per face
 /// side, the part no shadow changes (emission, global ambient, every
 /// light's ambient) and each light's diffuse + specular, kept apart so that
@@ -235,8 +260,9 @@ impl VertexTerms {
                 }
                 let base = at(k);
                 let mut sum = self.terms[base];
-                for i in 0..self.lights.min(64) {
-                    if mask & (1 << i) != 0 {
+                for i in 0..self.lights {
+                    // Lights past the 64th are never tested: always lit.
+                    if i >= 64 || mask & (1 << i) != 0 {
                         sum += self.terms[base + 1 + i];
                     }
                 }
