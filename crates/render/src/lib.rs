@@ -9,6 +9,7 @@ pub mod draw;
 pub mod fragment;
 pub mod frame;
 pub mod framebuffer;
+pub mod lanes;
 pub mod lighting;
 pub mod probe;
 pub mod raster;

@@ -8,6 +8,7 @@ use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 use tiler_scene::{MaterialPair, Mesh};
 
+use crate::lanes::{shade_lanes, LANES};
 use crate::lighting::{clamp_color, shade};
 use crate::state::LightingState;
 use crate::texture::shade_separate;
@@ -59,16 +60,19 @@ pub fn transform_vertices(
     lighting: Option<&VertexLighting>,
 ) -> Vec<EyeVertex> {
     let normal_from_object = normal_matrix(eye_from_object);
-    let one = |i: usize| {
+    let unlit = |i: usize| {
         let pos_eye = eye_from_object * mesh.positions[i];
         let normal_eye = (normal_from_object * mesh.normals[i]).normalize_or_zero();
-        let mut v = EyeVertex {
+        EyeVertex {
             pos_eye,
             normal_eye,
             pos_clip: clip_from_eye * pos_eye,
             texcoord: mesh.texcoords[i],
             ..EyeVertex::default()
-        };
+        }
+    };
+    let light_one = |v: &mut EyeVertex| {
+        let (pos_eye, normal_eye) = (v.pos_eye, v.normal_eye);
         if let Some(l) = lighting.filter(|l| l.separate_specular) {
             let (p, s) = shade_separate(l.state, &l.material.front, pos_eye, normal_eye);
             (v.front, v.front_specular) = (clamp_color(p), clamp_color(s));
@@ -82,12 +86,46 @@ pub fn transform_vertices(
                 v.back = clamp_color(shade(l.state, &l.material.back, pos_eye, -normal_eye));
             }
         }
-        v
+    };
+    // A run of vertices from `start`: transformed, then lit eight at a time
+    // (`lanes`, the same bits as the scalar equation) where it can be.
+    let run = |start: usize, out: &mut [EyeVertex]| {
+        for (k, v) in out.iter_mut().enumerate() {
+            *v = unlit(start + k);
+        }
+        let Some(l) = lighting else { return };
+        let mut batches = out.chunks_exact_mut(LANES);
+        for batch in &mut batches {
+            let finite = batch.iter().all(|v| v.pos_eye.w != 0.0);
+            if l.separate_specular || !finite {
+                batch.iter_mut().for_each(light_one);
+                continue;
+            }
+            let pos: [Vec4; LANES] = std::array::from_fn(|k| batch[k].pos_eye);
+            let m: [Vec3; LANES] = std::array::from_fn(|k| batch[k].normal_eye);
+            let front = shade_lanes(l.state, &l.material.front, &pos, &m);
+            for (v, c) in batch.iter_mut().zip(front) {
+                v.front = clamp_color(c);
+            }
+            if l.two_sided {
+                let back_m = m.map(|n| -n);
+                let back = shade_lanes(l.state, &l.material.back, &pos, &back_m);
+                for (v, c) in batch.iter_mut().zip(back) {
+                    v.back = clamp_color(c);
+                }
+            }
+        }
+        batches.into_remainder().iter_mut().for_each(light_one);
     };
     let n = mesh.positions.len();
+    let mut out = vec![EyeVertex::default(); n];
     if n >= PAR_THRESHOLD {
-        (0..n).into_par_iter().with_min_len(1024).map(one).collect()
+        const RUN: usize = 1024;
+        out.par_chunks_mut(RUN)
+            .enumerate()
+            .for_each(|(c, chunk)| run(c * RUN, chunk));
     } else {
-        (0..n).map(one).collect()
+        run(0, &mut out);
     }
+    out
 }
