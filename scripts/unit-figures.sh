@@ -14,3 +14,5 @@ $tiler compare $f/spotlight.sdl --vary spot.cutoff=15,30,45 --vary spot.exponent
 $tiler compare $f/ambient.sdl --vary globalAmbient=0x0x0,.2x.2x.2,.6x.6x.6 --size 240x180 -o $f/ambient.png
 $tiler compare $f/perspective.sdl --vary perspectiveCorrect=F,T --size 240x180 -o $f/perspective.png
 $tiler compare $f/tessellation.sdl --vary tessellation=6x3,12x6,48x24 --vary shading=flat,gouraud --size 240x180 -o $f/tessellation.png
+$tiler compare $f/texture-mode.sdl --vary textureMode=replace,modulate --vary shading=gouraud,phong --size 240x180 -o $f/texture-mode.png
+$tiler compare $f/shadows.sdl --vary shadows=none,projected,buffer --size 240x180 -o $f/shadows.png
