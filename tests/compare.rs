@@ -160,31 +160,50 @@ fn bad_vary_is_an_error() {
 }
 
 #[test]
-fn unit_figure_is_in_step_with_the_code() {
-    // The command beside the Mach-band figure in docs/unit.md.
+fn unit_figures_are_in_step_with_the_code() {
+    // Every command of scripts/unit-figures.sh (the ones docs/unit.md shows
+    // beside its pictures), run again: each grid must be the committed one.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let figure = root.join("docs/unit-figures/mach-bands.png");
-    let dir = temp_dir("figure");
-    let out = dir.join("mach-bands.png");
-    tiler(&[
-        "compare",
-        root.join("docs/unit-figures/mach-bands.sdl")
-            .to_str()
-            .unwrap(),
-        "--vary",
-        "shape=sphere,buckyball",
-        "--vary",
-        "shading=flat,gouraud,phong",
-        "--size",
-        "240x180",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
-    let want = std::fs::read(&figure).expect("the figure exists (scripts/unit-figures.sh)");
-    let got = std::fs::read(&out).unwrap();
+    let script = std::fs::read_to_string(root.join("scripts/unit-figures.sh")).unwrap();
+    let dir = temp_dir("figures");
+    let mut checked = 0;
+    for line in script.lines().filter(|l| l.starts_with("$tiler compare ")) {
+        let words: Vec<String> = line
+            .split_whitespace()
+            .skip(1)
+            .map(|w| w.replace("$f/", "docs/unit-figures/"))
+            .collect();
+        let at = words
+            .iter()
+            .position(|w| w == "-o")
+            .expect("an -o in each command");
+        let figure = root.join(&words[at + 1]);
+        let out = dir.join(figure.file_name().unwrap());
+        let mut args: Vec<String> = words
+            .iter()
+            .map(|w| {
+                if w.starts_with("docs/") {
+                    root.join(w).to_string_lossy().into_owned()
+                } else {
+                    w.clone()
+                }
+            })
+            .collect();
+        args[at + 1] = out.to_string_lossy().into_owned();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        tiler(&args);
+        let want = std::fs::read(&figure).expect("the figure exists (scripts/unit-figures.sh)");
+        let got = std::fs::read(&out).unwrap();
+        assert!(
+            want == got,
+            "{} is out of date: run scripts/unit-figures.sh",
+            figure.display()
+        );
+        checked += 1;
+    }
     std::fs::remove_dir_all(&dir).ok();
     assert!(
-        want == got,
-        "docs/unit-figures/mach-bands.png is out of date: run scripts/unit-figures.sh"
+        checked >= 8,
+        "only {checked} figures found in scripts/unit-figures.sh"
     );
 }
