@@ -79,13 +79,14 @@ fn prepare_draw<'a>(
     let eye_from_object: Mat4 =
         (frame.eye_from_world.as_dmat4() * shape.world_from_object.as_dmat4()).as_mat4();
     let shade_model = settings.shade_model;
-    let texturing = TexDraw::new(
+    let mut texturing = TexDraw::new(
         shape,
         textures,
         shade_model,
         lighting_state,
         settings.two_sided,
         eye_from_object,
+        shadows,
     );
     // Shadow buffers under flat/Gouraud: per-light terms per vertex instead
     // of one color (`shadow::VertexTerms`).
@@ -97,7 +98,7 @@ fn prepare_draw<'a>(
         separate_specular: texturing.as_ref().is_some_and(|t| t.separate_specular),
     };
     let per_vertex = match &texturing {
-        Some(t) => !t.per_pixel,
+        Some(t) => t.lit_per_vertex(),
         None => shade_model != ShadeModel::Phong && !shadow_terms,
     };
     let vertices = transform_vertices(
@@ -106,6 +107,9 @@ fn prepare_draw<'a>(
         frame.clip_from_eye,
         per_vertex.then_some(&lighting),
     );
+    if let Some(t) = &mut texturing {
+        t.light_vertices(&vertices);
+    }
     let mut layout = texturing
         .as_ref()
         .map_or_else(|| layout_for(shade_model), |t| t.layout);

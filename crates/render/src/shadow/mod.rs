@@ -135,11 +135,18 @@ pub fn shade_separate_shadowed(
 /// each pixel can add those of the lights it finds unshadowed and clamp per
 /// vertex (the interpolation of the per-vertex clamped colors of that set
 /// of lights, as scene-format.md says).
+///
+/// [`VertexTerms::separate`] keeps each light's diffuse and specular apart
+/// too, for `GL_SEPARATE_SPECULAR_COLOR` (a texture under `modulate`): the
+/// primary (fixed + diffuse) and secondary (specular) colors of a set of
+/// lights are clamped per vertex separately and interpolated separately.
 #[derive(Clone, Debug, Default)]
 pub struct VertexTerms {
     lights: usize,
     sides: usize,
-    /// Per vertex, per side: [fixed, ds_0, …, ds_{L−1}].
+    separate: bool,
+    /// Per vertex, per side: [fixed, ds_0, …, ds_{L−1}]; separate:
+    /// [fixed, d_0, …, d_{L−1}, s_0, …, s_{L−1}].
     terms: Vec<Vec3>,
     /// Eye-space positions (for the shadow test at a pixel).
     pos: Vec<Vec4>,
@@ -150,15 +157,38 @@ pub struct VertexTerms {
 const MAX_SOFT_LIGHTS: usize = 6;
 
 impl VertexTerms {
+    /// One color per set of lights (no texture, or `replace`).
     pub fn new(
         vertices: &[EyeVertex],
         state: &LightingState,
         material: &MaterialPair,
         two_sided: bool,
     ) -> VertexTerms {
+        Self::build(vertices, state, material, two_sided, false)
+    }
+
+    /// Primary and secondary colors apart (a texture under `modulate`):
+    /// read with [`VertexTerms::colors`].
+    pub fn separate(
+        vertices: &[EyeVertex],
+        state: &LightingState,
+        material: &MaterialPair,
+        two_sided: bool,
+    ) -> VertexTerms {
+        Self::build(vertices, state, material, two_sided, true)
+    }
+
+    fn build(
+        vertices: &[EyeVertex],
+        state: &LightingState,
+        material: &MaterialPair,
+        two_sided: bool,
+        separate: bool,
+    ) -> VertexTerms {
         let lights = state.lights.len();
         let sides = if two_sided { 2 } else { 1 };
-        let stride = sides * (1 + lights);
+        let per_light = if separate { 2 } else { 1 };
+        let stride = sides * (1 + per_light * lights);
         let one = |v: &EyeVertex| {
             let mut out = Vec::with_capacity(stride);
             for side in 0..sides {
@@ -169,10 +199,18 @@ impl VertexTerms {
                 };
                 let at = out.len();
                 out.push(base_color(state, mat));
-                for light in &state.lights {
+                if separate {
+                    out.resize(at + 1 + 2 * lights, Vec3::ZERO);
+                }
+                for (i, light) in state.lights.iter().enumerate() {
                     let t = light_terms(state, light, mat, v.pos_eye, m);
                     out[at] += t.ambient;
-                    out.push(t.diffuse + t.specular);
+                    if separate {
+                        out[at + 1 + i] = t.diffuse;
+                        out[at + 1 + lights + i] = t.specular;
+                    } else {
+                        out.push(t.diffuse + t.specular);
+                    }
                 }
             }
             out
@@ -189,6 +227,7 @@ impl VertexTerms {
         VertexTerms {
             lights,
             sides,
+            separate,
             terms,
             pos: vertices.iter().map(|v| v.pos_eye).collect(),
         }
@@ -205,27 +244,48 @@ impl VertexTerms {
         flat: bool,
         shadows: &FrameShadows,
     ) -> Vec3 {
+        self.colors(tri, bary, bary, back, flat, shadows).0
+    }
+
+    /// The (primary, secondary) colors at a pixel of mesh triangle `tri`:
+    /// the shadow test at the point of perspective-correct barycentrics
+    /// `bary`, the per-vertex clamped colors weighed by `weights` (`bary`
+    /// itself, or screen-linear ones under `perspectiveCorrect F`).
+    /// Secondary is zero unless [`VertexTerms::separate`] built them.
+    pub fn colors(
+        &self,
+        tri: [u32; 3],
+        bary: Vec3,
+        weights: Vec3,
+        back: bool,
+        flat: bool,
+        shadows: &FrameShadows,
+    ) -> (Vec3, Vec3) {
         let (Some(&p0), Some(&p1), Some(&p2)) = (
             self.pos.get(tri[0] as usize),
             self.pos.get(tri[1] as usize),
             self.pos.get(tri[2] as usize),
         ) else {
-            return Vec3::ZERO;
+            return (Vec3::ZERO, Vec3::ZERO);
         };
         let p = point(p0 * bary.x + p1 * bary.y + p2 * bary.z);
         let side = usize::from(back && self.sides == 2);
-        let n = 1 + self.lights;
+        let lights = self.lights;
+        let n = 1 + if self.separate { 2 * lights } else { lights };
         let stride = self.sides * n;
         let at = |k: usize| (tri[k] as usize) * stride + side * n;
+        // Whether light i gives anything at corner base `b`.
+        let gives_at = |b: usize, i: usize| {
+            self.terms[b + 1 + i] != Vec3::ZERO
+                || (self.separate && self.terms[b + 1 + lights + i] != Vec3::ZERO)
+        };
         // Visibility of each light that gives anything at these vertices.
         let mut lit = 0u64;
         let mut soft: [(usize, f32); MAX_SOFT_LIGHTS] = [(0, 0.0); MAX_SOFT_LIGHTS];
         let mut nsoft = 0;
         let corners: &[usize] = if flat { &[2] } else { &[0, 1, 2] };
-        for i in 0..self.lights.min(64) {
-            let gives = corners
-                .iter()
-                .any(|&k| self.terms[at(k) + 1 + i] != Vec3::ZERO);
+        for i in 0..lights.min(64) {
+            let gives = corners.iter().any(|&k| gives_at(at(k), i));
             if !gives {
                 continue;
             }
@@ -240,9 +300,10 @@ impl VertexTerms {
         let weights = if flat {
             [0.0, 0.0, 1.0]
         } else {
-            bary.to_array()
+            weights.to_array()
         };
         let mut c = Vec3::ZERO;
+        let mut s = Vec3::ZERO;
         for subset in 0u32..(1 << nsoft) {
             let mut mask = lit;
             let mut w = 1.0;
@@ -260,15 +321,22 @@ impl VertexTerms {
                 }
                 let base = at(k);
                 let mut sum = self.terms[base];
-                for i in 0..self.lights {
+                let mut spec = Vec3::ZERO;
+                for i in 0..lights {
                     // Lights past the 64th are never tested: always lit.
                     if i >= 64 || mask & (1 << i) != 0 {
                         sum += self.terms[base + 1 + i];
+                        if self.separate {
+                            spec += self.terms[base + 1 + lights + i];
+                        }
                     }
                 }
                 c += clamp_color(sum) * (bk * w);
+                if self.separate {
+                    s += clamp_color(spec) * (bk * w);
+                }
             }
         }
-        c
+        (c, s)
     }
 }

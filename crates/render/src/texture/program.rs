@@ -17,6 +17,15 @@
 //! screen-linear varyings. λ for `mipmap` comes from differences across the
 //! pixel's 2×2 quad (its top-left pixel's right and lower neighbours), as
 //! OpenGL implementations compute derivatives.
+//!
+//! Under `shadows buffer` (scene-format.md "Shadows") each light's diffuse
+//! and specular are gated by its shadow test: per pixel with
+//! [`shade_separate_shadowed`]; per vertex (flat, Gouraud) the colors are
+//! replaced by [`VertexTerms`] — each light's terms per vertex, primary and
+//! secondary apart under `modulate` — read at the pixel's barycentrics (the
+//! `layout.shadow` varyings, plus screen-linear weights under
+//! `perspectiveCorrect F`). Under `replace` a texture hides the lighting, so
+//! no shadow shows and none is tested.
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use tiler_scene::{MaterialPair, Mesh, ShadeModel, Shape, TextureFilter, TextureMode, TextureWrap};
@@ -31,6 +40,7 @@ use crate::lighting::clamp_color;
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::tile::{fill_triangle, interpolate};
 use crate::raster::{Plane, PrimInfo, RasterTri};
+use crate::shadow::{shade_separate_shadowed, FrameShadows, VertexTerms};
 use crate::state::LightingState;
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 use crate::vertex::EyeVertex;
@@ -55,6 +65,20 @@ pub struct TexDraw<'a> {
     lighting: &'a LightingState,
     material: MaterialPair,
     two_sided: bool,
+    /// `shadows buffer`, where the lighting shows.
+    shadow: Option<TexShadow<'a>>,
+}
+
+/// What a textured draw needs for shadow buffers.
+struct TexShadow<'a> {
+    maps: &'a FrameShadows<'a>,
+    /// Flat/Gouraud: the per-vertex per-light terms (from
+    /// [`TexDraw::light_vertices`]).
+    terms: Option<VertexTerms>,
+    triangles: &'a [[u32; 3]],
+    /// Flat/Gouraud under `perspectiveCorrect F`: screen-linear
+    /// barycentrics (3 values) weighing the colors.
+    linear_weights: Option<usize>,
 }
 
 /// The pixel a fragment is at, for derivatives across its quad.
@@ -90,6 +114,7 @@ impl<'a> TexDraw<'a> {
         lighting: &'a LightingState,
         two_sided: bool,
         eye_from_object: Mat4,
+        shadows: Option<&'a FrameShadows<'a>>,
     ) -> Option<TexDraw<'a>> {
         let tx = &shape.texturing;
         let texture = textures.texture.as_deref();
@@ -108,7 +133,11 @@ impl<'a> TexDraw<'a> {
         let per_pixel = shade_model == ShadeModel::Phong || bump.is_some();
         let separate_specular = !per_pixel && texture.is_some() && tx.mode == TextureMode::Modulate;
         let sl = !tx.perspective_correct;
+        // `replace` with a texture: the color is the texture's alone.
+        let shadows = shadows.filter(|_| !(texture.is_some() && tx.mode == TextureMode::Replace));
+        let vertex_shadows = shadows.is_some() && !per_pixel;
         let mut layout = Layout::default();
+        let mut linear_weights = None;
         if per_pixel {
             layout.normal = Some(layout.reserve(3, false));
             layout.pos_eye = Some(layout.reserve(4, false));
@@ -119,15 +148,26 @@ impl<'a> TexDraw<'a> {
                 layout.tangents = Some(layout.reserve(6, false));
             }
         } else {
-            layout.color = Some(layout.reserve(3, sl));
-            if separate_specular {
-                layout.specular = Some(layout.reserve(3, sl));
+            if !vertex_shadows {
+                layout.color = Some(layout.reserve(3, sl));
+                if separate_specular {
+                    layout.specular = Some(layout.reserve(3, sl));
+                }
             }
             if texture.is_some() {
                 layout.texcoord = Some(layout.reserve(3, sl));
             }
             if env.is_some() {
                 layout.env = Some(layout.reserve(2, sl));
+            }
+            if vertex_shadows {
+                // As draw.rs lays them out for untextured shapes: the
+                // barycentrics, then the triangle's index.
+                layout.shadow = Some(layout.reserve(3, false));
+                layout.reserve(1, true);
+                if sl {
+                    linear_weights = Some(layout.reserve(3, true));
+                }
             }
         }
         Some(TexDraw {
@@ -146,7 +186,40 @@ impl<'a> TexDraw<'a> {
             lighting,
             material: shape.material,
             two_sided,
+            shadow: shadows.map(|maps| TexShadow {
+                maps,
+                terms: None,
+                triangles: &shape.mesh.triangles,
+                linear_weights,
+            }),
         })
+    }
+
+    /// Whether the vertex stage must light the vertices (flat/Gouraud
+    /// without shadow buffers: the vertex colors are varyings).
+    pub fn lit_per_vertex(&self) -> bool {
+        !self.per_pixel && self.layout.color.is_some()
+    }
+
+    /// Flat/Gouraud under shadow buffers: computes the per-vertex per-light
+    /// terms of the draw's transformed vertices.
+    pub fn light_vertices(&mut self, vertices: &[EyeVertex]) {
+        if self.per_pixel {
+            return;
+        }
+        if let Some(sh) = &mut self.shadow {
+            let build = if self.separate_specular {
+                VertexTerms::separate
+            } else {
+                VertexTerms::new
+            };
+            sh.terms = Some(build(
+                vertices,
+                self.lighting,
+                &self.material,
+                self.two_sided,
+            ));
+        }
     }
 
     /// Fills this program's varyings of a triangle's three corners (after
@@ -179,6 +252,10 @@ impl<'a> TexDraw<'a> {
                 let st = sphere_map(v[k].pos_eye.truncate(), v[k].normal_eye);
                 var[at] = st.x;
                 var[at + 1] = st.y;
+            }
+            if let Some(at) = self.shadow.as_ref().and_then(|s| s.linear_weights) {
+                var[at..at + 3].fill(0.0);
+                var[at + k] = 1.0;
             }
         }
         if self.flat {
@@ -328,8 +405,24 @@ impl<'a> TexDraw<'a> {
             } else {
                 (c.m, &self.material.front)
             };
-            let (p, s) = shade_separate(self.lighting, material, self.position(var), m);
+            let pos = self.position(var);
+            let (p, s) = match &self.shadow {
+                Some(sh) => shade_separate_shadowed(self.lighting, material, pos, m, sh.maps),
+                None => shade_separate(self.lighting, material, pos, m),
+            };
             (clamp_color(p), clamp_color(s))
+        } else if let Some((sh, terms, at)) = self
+            .shadow
+            .as_ref()
+            .and_then(|sh| Some((sh, sh.terms.as_ref()?, self.layout.shadow?)))
+        {
+            let bary = vec3_at(var, at);
+            let weights = sh.linear_weights.map_or(bary, |w| vec3_at(var, w));
+            let back = prim.back && self.two_sided;
+            match sh.triangles.get(var[at + 3].round() as usize) {
+                Some(&tri) => terms.colors(tri, bary, weights, back, self.flat, sh.maps),
+                None => (Vec3::ZERO, Vec3::ZERO),
+            }
         } else {
             let p = vec3_at(var, self.layout.color.unwrap_or(0));
             let s = self
