@@ -1,0 +1,67 @@
+//! Shadow buffers: `tests/scenes/bench/shadow_3lights.sdl` at 640x480 — a
+//! spotlight (one perspective depth map), a point light (six) and a
+//! directional light (one orthographic map) over ~103k triangles, Phong.
+//!
+//! * `frame`: a frame with the maps already built, as `tiler bench` and
+//!   `tiler view` draw every frame after the first (the maps depend only on
+//!   the scene, not on the camera, so a `Renderer` builds them once);
+//! * `maps+frame`: `Renderer::new` (the eight depth maps rendered, and the
+//!   thread pool) and one frame — what `glref --frames` does every frame,
+//!   which re-renders its maps each time.
+//!
+//! `cargo bench --bench shadows` (a few seconds per case; keep it short on
+//! a shared machine). Sample counts are criterion's minimum.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use tiler_render::{RenderOptions, Renderer};
+
+fn scene(name: &str) -> tiler_scene::Scene {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scenes/bench")
+        .join(name);
+    tiler_sdl::load_file(&path).unwrap_or_else(|e| panic!("{}", e.render()))
+}
+
+fn threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+fn shadows(c: &mut Criterion) {
+    let mut group = c.benchmark_group("shadows");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(4));
+    let name = "shadow_3lights.sdl";
+    let scene = scene(name);
+    for threads in [1, threads()] {
+        let options = RenderOptions {
+            width: 640,
+            height: 480,
+            threads,
+        };
+        let renderer = Renderer::new(&scene, options).expect("renderer");
+        assert_eq!(
+            renderer.shadow_maps(),
+            8,
+            "spot 1 + point 6 + directional 1"
+        );
+        let camera = renderer.scene_camera();
+        group.bench_function(format!("{name}/640x480/t{threads}/frame"), |b| {
+            b.iter(|| renderer.render(&camera).expect("render"))
+        });
+        group.bench_function(format!("{name}/640x480/t{threads}/maps+frame"), |b| {
+            b.iter(|| {
+                let r = Renderer::new(&scene, options).expect("renderer");
+                r.render(&camera).expect("render")
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, shadows);
+criterion_main!(benches);

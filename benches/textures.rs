@@ -1,0 +1,61 @@
+//! Textured whole frames, scene reading and picture preparation (decoding,
+//! mipmap chains) excluded:
+//!
+//! * `textured_quad.sdl` at 1920x1080: a full-screen quad, a photograph
+//!   sampled bilinearly (`textureFilter linear`), `textureMode modulate`,
+//!   lit per pixel with a specular highlight — the cost per textured pixel;
+//! * `mipmap_plane.sdl` at 640x480: a plane receding to the horizon under
+//!   trilinear mipmapping — minified lookups.
+//!
+//! Both are in `tests/scenes/bench/`, and `glref --frames` renders the same
+//! files for the comparison with Mesa (docs/benchmarks.md).
+//!
+//! `cargo bench --bench textures` (a few seconds per case; keep it short on
+//! a shared machine). Sample counts are criterion's minimum.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use tiler_render::{RenderOptions, Renderer};
+
+fn scene(name: &str) -> tiler_scene::Scene {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scenes/bench")
+        .join(name);
+    tiler_sdl::load_file(&path).unwrap_or_else(|e| panic!("{}", e.render()))
+}
+
+fn threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+fn textures(c: &mut Criterion) {
+    let mut group = c.benchmark_group("textures");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(4));
+    for (name, width, height) in [
+        ("textured_quad.sdl", 1920, 1080),
+        ("mipmap_plane.sdl", 640, 480),
+    ] {
+        let scene = scene(name);
+        for threads in [1, threads()] {
+            let options = RenderOptions {
+                width,
+                height,
+                threads,
+            };
+            let renderer = Renderer::new(&scene, options).expect("renderer");
+            let camera = renderer.scene_camera();
+            group.bench_function(format!("{name}/{width}x{height}/t{threads}"), |b| {
+                b.iter(|| renderer.render(&camera).expect("render"))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, textures);
+criterion_main!(benches);
