@@ -27,7 +27,9 @@ push translate 0.9 -0.2 0.2 scale .6 .6 .6 teapot pop
 push translate 0 -1 0 rotate -90 1 0 0 scale 3 3 1 square pop
 ";
 
-fn check(source: &str, extra: &str, (w, h): (u32, u32), step: usize) -> usize {
+/// Checks every `step`-th pixel; returns how many showed a surface and how
+/// many of those went through a texture program.
+fn check_all(source: &str, extra: &str, (w, h): (u32, u32), step: usize) -> (usize, usize) {
     let text = format!("{source}\n{extra}\n");
     let scene = tiler_sdl::parse_str(&text, "probe-test.sdl", Path::new(".")).unwrap();
     let renderer = Renderer::new(
@@ -41,7 +43,7 @@ fn check(source: &str, extra: &str, (w, h): (u32, u32), step: usize) -> usize {
     .unwrap();
     let camera = renderer.scene_camera();
     let picture = renderer.render(&camera).unwrap();
-    let mut hits = 0;
+    let (mut hits, mut textured) = (0, 0);
     for y in (0..h).step_by(step) {
         for x in (0..w).step_by(step) {
             let p = renderer.probe(&camera, x, y).unwrap();
@@ -52,6 +54,7 @@ fn check(source: &str, extra: &str, (w, h): (u32, u32), step: usize) -> usize {
             );
             let Some(hit) = &p.hit else { continue };
             hits += 1;
+            textured += usize::from(hit.texture.is_some());
             let predicted = hit
                 .predicted
                 .to_array()
@@ -66,7 +69,11 @@ fn check(source: &str, extra: &str, (w, h): (u32, u32), step: usize) -> usize {
             }
         }
     }
-    hits
+    (hits, textured)
+}
+
+fn check(source: &str, extra: &str, size: (u32, u32), step: usize) -> usize {
+    check_all(source, extra, size, step).0
 }
 
 #[test]
@@ -178,4 +185,54 @@ fn probe_reports_background_and_json() {
     let v: serde_json::Value = serde_json::from_str(&json).expect("valid JSON");
     assert!(v["hit"]["lit"][0]["lights"].as_array().unwrap().len() == 2);
     assert!(r.probe(&cam, 64, 0).is_err());
+}
+
+fn assets() -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scenes/textures/assets")
+        .display()
+        .to_string()
+}
+
+#[test]
+fn probe_adds_up_with_textures() {
+    let a = assets();
+    let textured = format!(
+        "{LIT}\ntexture image {a}/checker8.png\npush translate 0 0 -1.2 scale .7 .7 .7 cube pop\n"
+    );
+    for shading in ["flat", "gouraud", "phong"] {
+        for mode in ["modulate", "replace"] {
+            for filter in ["nearest", "linear", "mipmap"] {
+                let extra =
+                    format!("shading {shading}\ntextureMode {mode}\ntextureFilter {filter}");
+                let (hits, tex) = check_all(&textured, &extra, (96, 72), 3);
+                assert!(
+                    hits > 300 && tex > 40,
+                    "{extra}: only {hits} pixels hit, {tex} textured"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn probe_adds_up_with_env_and_bump_maps_and_textured_shadows() {
+    let a = assets();
+    let scene = format!(
+        "{LIT}\nreflectivity .5\nenvMap {a}/envmap_sphere.png\npush translate 0 1.2 0 scale .5 .5 .5 sphere pop\n\
+         envMap none\nreflectivity 0\nbumpMap {a}/bumps.png 0.02\ntexture image {a}/brick.png\n\
+         push translate 0 0 -1.2 scale .7 .7 .7 cube pop\n"
+    );
+    for extra in [
+        "shading gouraud",
+        "shading phong",
+        "shading gouraud\nshadows buffer",
+        "shading phong\nshadows buffer",
+    ] {
+        let (hits, tex) = check_all(&scene, extra, (96, 72), 3);
+        assert!(
+            hits > 300 && tex > 40,
+            "{extra}: only {hits} pixels hit, {tex} textured"
+        );
+    }
 }

@@ -428,38 +428,45 @@ pub fn draw_frame(
                 })
                 .map(|(px, py)| ((py - y0) * tile.width + (px - x0)) as usize);
             let mut captured: Option<Captured> = None;
-            let mut watch =
-                |tile: &mut TileBuffer, info: &PrimInfo, fill: &mut dyn FnMut(&mut TileBuffer)| {
-                    let before = probe_at.map(|i| tile.depth[i]);
-                    fill(tile);
-                    if let (Some(i), Some(b)) = (probe_at, before) {
-                        if tile.depth[i] != b {
-                            match &mut captured {
-                                Some(c) if draws[info.draw as usize].shadow_of.is_some() => {
-                                    c.projected_shadow = true
-                                }
-                                _ => {
-                                    captured = Some(Captured {
-                                        draw: info.draw,
-                                        triangle: info.triangle,
-                                        back: info.back,
-                                        projected_shadow: false,
-                                    })
-                                }
+            let mut watch = |tile: &mut TileBuffer,
+                             info: &PrimInfo,
+                             raster_tri: Option<u32>,
+                             fill: &mut dyn FnMut(&mut TileBuffer)| {
+                let before = probe_at.map(|i| tile.depth[i]);
+                fill(tile);
+                if let (Some(i), Some(b)) = (probe_at, before) {
+                    if tile.depth[i] != b {
+                        match &mut captured {
+                            Some(c) if draws[info.draw as usize].shadow_of.is_some() => {
+                                c.projected_shadow = true;
+                                c.shown_by = Some((info.draw, raster_tri));
+                            }
+                            _ => {
+                                captured = Some(Captured {
+                                    draw: info.draw,
+                                    triangle: info.triangle,
+                                    back: info.back,
+                                    projected_shadow: false,
+                                    shown_by: Some((info.draw, raster_tri)),
+                                    texture: None,
+                                })
                             }
                         }
                     }
-                };
+                }
+            };
             for &i in &tri_bins.bins[k] {
                 let t = &tris[i as usize];
                 let d = &draws[t.info.draw as usize];
                 match (&mut stencil, d.shadow_of) {
-                    (None, _) => watch(&mut tile, &t.info, &mut |tile| {
+                    (None, _) => watch(&mut tile, &t.info, Some(i), &mut |tile| {
                         fill_one(tile, t, d, &planes)
                     }),
                     (Some(s), None) => {
                         s.record(&mut tile, t.bbox, d.stencil_id, |tile| {
-                            watch(tile, &t.info, &mut |tile| fill_one(tile, t, d, &planes))
+                            watch(tile, &t.info, Some(i), &mut |tile| {
+                                fill_one(tile, t, d, &planes)
+                            })
                         });
                     }
                     (Some(_), Some(_)) => {} // after the lines
@@ -469,9 +476,9 @@ pub fn draw_frame(
                 let l = &lines[i as usize];
                 let d = &draws[l.info.draw as usize];
                 match &mut stencil {
-                    None => watch(&mut tile, &l.info, &mut |tile| line_one(tile, l, d)),
+                    None => watch(&mut tile, &l.info, None, &mut |tile| line_one(tile, l, d)),
                     Some(s) => s.record(&mut tile, l.bbox, d.stencil_id, |tile| {
-                        watch(tile, &l.info, &mut |tile| line_one(tile, l, d))
+                        watch(tile, &l.info, None, &mut |tile| line_one(tile, l, d))
                     }),
                 }
             }
@@ -481,7 +488,9 @@ pub fn draw_frame(
                     let d = &draws[t.info.draw as usize];
                     if let Some(id) = d.shadow_of {
                         s.stenciled(&mut tile, t.bbox, id, |tile| {
-                            watch(tile, &t.info, &mut |tile| fill_one(tile, t, d, &planes))
+                            watch(tile, &t.info, Some(i), &mut |tile| {
+                                fill_one(tile, t, d, &planes)
+                            })
                         });
                     }
                 }
@@ -490,7 +499,16 @@ pub fn draw_frame(
             (tile, captured)
         })
         .collect();
-    let captured = tiles.iter().find_map(|(_, c)| *c);
+    let mut captured = tiles.iter().find_map(|(_, c)| *c);
+    // A textured fragment: what its fragment program computed there.
+    if let (Some(c), Some((px, py))) = (&mut captured, probe) {
+        if let Some((d, Some(ti))) = c.shown_by {
+            let t = &tris[ti as usize];
+            if let Some(tx) = &draws[d as usize].texturing {
+                c.texture = Some(tx.explain(&t.info, t, &planes, px, py));
+            }
+        }
+    }
     let tiles: Vec<TileBuffer> = tiles.into_iter().map(|(t, _)| t).collect();
     let rgb = assemble(width, height, &tiles);
     stats.raster_ms = ms_since(clock) - stats.vertex_ms - stats.assembly_ms - stats.binning_ms;

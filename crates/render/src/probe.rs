@@ -13,11 +13,12 @@
 use std::fmt::Write as _;
 
 use glam::{Mat3, Vec2, Vec3, Vec4};
-use tiler_scene::{Camera, Material, Mesh, Scene, ShadeModel};
+use tiler_scene::{Camera, Material, Mesh, Scene, ShadeModel, TextureMode};
 
 use crate::lighting::{base_color, clamp_color, light_terms};
 use crate::shadow::FrameShadows;
 use crate::state::{FrameState, LightingState};
+use crate::texture::program::FragParts;
 use crate::vertex::{transform_vertices, EyeVertex};
 
 /// What the tile stage recorded at the probed pixel.
@@ -28,6 +29,11 @@ pub struct Captured {
     pub back: bool,
     /// A projected-shadow polygon was drawn over it.
     pub projected_shadow: bool,
+    /// The draw and the rasterized triangle (an index into the frame's
+    /// list; None for a wire edge) that finally colored the pixel.
+    pub shown_by: Option<(u32, Option<u32>)>,
+    /// For a textured draw, what its fragment program computed there.
+    pub texture: Option<FragParts>,
 }
 
 /// One light's part of the equation at one point.
@@ -71,6 +77,11 @@ pub struct LitPoint {
     pub sum: Vec3,
     /// The sum clamped to [0, 1] (OpenGL).
     pub clamped: Vec3,
+    /// emission + ambient terms + diffuse terms, clamped (OpenGL's primary
+    /// color under `GL_SEPARATE_SPECULAR_COLOR`).
+    pub primary: Vec3,
+    /// The specular terms, clamped (the secondary color).
+    pub secondary: Vec3,
 }
 
 /// Everything `tiler probe` says about a pixel.
@@ -108,9 +119,10 @@ pub struct ProbeHit {
     /// A projected shadow covers the point: every light's diffuse and
     /// specular are removed (their ambient terms stay).
     pub projected_shadow: bool,
-    /// The shape is textured: the rendered pixel combines `predicted` with
-    /// the texture by the texture mode.
-    pub textured: bool,
+    /// For a textured (env-, bump-mapped) shape, what its fragment program
+    /// found here: texture coordinates, λ, the texture's color, the primary
+    /// and secondary colors it combined, the env map's color and weight.
+    pub texture: Option<FragParts>,
 }
 
 fn lit_point(
@@ -132,12 +144,16 @@ fn lit_point(
         Vec3::Z
     };
     let mut sum = base_color(lighting, material);
+    let mut primary = sum;
+    let mut secondary = Vec3::ZERO;
     let mut lights = Vec::new();
     for (index, light) in lighting.lights.iter().enumerate() {
         let t = light_terms(lighting, light, material, pos, m);
         let vis = visibility.get(index).copied().flatten();
         let k = vis.unwrap_or(1.0);
         sum += t.ambient + (t.diffuse + t.specular) * k;
+        primary += t.ambient + t.diffuse * k;
+        secondary += t.specular * k;
         lights.push(LightReport {
             index,
             s: t.s,
@@ -163,6 +179,8 @@ fn lit_point(
         lights,
         sum,
         clamped: clamp_color(sum),
+        primary: clamp_color(primary),
+        secondary: clamp_color(secondary),
     }
 }
 
@@ -290,30 +308,66 @@ fn explain_hit(
         )
     };
     let vertex_colors = [0, 1, 2].map(|k| vertex_point(k, String::new()).clamped);
+    let per_pixel = shade_model == ShadeModel::Phong || shape.texturing.bump_map.is_some();
     let (lit, predicted) = match shade_model {
-        ShadeModel::Phong => {
+        _ if per_pixel => {
+            // A bump map perturbs the normal: take the program's.
+            let m = c.texture.map_or(normal, |t| t.normal);
             let p = lit_point(
                 "pixel".into(),
                 lighting,
                 material,
                 pos,
-                side(normal),
+                side(m),
                 &visibility,
             );
-            let predicted = p.clamped;
-            (vec![p], predicted)
+            let parts = (p.clamped, p.primary, p.secondary);
+            (vec![p], parts)
         }
         ShadeModel::Flat => {
             let p = vertex_point(2, "provoking vertex (the last)".into());
-            let predicted = p.clamped;
-            (vec![p], predicted)
+            let parts = (p.clamped, p.primary, p.secondary);
+            (vec![p], parts)
         }
-        ShadeModel::Gouraud => {
+        _ => {
             let pts: Vec<LitPoint> = (0..3)
                 .map(|k| vertex_point(k, format!("vertex {k}")))
                 .collect();
-            let predicted = pts[0].clamped * b[0] + pts[1].clamped * b[1] + pts[2].clamped * b[2];
-            (pts, predicted)
+            let mix = |f: &dyn Fn(&LitPoint) -> Vec3| {
+                f(&pts[0]) * b[0] + f(&pts[1]) * b[1] + f(&pts[2]) * b[2]
+            };
+            let parts = (
+                mix(&|p| p.clamped),
+                mix(&|p| p.primary),
+                mix(&|p| p.secondary),
+            );
+            (pts, parts)
+        }
+    };
+    // With a texture: the fragment program's texture color, combined as
+    // its mode says (modulate: texture·primary + secondary), then the env map.
+    let (full, primary, secondary) = predicted;
+    let predicted = match &c.texture {
+        None => full,
+        Some(t) => {
+            let separate = per_pixel || (t.texel.is_some() && t.mode == TextureMode::Modulate);
+            let (p, s) = if separate {
+                (primary, secondary)
+            } else {
+                (full, Vec3::ZERO)
+            };
+            let col = match t.texel {
+                None => p + s,
+                Some(tc) => match t.mode {
+                    TextureMode::Modulate => tc * p + s,
+                    TextureMode::Replace => tc,
+                },
+            };
+            let col = clamp_color(col);
+            match t.env {
+                Some((_, e, k)) => col.lerp(e, k),
+                None => col,
+            }
         }
     };
     let world = shape.world_from_object.as_dmat4()
@@ -342,9 +396,7 @@ fn explain_hit(
         lit,
         predicted,
         projected_shadow: c.projected_shadow,
-        textured: shape.texturing.texture.is_some()
-            || shape.texturing.env_map.is_some()
-            || shape.texturing.bump_map.is_some(),
+        texture: c.texture,
     })
 }
 
@@ -354,6 +406,35 @@ fn to8(c: f32) -> u8 {
 
 fn v3(v: Vec3) -> String {
     format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z)
+}
+
+fn tex_json(t: &Option<FragParts>) -> String {
+    let Some(t) = t else {
+        return "null".into();
+    };
+    let texel = t.texel.map_or("null".into(), j3);
+    let env = t.env.map_or("null".into(), |(st, e, k)| {
+        format!(
+            "{{\"st\":[{},{}],\"color\":{},\"k\":{}}}",
+            jf(st.x),
+            jf(st.y),
+            j3(e),
+            jf(k)
+        )
+    });
+    let mode = match t.mode {
+        TextureMode::Modulate => "modulate",
+        TextureMode::Replace => "replace",
+    };
+    format!(
+        "{{\"st\":[{},{}],\"lambda\":{},\"texel\":{texel},\"mode\":\"{mode}\",\"primary\":{},\"secondary\":{},\"env\":{env},\"color\":{}}}",
+        jf(t.st.x),
+        jf(t.st.y),
+        jf(t.lambda),
+        j3(t.primary),
+        j3(t.secondary),
+        j3(t.color)
+    )
 }
 
 /// A JSON number (null when not finite).
@@ -471,15 +552,41 @@ impl Probe {
                 "in a projected shadow: drawn again with ambient light only"
             );
         }
-        let note = if h.textured {
-            " (textured: the texture mode combines the texture with this color)"
-        } else {
-            ""
-        };
+        if let Some(t) = &h.texture {
+            let _ = writeln!(
+                o,
+                "fragment program: primary {}  secondary {}",
+                v3(t.primary),
+                v3(t.secondary)
+            );
+            if let Some(tc) = t.texel {
+                let how = match t.mode {
+                    TextureMode::Modulate => "modulate: texture·primary + secondary",
+                    TextureMode::Replace => "replace: the texture alone",
+                };
+                let _ = writeln!(
+                    o,
+                    "texture at (s, t) = ({:.4}, {:.4}), λ {:.3}: {}  ({how})",
+                    t.st.x,
+                    t.st.y,
+                    t.lambda,
+                    v3(tc)
+                );
+            }
+            if let Some((st, e, k)) = t.env {
+                let _ = writeln!(
+                    o,
+                    "env map at ({:.4}, {:.4}): {}, blended with weight {k:.3}: (1 − k)·color + k·env",
+                    st.x,
+                    st.y,
+                    v3(e)
+                );
+            }
+        }
         let p = h.predicted;
         let _ = writeln!(
             o,
-            "predicted by the equation {} = 8 bits ({}, {}, {}); rendered ({}, {}, {}){note}",
+            "predicted by the equation {} = 8 bits ({}, {}, {}); rendered ({}, {}, {})",
             v3(p),
             to8(p.x),
             to8(p.y),
@@ -503,8 +610,8 @@ impl Probe {
         match &self.hit {
             None => o.push_str("null"),
             Some(h) => {
-                let _ = write!(o, "{{\"shape\":{},\"shape_name\":{},\"origin\":{},\"triangle\":{},\"vertices\":[{},{},{}],\"back_face\":{},\"shading\":{},\"weights\":[{},{},{}],\"point_eye\":{},\"point_world\":{},\"texcoord\":[{},{}],\"vertex_colors\":[{},{},{}],\"predicted\":{},\"projected_shadow\":{},\"textured\":{},\"lit\":[",
-                    h.shape, jstr(&h.shape_name), jstr(&h.origin), h.triangle, h.vertices[0], h.vertices[1], h.vertices[2], h.back_face, jstr(&format!("{:?}", h.shade_model).to_lowercase()), jf(h.weights[0]), jf(h.weights[1]), jf(h.weights[2]), j3(h.point_eye), j3(h.point_world), jf(h.texcoord.x), jf(h.texcoord.y), j3(h.vertex_colors[0]), j3(h.vertex_colors[1]), j3(h.vertex_colors[2]), j3(h.predicted), h.projected_shadow, h.textured);
+                let _ = write!(o, "{{\"shape\":{},\"shape_name\":{},\"origin\":{},\"triangle\":{},\"vertices\":[{},{},{}],\"back_face\":{},\"shading\":{},\"weights\":[{},{},{}],\"point_eye\":{},\"point_world\":{},\"texcoord\":[{},{}],\"vertex_colors\":[{},{},{}],\"predicted\":{},\"projected_shadow\":{},\"texture\":{},\"lit\":[",
+                    h.shape, jstr(&h.shape_name), jstr(&h.origin), h.triangle, h.vertices[0], h.vertices[1], h.vertices[2], h.back_face, jstr(&format!("{:?}", h.shade_model).to_lowercase()), jf(h.weights[0]), jf(h.weights[1]), jf(h.weights[2]), j3(h.point_eye), j3(h.point_world), jf(h.texcoord.x), jf(h.texcoord.y), j3(h.vertex_colors[0]), j3(h.vertex_colors[1]), j3(h.vertex_colors[2]), j3(h.predicted), h.projected_shadow, tex_json(&h.texture));
                 for (i, p) in h.lit.iter().enumerate() {
                     if i > 0 {
                         o.push(',');

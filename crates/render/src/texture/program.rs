@@ -45,6 +45,29 @@ use crate::state::LightingState;
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 use crate::vertex::EyeVertex;
 
+/// What a textured draw's fragment program found at one fragment.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FragParts {
+    /// Texture coordinates (after the division by q).
+    pub st: Vec2,
+    /// The texture's level of detail (0 unless `mipmap`).
+    pub lambda: f32,
+    /// The filtered texture color, when the shape has a texture.
+    pub texel: Option<Vec3>,
+    pub mode: TextureMode,
+    /// The clamped primary (emission + ambient + diffuse) and secondary
+    /// (specular) colors; without `modulate` and a texture, all in primary.
+    pub primary: Vec3,
+    pub secondary: Vec3,
+    /// Per pixel: the unit normal used (perturbed by a bump map), before
+    /// two-sided flipping.
+    pub normal: Vec3,
+    /// The sphere-map coordinates, the env map's color and its weight k.
+    pub env: Option<(Vec2, Vec3, f32)>,
+    /// The final color, clamped.
+    pub color: Vec3,
+}
+
 /// Per-draw state of a textured shape's fragments.
 pub struct TexDraw<'a> {
     pub layout: Layout,
@@ -394,6 +417,45 @@ impl<'a> TexDraw<'a> {
 
     #[inline]
     fn shade<S: Sampler>(&self, prim: &PrimInfo, var: &Varyings, quad: Option<Quad>) -> [u8; 3] {
+        let col = self.parts::<S>(prim, var, quad).color;
+        [to_unorm8(col.x), to_unorm8(col.y), to_unorm8(col.z)]
+    }
+
+    /// What this program computes at the fragment of `tri` at pixel
+    /// (px, py): the same code as the tile's fill, its intermediate values
+    /// kept (for `probe`).
+    pub fn explain(
+        &self,
+        prim: &PrimInfo,
+        tri: &RasterTri,
+        planes: &[Plane],
+        px: u32,
+        py: u32,
+    ) -> FragParts {
+        use TextureFilter as F;
+        use TextureWrap as W;
+        let mut var = [0.0f32; MAX_VARYINGS];
+        let fx = px as f32 + 0.5 - tri.ref_x;
+        let fy = py as f32 + 0.5 - tri.ref_y;
+        interpolate(tri, planes, &self.layout, fx, fy, &mut var);
+        let q = Some(Quad {
+            tri,
+            planes,
+            px,
+            py,
+        });
+        match (self.filter, self.wrap) {
+            (F::Nearest, W::Repeat) => self.parts::<Nearest<Repeat>>(prim, &var, q),
+            (F::Nearest, W::Clamp) => self.parts::<Nearest<Clamp>>(prim, &var, q),
+            (F::Linear, W::Repeat) => self.parts::<Linear<Repeat>>(prim, &var, q),
+            (F::Linear, W::Clamp) => self.parts::<Linear<Clamp>>(prim, &var, q),
+            (F::Mipmap, W::Repeat) => self.parts::<Mipmap<Repeat>>(prim, &var, q),
+            (F::Mipmap, W::Clamp) => self.parts::<Mipmap<Clamp>>(prim, &var, q),
+        }
+    }
+
+    #[inline]
+    fn parts<S: Sampler>(&self, prim: &PrimInfo, var: &Varyings, quad: Option<Quad>) -> FragParts {
         let c = self.coords::<S::W>(var);
         let (lt, le) = match quad {
             Some(q) if S::NEEDS_LOD => self.lods::<S::W>(q),
@@ -431,20 +493,31 @@ impl<'a> TexDraw<'a> {
                 .map_or(Vec3::ZERO, |at| vec3_at(var, at));
             (p, s)
         };
-        let mut col = match self.texture {
+        let texel = self.texture.map(|t| S::sample(t, c.st, lt));
+        let mut col = match texel {
             None => primary + secondary,
-            Some(t) => {
-                let tc = S::sample(t, c.st, lt);
-                match self.mode {
-                    TextureMode::Modulate => tc * primary + secondary,
-                    TextureMode::Replace => tc,
-                }
-            }
+            Some(tc) => match self.mode {
+                TextureMode::Modulate => tc * primary + secondary,
+                TextureMode::Replace => tc,
+            },
         };
         col = clamp_color(col);
-        if let Some((env, k)) = self.env {
-            col = col.lerp(S::sample(env, c.env, le), k);
+        let env = self
+            .env
+            .map(|(env, k)| (c.env, S::sample(env, c.env, le), k));
+        if let Some((_, e, k)) = env {
+            col = col.lerp(e, k);
         }
-        [to_unorm8(col.x), to_unorm8(col.y), to_unorm8(col.z)]
+        FragParts {
+            st: c.st,
+            lambda: lt,
+            texel,
+            mode: self.mode,
+            primary,
+            secondary,
+            normal: c.m,
+            env,
+            color: col,
+        }
     }
 }
