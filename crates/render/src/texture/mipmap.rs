@@ -33,11 +33,7 @@ pub fn next_level(level: &Level) -> Option<Level> {
             texels.push(out);
         }
     }
-    Some(Level {
-        width: nw,
-        height: nh,
-        texels,
-    })
+    Some(Level::new(nw, nh, texels))
 }
 
 /// Level 0 followed by every smaller level down to 1×1.
@@ -56,11 +52,7 @@ mod tests {
     #[test]
     fn odd_sizes_clamp_and_round() {
         // 3×1: level 1 is 1×1 from texels 0 and 1 (2 and 3 dropped: ⌊3/2⌋ = 1).
-        let base = Level {
-            width: 3,
-            height: 1,
-            texels: vec![[0, 10, 255], [1, 11, 254], [200, 0, 0]],
-        };
+        let base = Level::new(3, 1, vec![[0, 10, 255], [1, 11, 254], [200, 0, 0]]);
         let chain = build_chain(base);
         assert_eq!(chain.len(), 2);
         assert_eq!((chain[1].width, chain[1].height), (1, 1));
@@ -70,11 +62,7 @@ mod tests {
 
     #[test]
     fn chain_of_a_rectangle_goes_down_to_one_texel() {
-        let base = Level {
-            width: 8,
-            height: 2,
-            texels: vec![[100, 100, 100]; 16],
-        };
+        let base = Level::new(8, 2, vec![[100, 100, 100]; 16]);
         let sizes: Vec<(u32, u32)> = build_chain(base)
             .iter()
             .map(|l| (l.width, l.height))

@@ -44,9 +44,25 @@ pub struct Level {
     pub width: u32,
     pub height: u32,
     pub texels: Vec<[u8; 3]>,
+    /// The same texels as c/255 in f32, made once so that the filters read
+    /// floats (the very values they would compute from the bytes).
+    pub rgb: Vec<Vec3>,
 }
 
 impl Level {
+    pub fn new(width: u32, height: u32, texels: Vec<[u8; 3]>) -> Level {
+        let rgb = texels
+            .iter()
+            .map(|c| Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) * (1.0 / 255.0))
+            .collect();
+        Level {
+            width,
+            height,
+            texels,
+            rgb,
+        }
+    }
+
     #[inline]
     pub fn texel(&self, i: u32, j: u32) -> [u8; 3] {
         self.texels[(j * self.width + i) as usize]
@@ -55,11 +71,8 @@ impl Level {
     /// Level 0 of a scene picture; None when it is empty or inconsistent.
     pub fn from_image(image: &Image) -> Option<Level> {
         let n = image.width as usize * image.height as usize;
-        (n > 0 && image.texels.len() == n).then(|| Level {
-            width: image.width,
-            height: image.height,
-            texels: image.texels.clone(),
-        })
+        (n > 0 && image.texels.len() == n)
+            .then(|| Level::new(image.width, image.height, image.texels.clone()))
     }
 }
 

@@ -56,11 +56,7 @@ fn checker(n: u32, color1: Vec3, color2: Vec3) -> Level {
             });
         }
     }
-    Level {
-        width: side,
-        height: side,
-        texels,
-    }
+    Level::new(side, side, texels)
 }
 
 fn fakesphere() -> Level {
@@ -75,11 +71,7 @@ fn fakesphere() -> Level {
             texels.push([v, v, v]);
         }
     }
-    Level {
-        width: side,
-        height: side,
-        texels,
-    }
+    Level::new(side, side, texels)
 }
 
 fn from_fn(side: u32, f: fn(f64, f64) -> Vec3) -> Level {
@@ -91,11 +83,7 @@ fn from_fn(side: u32, f: fn(f64, f64) -> Vec3) -> Level {
             texels.push(quant3(f(s, t)));
         }
     }
-    Level {
-        width: side,
-        height: side,
-        texels,
-    }
+    Level::new(side, side, texels)
 }
 
 /// Ken Perlin's permutation of 0..255 (the reference implementation of

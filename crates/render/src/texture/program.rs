@@ -122,6 +122,35 @@ struct Coords {
     m: Vec3,
 }
 
+/// (s, t) = (s·q, t·q)/q at a pixel from the texture coordinates' planes
+/// alone — the same arithmetic as `interpolate` followed by `coords`.
+#[inline]
+fn interpolate_st(
+    tri: &RasterTri,
+    planes: &[Plane],
+    layout: &Layout,
+    at: usize,
+    fx: f32,
+    fy: f32,
+) -> Vec2 {
+    let w = 1.0 / tri.inv_w.at(fx, fy);
+    let p = &planes[tri.planes as usize + at..tri.planes as usize + at + 3];
+    let mut v = [0.0f32; 3];
+    for (k, plane) in p.iter().enumerate() {
+        let x = plane.at(fx, fy);
+        v[k] = if layout.screen_linear & (1 << (at + k)) != 0 {
+            x
+        } else {
+            x * w
+        };
+    }
+    if v[2] != 0.0 {
+        Vec2::new(v[0] / v[2], v[1] / v[2])
+    } else {
+        Vec2::ZERO
+    }
+}
+
 #[inline]
 fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
     Vec3::new(var[at], var[at + 1], var[at + 2])
@@ -321,17 +350,34 @@ impl<'a> TexDraw<'a> {
     }
 
     fn fill_with<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
+        // λ belongs to a 2×2 quad: computed once per quad of the tile and
+        // kept for the quad's other pixels (the row below comes next but
+        // one, so a row of quads is kept).
+        let x0 = tile.x0;
+        let mut row_qy = u32::MAX;
+        let mut valid = 0u64;
+        let mut row = [(0.0f32, 0.0f32); 64];
         fill_triangle(tile, tri, planes, &self.layout, |prim, var, px, py| {
-            self.shade::<S>(
-                prim,
-                var,
-                Some(Quad {
-                    tri,
-                    planes,
-                    px,
-                    py,
-                }),
-            )
+            let lods = if S::NEEDS_LOD {
+                let (qy, k) = (py / 2, ((px - x0) / 2) as usize % 64);
+                if qy != row_qy {
+                    row_qy = qy;
+                    valid = 0;
+                }
+                if valid & (1 << k) == 0 {
+                    row[k] = self.lods::<S::W>(Quad {
+                        tri,
+                        planes,
+                        px,
+                        py,
+                    });
+                    valid |= 1 << k;
+                }
+                row[k]
+            } else {
+                (0.0, 0.0)
+            };
+            self.shade::<S>(prim, var, lods)
         });
     }
 
@@ -342,16 +388,16 @@ impl<'a> TexDraw<'a> {
         let layout = &self.layout;
         match (self.filter, self.wrap) {
             (F::Nearest, W::Repeat) => draw_line(tile, line, layout, |p, v, _, _| {
-                self.shade::<Nearest<Repeat>>(p, v, None)
+                self.shade::<Nearest<Repeat>>(p, v, (0.0, 0.0))
             }),
             (F::Nearest, W::Clamp) => draw_line(tile, line, layout, |p, v, _, _| {
-                self.shade::<Nearest<Clamp>>(p, v, None)
+                self.shade::<Nearest<Clamp>>(p, v, (0.0, 0.0))
             }),
             (F::Linear | F::Mipmap, W::Repeat) => draw_line(tile, line, layout, |p, v, _, _| {
-                self.shade::<Linear<Repeat>>(p, v, None)
+                self.shade::<Linear<Repeat>>(p, v, (0.0, 0.0))
             }),
             (F::Linear | F::Mipmap, W::Clamp) => draw_line(tile, line, layout, |p, v, _, _| {
-                self.shade::<Linear<Clamp>>(p, v, None)
+                self.shade::<Linear<Clamp>>(p, v, (0.0, 0.0))
             }),
         }
     }
@@ -399,9 +445,19 @@ impl<'a> TexDraw<'a> {
     fn lods<W: Wrap>(&self, q: Quad) -> (f32, f32) {
         let (qx, qy) = (q.px & !1, q.py & !1);
         let at = |x: u32, y: u32| {
-            let mut var = [0.0f32; MAX_VARYINGS];
             let fx = x as f32 + 0.5 - q.tri.ref_x;
             let fy = y as f32 + 0.5 - q.tri.ref_y;
+            // Only the texture coordinates, unless the env map's (per
+            // pixel: from the normal and position) are needed too.
+            if self.env.is_none() {
+                if let Some(at) = self.layout.texcoord {
+                    let mut c = Coords::default();
+                    let st = interpolate_st(q.tri, q.planes, &self.layout, at, fx, fy);
+                    c.st = st;
+                    return c;
+                }
+            }
+            let mut var = [0.0f32; MAX_VARYINGS];
             interpolate(q.tri, q.planes, &self.layout, fx, fy, &mut var);
             self.coords::<W>(&var)
         };
@@ -416,8 +472,8 @@ impl<'a> TexDraw<'a> {
     }
 
     #[inline]
-    fn shade<S: Sampler>(&self, prim: &PrimInfo, var: &Varyings, quad: Option<Quad>) -> [u8; 3] {
-        let col = self.parts::<S>(prim, var, quad).color;
+    fn shade<S: Sampler>(&self, prim: &PrimInfo, var: &Varyings, lods: (f32, f32)) -> [u8; 3] {
+        let col = self.parts::<S>(prim, var, lods).color;
         [to_unorm8(col.x), to_unorm8(col.y), to_unorm8(col.z)]
     }
 
@@ -438,29 +494,35 @@ impl<'a> TexDraw<'a> {
         let fx = px as f32 + 0.5 - tri.ref_x;
         let fy = py as f32 + 0.5 - tri.ref_y;
         interpolate(tri, planes, &self.layout, fx, fy, &mut var);
-        let q = Some(Quad {
+        let q = Quad {
             tri,
             planes,
             px,
             py,
-        });
+        };
         match (self.filter, self.wrap) {
-            (F::Nearest, W::Repeat) => self.parts::<Nearest<Repeat>>(prim, &var, q),
-            (F::Nearest, W::Clamp) => self.parts::<Nearest<Clamp>>(prim, &var, q),
-            (F::Linear, W::Repeat) => self.parts::<Linear<Repeat>>(prim, &var, q),
-            (F::Linear, W::Clamp) => self.parts::<Linear<Clamp>>(prim, &var, q),
-            (F::Mipmap, W::Repeat) => self.parts::<Mipmap<Repeat>>(prim, &var, q),
-            (F::Mipmap, W::Clamp) => self.parts::<Mipmap<Clamp>>(prim, &var, q),
+            (F::Nearest, W::Repeat) => self.explain_with::<Nearest<Repeat>>(prim, &var, q),
+            (F::Nearest, W::Clamp) => self.explain_with::<Nearest<Clamp>>(prim, &var, q),
+            (F::Linear, W::Repeat) => self.explain_with::<Linear<Repeat>>(prim, &var, q),
+            (F::Linear, W::Clamp) => self.explain_with::<Linear<Clamp>>(prim, &var, q),
+            (F::Mipmap, W::Repeat) => self.explain_with::<Mipmap<Repeat>>(prim, &var, q),
+            (F::Mipmap, W::Clamp) => self.explain_with::<Mipmap<Clamp>>(prim, &var, q),
         }
     }
 
-    #[inline]
-    fn parts<S: Sampler>(&self, prim: &PrimInfo, var: &Varyings, quad: Option<Quad>) -> FragParts {
-        let c = self.coords::<S::W>(var);
-        let (lt, le) = match quad {
-            Some(q) if S::NEEDS_LOD => self.lods::<S::W>(q),
-            _ => (0.0, 0.0),
+    fn explain_with<S: Sampler>(&self, prim: &PrimInfo, var: &Varyings, q: Quad) -> FragParts {
+        let lods = if S::NEEDS_LOD {
+            self.lods::<S::W>(q)
+        } else {
+            (0.0, 0.0)
         };
+        self.parts::<S>(prim, var, lods)
+    }
+
+    #[inline]
+    fn parts<S: Sampler>(&self, prim: &PrimInfo, var: &Varyings, lods: (f32, f32)) -> FragParts {
+        let c = self.coords::<S::W>(var);
+        let (lt, le) = lods;
         let (primary, secondary) = if self.per_pixel {
             let (m, material) = if prim.back && self.two_sided {
                 (-c.m, &self.material.back)

@@ -47,7 +47,13 @@ impl Wrap for Repeat {
     }
     #[inline]
     fn index(i: i32, n: i32) -> i32 {
-        i.rem_euclid(n)
+        // Almost always in range already (the coordinate is fractional):
+        // no division then.
+        if (i as u32) < (n as u32) {
+            i
+        } else {
+            i.rem_euclid(n)
+        }
     }
 }
 
@@ -68,8 +74,7 @@ impl Wrap for Clamp {
 
 #[inline]
 fn fetch(level: &Level, i: i32, j: i32) -> Vec3 {
-    let c = level.texels[(j as u32 * level.width + i as u32) as usize];
-    Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) * (1.0 / 255.0)
+    level.rgb[(j as u32 * level.width + i as u32) as usize]
 }
 
 /// `GL_NEAREST` on one level.
@@ -174,11 +179,7 @@ mod tests {
     use crate::texture::mipmap::build_chain;
 
     fn two_by_one() -> Level {
-        Level {
-            width: 2,
-            height: 1,
-            texels: vec![[0, 0, 0], [255, 255, 255]],
-        }
+        Level::new(2, 1, vec![[0, 0, 0], [255, 255, 255]])
     }
 
     #[test]
@@ -209,11 +210,7 @@ mod tests {
     #[test]
     fn trilinear_mixes_levels_by_the_fraction_of_lambda() {
         // 2×2: black, white, white, black → level 1 is (510 + 2)/4 = 128.
-        let base = Level {
-            width: 2,
-            height: 2,
-            texels: vec![[0; 3], [255; 3], [255; 3], [0; 3]],
-        };
+        let base = Level::new(2, 2, vec![[0; 3], [255; 3], [255; 3], [0; 3]]);
         let tex = Texture {
             levels: build_chain(base),
         };
