@@ -24,7 +24,7 @@ use crate::framebuffer::{assemble, to_unorm8, TileBuffer};
 use crate::probe::Captured;
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::setup::snap_and_bound;
-use crate::raster::tile::fill_triangle;
+use crate::raster::tile::{fill_triangle, fill_triangle_batched};
 use crate::raster::{setup_triangle, Bins, Plane, PrimInfo, RasterTri, WinVertex, TILE_SIZE};
 use crate::shadow::{ambient_only, FrameShadows, SceneShadows, VertexTerms};
 use crate::state::{FrameState, LightingState};
@@ -522,6 +522,12 @@ fn fill_one(tile: &mut TileBuffer, t: &RasterTri, d: &Draw, planes: &[Plane]) {
         return;
     }
     let fs = &d.fragment;
+    if fs.batched() {
+        fill_triangle_batched(tile, t, planes, &fs.layout, |prim, vars, n, out| {
+            fs.shade_batch(prim, vars, n, out)
+        });
+        return;
+    }
     fill_triangle(tile, t, planes, &fs.layout, |prim, var, _, _| {
         fs.shade_pixel(prim, var)
     });

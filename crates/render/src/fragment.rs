@@ -8,7 +8,9 @@ use glam::{Vec3, Vec4};
 use tiler_scene::{MaterialPair, ShadeModel};
 
 use crate::framebuffer::to_unorm8;
+use crate::lanes::shade_lanes;
 use crate::lighting::{clamp_color, shade};
+use crate::raster::tile::BATCH;
 use crate::raster::PrimInfo;
 use crate::shadow::{shade_shadowed, FrameShadows, VertexTerms};
 use crate::state::LightingState;
@@ -72,6 +74,55 @@ impl FragmentState<'_> {
                     None => clamp_color(shade(self.lighting, material, pos, m)),
                 }
             }
+        }
+    }
+
+    /// Whether fragments can be shaded [`BATCH`] at a time (Phong without
+    /// shadow buffers: the equation on eight lanes, `lanes::shade_lanes`).
+    pub fn batched(&self) -> bool {
+        self.shade_model == ShadeModel::Phong && self.shadow.is_none()
+    }
+
+    /// The colors of the first `n` of `vars` (see [`Self::batched`]): the
+    /// same bits as [`Self::shade_pixel`] on each.
+    pub fn shade_batch(
+        &self,
+        prim: &PrimInfo,
+        vars: &[Varyings; BATCH],
+        n: usize,
+        out: &mut [[u8; 3]; BATCH],
+    ) {
+        let n_at = self.layout.normal.unwrap_or(0);
+        let p_at = self.layout.pos_eye.unwrap_or(0);
+        let pos: [Vec4; BATCH] = std::array::from_fn(|k| {
+            let v = &vars[k.min(n - 1)];
+            Vec4::new(v[p_at], v[p_at + 1], v[p_at + 2], v[p_at + 3])
+        });
+        if pos.iter().any(|p| p.w == 0.0) {
+            // A point at infinity: the scalar equation's homogeneous rules.
+            for k in 0..n {
+                out[k] = self.shade_pixel(prim, &vars[k]);
+            }
+            return;
+        }
+        let back = prim.back && self.two_sided;
+        let m: [Vec3; BATCH] = std::array::from_fn(|k| {
+            let m = vec3_at(&vars[k.min(n - 1)], n_at).normalize_or_zero();
+            if back {
+                -m
+            } else {
+                m
+            }
+        });
+        let material = if back {
+            &self.material.back
+        } else {
+            &self.material.front
+        };
+        let colors = shade_lanes(self.lighting, material, &pos, &m);
+        for k in 0..n {
+            let c = clamp_color(colors[k]);
+            out[k] = [to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z)];
         }
     }
 

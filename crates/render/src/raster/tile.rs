@@ -121,3 +121,72 @@ pub fn fill_triangle<F>(
         }
     }
 }
+
+/// Fragments shaded together by [`fill_triangle_batched`].
+pub const BATCH: usize = crate::lanes::LANES;
+
+/// As [`fill_triangle`], but the fragments that pass the depth test are
+/// shaded [`BATCH`] at a time: `shade` gets their varyings (the first `n`
+/// entries are real) and writes their colors. Coverage, depth and the
+/// varyings are exactly those of [`fill_triangle`]; only the color writes
+/// are deferred, which is safe since a triangle visits each pixel once.
+pub fn fill_triangle_batched<F>(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    planes: &[Plane],
+    layout: &Layout,
+    mut shade: F,
+) where
+    F: FnMut(&PrimInfo, &[Varyings; BATCH], usize, &mut [[u8; 3]; BATCH]),
+{
+    let x0 = tri.bbox[0].max(tile.x0 as i32);
+    let y0 = tri.bbox[1].max(tile.y0 as i32);
+    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
+    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
+    if x0 > x1 || y0 > y1 {
+        return;
+    }
+    let edges = edges(&tri.x, &tri.y);
+    let half = SUBPIXEL_ONE / 2;
+    let px0 = x0 as i64 * SUBPIXEL_ONE + half;
+    let mut vars = [[0.0f32; MAX_VARYINGS]; BATCH];
+    let mut at = [0usize; BATCH];
+    let mut out = [[0u8; 3]; BATCH];
+    let mut n = 0;
+    for py in y0..=y1 {
+        let cy = py as i64 * SUBPIXEL_ONE + half;
+        let mut e = edges.map(|g| g.a * px0 + g.b * cy + g.c);
+        let step = edges.map(|g| g.a * SUBPIXEL_ONE);
+        let fy = py as f32 + 0.5 - tri.ref_y;
+        let row = ((py as u32 - tile.y0) * tile.width) as usize;
+        for px in x0..=x1 {
+            if (e[0] | e[1] | e[2]) >= 0 {
+                let fx = px as f32 + 0.5 - tri.ref_x;
+                let z = tri.z.at(fx, fy);
+                let i = row + (px as u32 - tile.x0) as usize;
+                if z < tile.depth[i] {
+                    tile.depth[i] = z;
+                    interpolate(tri, planes, layout, fx, fy, &mut vars[n]);
+                    at[n] = i;
+                    n += 1;
+                    if n == BATCH {
+                        shade(&tri.info, &vars, n, &mut out);
+                        for k in 0..n {
+                            tile.color[at[k]] = out[k];
+                        }
+                        n = 0;
+                    }
+                }
+            }
+            e[0] += step[0];
+            e[1] += step[1];
+            e[2] += step[2];
+        }
+    }
+    if n > 0 {
+        shade(&tri.info, &vars, n, &mut out);
+        for k in 0..n {
+            tile.color[at[k]] = out[k];
+        }
+    }
+}
