@@ -523,7 +523,7 @@ fn fill_one(tile: &mut TileBuffer, t: &RasterTri, d: &Draw, planes: &[Plane]) {
     }
     let fs = &d.fragment;
     if fs.batched() {
-        fill_triangle_batched(tile, t, planes, &fs.layout, |prim, vars, n, out| {
+        fill_triangle_batched(tile, t, planes, &fs.layout, |prim, vars, n, _, out| {
             fs.shade_batch(prim, vars, n, out)
         });
         return;

@@ -93,15 +93,39 @@ fn pow01_lanes(x: &L, f: f32) -> L {
 /// normals `m` — `lighting::shade` lane by lane. Compiled for AVX2 as well
 /// as the baseline, chosen at run time (`multiversion`); no FMA, so every
 /// variant rounds alike and gives the same bits.
-#[multiversion::multiversion(targets("x86_64+avx2"))]
 pub fn shade_lanes(
     state: &LightingState,
     material: &Material,
     pos: &[Vec4; LANES],
     m: &[Vec3; LANES],
 ) -> [Vec3; LANES] {
+    shade_lanes_parts(state, material, pos, m, false).0
+}
+
+/// `texture::shade_separate` lane by lane: the primary (emission + ambient
+/// + diffuse) and secondary (specular) colors, unclamped.
+pub fn shade_separate_lanes(
+    state: &LightingState,
+    material: &Material,
+    pos: &[Vec4; LANES],
+    m: &[Vec3; LANES],
+) -> ([Vec3; LANES], [Vec3; LANES]) {
+    shade_lanes_parts(state, material, pos, m, true)
+}
+
+/// The equation on eight lanes: with `separate`, (primary, secondary);
+/// without, (the whole sum, zero).
+#[multiversion::multiversion(targets("x86_64+avx2"))]
+fn shade_lanes_parts(
+    state: &LightingState,
+    material: &Material,
+    pos: &[Vec4; LANES],
+    m: &[Vec3; LANES],
+    separate: bool,
+) -> ([Vec3; LANES], [Vec3; LANES]) {
     let base = base_color(state, material);
     let (mut cr, mut cg, mut cb) = (splat(base.x), splat(base.y), splat(base.z));
+    let (mut sr, mut sg, mut sb) = (splat(0.0), splat(0.0), splat(0.0));
     let (mut px, mut py, mut pz) = (splat(0.0), splat(0.0), splat(0.0));
     let (mut mx, mut my, mut mz) = (splat(0.0), splat(0.0), splat(0.0));
     for k in 0..LANES {
@@ -192,12 +216,34 @@ pub fn shade_lanes(
             let sp = if ndotl[k] > 0.0 { power[k] } else { 0.0 };
             let (kd, ks) = (kk[k] * lambert, kk[k] * sp);
             // Per channel: (k·ρa)·Ia + ((k·lambert)·ρd)·Id + ((k·phong^f)·ρs)·Is.
-            cr[k] += (((kk[k] * amb.x) * la.x) + ((kd * dif.x) * ld.x)) + ((ks * spe.x) * ls.x);
-            cg[k] += (((kk[k] * amb.y) * la.y) + ((kd * dif.y) * ld.y)) + ((ks * spe.y) * ls.y);
-            cb[k] += (((kk[k] * amb.z) * la.z) + ((kd * dif.z) * ld.z)) + ((ks * spe.z) * ls.z);
+            let ad = [
+                ((kk[k] * amb.x) * la.x) + ((kd * dif.x) * ld.x),
+                ((kk[k] * amb.y) * la.y) + ((kd * dif.y) * ld.y),
+                ((kk[k] * amb.z) * la.z) + ((kd * dif.z) * ld.z),
+            ];
+            let sp = [
+                (ks * spe.x) * ls.x,
+                (ks * spe.y) * ls.y,
+                (ks * spe.z) * ls.z,
+            ];
+            if separate {
+                cr[k] += ad[0];
+                cg[k] += ad[1];
+                cb[k] += ad[2];
+                sr[k] += sp[0];
+                sg[k] += sp[1];
+                sb[k] += sp[2];
+            } else {
+                cr[k] += ad[0] + sp[0];
+                cg[k] += ad[1] + sp[1];
+                cb[k] += ad[2] + sp[2];
+            }
         }
     }
-    std::array::from_fn(|k| Vec3::new(cr[k], cg[k], cb[k]))
+    (
+        std::array::from_fn(|k| Vec3::new(cr[k], cg[k], cb[k])),
+        std::array::from_fn(|k| Vec3::new(sr[k], sg[k], sb[k])),
+    )
 }
 
 #[cfg(test)]
@@ -205,6 +251,7 @@ mod tests {
     use super::*;
     use crate::lighting::{pow01, shade};
     use crate::state::EyeLight;
+    use crate::texture::shade_separate;
 
     fn lights() -> Vec<EyeLight> {
         let l = |position: Vec4, cut: Option<f32>, att: [f32; 3]| EyeLight {
@@ -270,9 +317,12 @@ mod tests {
                     let m: [Vec3; LANES] =
                         std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd()).normalize_or_zero());
                     let got = shade_lanes(&state, &material, &pos, &m);
+                    let (p, s) = shade_separate_lanes(&state, &material, &pos, &m);
                     for k in 0..LANES {
                         let want = shade(&state, &material, pos[k], m[k]);
                         assert_eq!(got[k], want, "lane {k}: {:?} {:?}", pos[k], m[k]);
+                        let (wp, ws) = shade_separate(&state, &material, pos[k], m[k]);
+                        assert_eq!((p[k], s[k]), (wp, ws), "separate, lane {k}");
                     }
                 }
             }

@@ -127,7 +127,7 @@ pub const BATCH: usize = crate::lanes::LANES;
 
 /// As [`fill_triangle`], but the fragments that pass the depth test are
 /// shaded [`BATCH`] at a time: `shade` gets their varyings (the first `n`
-/// entries are real) and writes their colors. Coverage, depth and the
+/// entries are real) and their indices in the tile, and writes their colors. Coverage, depth and the
 /// varyings are exactly those of [`fill_triangle`]; only the color writes
 /// are deferred, which is safe since a triangle visits each pixel once.
 pub fn fill_triangle_batched<F>(
@@ -137,7 +137,7 @@ pub fn fill_triangle_batched<F>(
     layout: &Layout,
     mut shade: F,
 ) where
-    F: FnMut(&PrimInfo, &[Varyings; BATCH], usize, &mut [[u8; 3]; BATCH]),
+    F: FnMut(&PrimInfo, &[Varyings; BATCH], usize, &[usize; BATCH], &mut [[u8; 3]; BATCH]),
 {
     let x0 = tri.bbox[0].max(tile.x0 as i32);
     let y0 = tri.bbox[1].max(tile.y0 as i32);
@@ -170,7 +170,7 @@ pub fn fill_triangle_batched<F>(
                     at[n] = i;
                     n += 1;
                     if n == BATCH {
-                        shade(&tri.info, &vars, n, &mut out);
+                        shade(&tri.info, &vars, n, &at, &mut out);
                         for k in 0..n {
                             tile.color[at[k]] = out[k];
                         }
@@ -184,7 +184,7 @@ pub fn fill_triangle_batched<F>(
         }
     }
     if n > 0 {
-        shade(&tri.info, &vars, n, &mut out);
+        shade(&tri.info, &vars, n, &at, &mut out);
         for k in 0..n {
             tile.color[at[k]] = out[k];
         }

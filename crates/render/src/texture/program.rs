@@ -36,9 +36,10 @@ use super::sample::{lambda, Clamp, Linear, Mipmap, Nearest, Repeat, Sampler, Wra
 use super::{shade_separate, ShapeTextures, Texture};
 use crate::clip::ClipVertex;
 use crate::framebuffer::{to_unorm8, TileBuffer};
+use crate::lanes::shade_separate_lanes;
 use crate::lighting::clamp_color;
 use crate::raster::line::{draw_line, RasterLine};
-use crate::raster::tile::{fill_triangle, interpolate};
+use crate::raster::tile::{fill_triangle, fill_triangle_batched, interpolate, BATCH};
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{shade_separate_shadowed, FrameShadows, VertexTerms};
 use crate::state::LightingState;
@@ -120,6 +121,12 @@ struct Coords {
     env: Vec2,
     /// The (perturbed) unit normal, before two-sided flipping (per pixel).
     m: Vec3,
+}
+
+/// The picture coordinates of a tile's pixel index.
+#[inline]
+fn pixel_of(i: usize, x0: u32, y0: u32, width: u32) -> (u32, u32) {
+    (x0 + i as u32 % width, y0 + i as u32 / width)
 }
 
 /// (s, t) = (s·q, t·q)/q at a pixel from the texture coordinates' planes
@@ -350,6 +357,9 @@ impl<'a> TexDraw<'a> {
     }
 
     fn fill_with<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
+        if self.per_pixel && self.shadow.is_none() {
+            return self.fill_batched::<S>(tile, tri, planes);
+        }
         // λ belongs to a 2×2 quad: computed once per quad of the tile and
         // kept for the quad's other pixels (the row below comes next but
         // one, so a row of quads is kept).
@@ -378,6 +388,72 @@ impl<'a> TexDraw<'a> {
                 (0.0, 0.0)
             };
             self.shade::<S>(prim, var, lods)
+        });
+    }
+
+    /// Per-pixel lighting without shadow buffers: fragments lit eight at a
+    /// time (`lanes::shade_separate_lanes`, the same bits as
+    /// `shade_separate`), textured one by one.
+    fn fill_batched<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
+        let x0 = tile.x0;
+        let back = tri.info.back && self.two_sided;
+        let material = if back {
+            &self.material.back
+        } else {
+            &self.material.front
+        };
+        let mut row_qy = u32::MAX;
+        let mut valid = 0u64;
+        let mut row = [(0.0f32, 0.0f32); 64];
+        let mut lods = |px: u32, py: u32| {
+            if !S::NEEDS_LOD {
+                return (0.0, 0.0);
+            }
+            let (qy, k) = (py / 2, ((px - x0) / 2) as usize % 64);
+            if qy != row_qy {
+                row_qy = qy;
+                valid = 0;
+            }
+            if valid & (1 << k) == 0 {
+                row[k] = self.lods::<S::W>(Quad {
+                    tri,
+                    planes,
+                    px,
+                    py,
+                });
+                valid |= 1 << k;
+            }
+            row[k]
+        };
+        let tile_width = tile.width;
+        let tile_y0 = tile.y0;
+        fill_triangle_batched(tile, tri, planes, &self.layout, |prim, vars, n, at, out| {
+            let coords: [Coords; BATCH] =
+                std::array::from_fn(|k| self.coords::<S::W>(&vars[k.min(n - 1)]));
+            let pos: [Vec4; BATCH] = std::array::from_fn(|k| self.position(&vars[k.min(n - 1)]));
+            if pos.iter().any(|p| p.w == 0.0) {
+                for k in 0..n {
+                    let (px, py) = pixel_of(at[k], x0, tile_y0, tile_width);
+                    let c = self.parts::<S>(prim, &vars[k], lods(px, py)).color;
+                    out[k] = [to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z)];
+                }
+                return;
+            }
+            let m: [Vec3; BATCH] =
+                std::array::from_fn(|k| if back { -coords[k].m } else { coords[k].m });
+            let (p, s) = shade_separate_lanes(self.lighting, material, &pos, &m);
+            for k in 0..n {
+                let (px, py) = pixel_of(at[k], x0, tile_y0, tile_width);
+                let c = self
+                    .finish::<S>(
+                        &coords[k],
+                        lods(px, py),
+                        clamp_color(p[k]),
+                        clamp_color(s[k]),
+                    )
+                    .color;
+                out[k] = [to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z)];
+            }
         });
     }
 
@@ -522,7 +598,6 @@ impl<'a> TexDraw<'a> {
     #[inline]
     fn parts<S: Sampler>(&self, prim: &PrimInfo, var: &Varyings, lods: (f32, f32)) -> FragParts {
         let c = self.coords::<S::W>(var);
-        let (lt, le) = lods;
         let (primary, secondary) = if self.per_pixel {
             let (m, material) = if prim.back && self.two_sided {
                 (-c.m, &self.material.back)
@@ -555,6 +630,19 @@ impl<'a> TexDraw<'a> {
                 .map_or(Vec3::ZERO, |at| vec3_at(var, at));
             (p, s)
         };
+        self.finish::<S>(&c, lods, primary, secondary)
+    }
+
+    /// The texture and env map applied to the clamped primary and
+    /// secondary colors of a fragment with coordinates `c`.
+    #[inline]
+    fn finish<S: Sampler>(
+        &self,
+        c: &Coords,
+        (lt, le): (f32, f32),
+        primary: Vec3,
+        secondary: Vec3,
+    ) -> FragParts {
         let texel = self.texture.map(|t| S::sample(t, c.st, lt));
         let mut col = match texel {
             None => primary + secondary,
