@@ -8,7 +8,7 @@
 //! depth tested (`GL_LESS`) before the fragment is shaded.
 
 use crate::framebuffer::TileBuffer;
-use crate::raster::setup::{edges, Plane, PrimInfo, RasterTri, SUBPIXEL_ONE};
+use crate::raster::setup::{edges, Edge, Plane, PrimInfo, RasterTri, SUBPIXEL_ONE};
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 
 pub const TILE_SIZE: u32 = 64;
@@ -76,6 +76,29 @@ pub fn interpolate(
     }
 }
 
+/// The pixels of row `py` (inclusive range, clipped to [x0, x1]) whose
+/// centers the edges cover: solving E(px) = a·(256·px + 128) + b·cy + c ≥ 0
+/// for px exactly in integers, so the row's pixels are visited without a
+/// test each, and the result is that of testing each center.
+#[inline]
+fn row_span(edges: &[Edge; 3], cy: i64, x0: i32, x1: i32) -> Option<(i32, i32)> {
+    let (mut lo, mut hi) = (x0 as i64, x1 as i64);
+    for g in edges {
+        let k = g.b * cy + g.c + g.a * (SUBPIXEL_ONE / 2);
+        let step = g.a * SUBPIXEL_ONE;
+        if step > 0 {
+            // px ≥ ⌈−k / step⌉
+            lo = lo.max(-(k.div_euclid(step)));
+        } else if step < 0 {
+            // px ≤ ⌊k / −step⌋
+            hi = hi.min(k.div_euclid(-step));
+        } else if k < 0 {
+            return None;
+        }
+    }
+    (lo <= hi).then_some((lo as i32, hi as i32))
+}
+
 /// Fills `tri` into `tile`; `shade` gives the color of a fragment from its
 /// interpolated varyings.
 pub fn fill_triangle<F>(
@@ -96,28 +119,23 @@ pub fn fill_triangle<F>(
     }
     let edges = edges(&tri.x, &tri.y);
     let half = SUBPIXEL_ONE / 2;
-    let px0 = x0 as i64 * SUBPIXEL_ONE + half;
     let mut var = [0.0f32; MAX_VARYINGS];
     for py in y0..=y1 {
         let cy = py as i64 * SUBPIXEL_ONE + half;
-        let mut e = edges.map(|g| g.a * px0 + g.b * cy + g.c);
-        let step = edges.map(|g| g.a * SUBPIXEL_ONE);
+        let Some((sx0, sx1)) = row_span(&edges, cy, x0, x1) else {
+            continue;
+        };
         let fy = py as f32 + 0.5 - tri.ref_y;
         let row = ((py as u32 - tile.y0) * tile.width) as usize;
-        for px in x0..=x1 {
-            if (e[0] | e[1] | e[2]) >= 0 {
-                let fx = px as f32 + 0.5 - tri.ref_x;
-                let z = tri.z.at(fx, fy);
-                let i = row + (px as u32 - tile.x0) as usize;
-                if z < tile.depth[i] {
-                    tile.depth[i] = z;
-                    interpolate(tri, planes, layout, fx, fy, &mut var);
-                    tile.color[i] = shade(&tri.info, &var, px as u32, py as u32);
-                }
+        for px in sx0..=sx1 {
+            let fx = px as f32 + 0.5 - tri.ref_x;
+            let z = tri.z.at(fx, fy);
+            let i = row + (px as u32 - tile.x0) as usize;
+            if z < tile.depth[i] {
+                tile.depth[i] = z;
+                interpolate(tri, planes, layout, fx, fy, &mut var);
+                tile.color[i] = shade(&tri.info, &var, px as u32, py as u32);
             }
-            e[0] += step[0];
-            e[1] += step[1];
-            e[2] += step[2];
         }
     }
 }
@@ -148,45 +166,80 @@ pub fn fill_triangle_batched<F>(
     }
     let edges = edges(&tri.x, &tri.y);
     let half = SUBPIXEL_ONE / 2;
-    let px0 = x0 as i64 * SUBPIXEL_ONE + half;
     let mut vars = [[0.0f32; MAX_VARYINGS]; BATCH];
     let mut at = [0usize; BATCH];
     let mut out = [[0u8; 3]; BATCH];
     let mut n = 0;
     for py in y0..=y1 {
         let cy = py as i64 * SUBPIXEL_ONE + half;
-        let mut e = edges.map(|g| g.a * px0 + g.b * cy + g.c);
-        let step = edges.map(|g| g.a * SUBPIXEL_ONE);
+        let Some((sx0, sx1)) = row_span(&edges, cy, x0, x1) else {
+            continue;
+        };
         let fy = py as f32 + 0.5 - tri.ref_y;
         let row = ((py as u32 - tile.y0) * tile.width) as usize;
-        for px in x0..=x1 {
-            if (e[0] | e[1] | e[2]) >= 0 {
-                let fx = px as f32 + 0.5 - tri.ref_x;
-                let z = tri.z.at(fx, fy);
-                let i = row + (px as u32 - tile.x0) as usize;
-                if z < tile.depth[i] {
-                    tile.depth[i] = z;
-                    interpolate(tri, planes, layout, fx, fy, &mut vars[n]);
-                    at[n] = i;
-                    n += 1;
-                    if n == BATCH {
-                        shade(&tri.info, &vars, n, &at, &mut out);
-                        for k in 0..n {
-                            tile.color[at[k]] = out[k];
-                        }
-                        n = 0;
+        for px in sx0..=sx1 {
+            let fx = px as f32 + 0.5 - tri.ref_x;
+            let z = tri.z.at(fx, fy);
+            let i = row + (px as u32 - tile.x0) as usize;
+            if z < tile.depth[i] {
+                tile.depth[i] = z;
+                interpolate(tri, planes, layout, fx, fy, &mut vars[n]);
+                at[n] = i;
+                n += 1;
+                if n == BATCH {
+                    shade(&tri.info, &vars, n, &at, &mut out);
+                    for k in 0..n {
+                        tile.color[at[k]] = out[k];
                     }
+                    n = 0;
                 }
             }
-            e[0] += step[0];
-            e[1] += step[1];
-            e[2] += step[2];
         }
     }
     if n > 0 {
         shade(&tri.info, &vars, n, &at, &mut out);
         for k in 0..n {
             tile.color[at[k]] = out[k];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::raster::setup::pixel_center;
+
+    #[test]
+    fn row_span_is_exactly_the_covered_centers() {
+        let mut seed = 99u64;
+        let mut rnd = |m: i64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            ((seed >> 33) as i64) % m
+        };
+        for _ in 0..3000 {
+            let mut x = [rnd(40 * 256), rnd(40 * 256), rnd(40 * 256)];
+            let mut y = [rnd(40 * 256), rnd(40 * 256), rnd(40 * 256)];
+            let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+            if area == 0 {
+                continue;
+            }
+            if area < 0 {
+                x.swap(1, 2);
+                y.swap(1, 2);
+            }
+            let e = edges(&x, &y);
+            for py in 0..40 {
+                let cy = pixel_center(py);
+                let want: Vec<i32> = (0..40)
+                    .filter(|&px| e.iter().all(|g| g.at(pixel_center(px), cy) >= 0))
+                    .map(|px| px as i32)
+                    .collect();
+                let got: Vec<i32> = match row_span(&e, cy, 0, 39) {
+                    Some((a, b)) => (a..=b).collect(),
+                    None => vec![],
+                };
+                assert_eq!(got, want, "row {py} of {x:?} {y:?}");
+            }
         }
     }
 }
