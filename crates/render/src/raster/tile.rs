@@ -99,6 +99,43 @@ fn row_span(edges: &[Edge; 3], cy: i64, x0: i32, x1: i32) -> Option<(i32, i32)> 
     (lo <= hi).then_some((lo as i32, hi as i32))
 }
 
+/// The tiler's double loop over `tri`'s pixels in `tile` (the unit's §4.2):
+/// row by row, each row's covered span, the depth tested (`GL_LESS`) and
+/// written; `fragment(i, px, py, depth)` is called for each fragment that
+/// passes, with its index in the tile. The one walk both fills share.
+#[inline]
+fn walk<F>(tile: &mut TileBuffer, tri: &RasterTri, mut fragment: F)
+where
+    F: FnMut(usize, u32, u32, f32, f32),
+{
+    let x0 = tri.bbox[0].max(tile.x0 as i32);
+    let y0 = tri.bbox[1].max(tile.y0 as i32);
+    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
+    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
+    if x0 > x1 || y0 > y1 {
+        return;
+    }
+    let edges = edges(&tri.x, &tri.y);
+    let half = SUBPIXEL_ONE / 2;
+    for py in y0..=y1 {
+        let cy = py as i64 * SUBPIXEL_ONE + half;
+        let Some((sx0, sx1)) = row_span(&edges, cy, x0, x1) else {
+            continue;
+        };
+        let fy = py as f32 + 0.5 - tri.ref_y;
+        let row = ((py as u32 - tile.y0) * tile.width) as usize;
+        for px in sx0..=sx1 {
+            let fx = px as f32 + 0.5 - tri.ref_x;
+            let z = tri.z.at(fx, fy);
+            let i = row + (px as u32 - tile.x0) as usize;
+            if z < tile.depth[i] {
+                tile.depth[i] = z;
+                fragment(i, px as u32, py as u32, fx, fy);
+            }
+        }
+    }
+}
+
 /// Fills `tri` into `tile`; `shade` gives the color of a fragment from its
 /// interpolated varyings.
 pub fn fill_triangle<F>(
@@ -110,34 +147,13 @@ pub fn fill_triangle<F>(
 ) where
     F: FnMut(&PrimInfo, &Varyings, u32, u32) -> [u8; 3],
 {
-    let x0 = tri.bbox[0].max(tile.x0 as i32);
-    let y0 = tri.bbox[1].max(tile.y0 as i32);
-    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
-    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
-    if x0 > x1 || y0 > y1 {
-        return;
-    }
-    let edges = edges(&tri.x, &tri.y);
-    let half = SUBPIXEL_ONE / 2;
     let mut var = [0.0f32; MAX_VARYINGS];
-    for py in y0..=y1 {
-        let cy = py as i64 * SUBPIXEL_ONE + half;
-        let Some((sx0, sx1)) = row_span(&edges, cy, x0, x1) else {
-            continue;
-        };
-        let fy = py as f32 + 0.5 - tri.ref_y;
-        let row = ((py as u32 - tile.y0) * tile.width) as usize;
-        for px in sx0..=sx1 {
-            let fx = px as f32 + 0.5 - tri.ref_x;
-            let z = tri.z.at(fx, fy);
-            let i = row + (px as u32 - tile.x0) as usize;
-            if z < tile.depth[i] {
-                tile.depth[i] = z;
-                interpolate(tri, planes, layout, fx, fy, &mut var);
-                tile.color[i] = shade(&tri.info, &var, px as u32, py as u32);
-            }
-        }
-    }
+    let mut colors = std::mem::take(&mut tile.color);
+    walk(tile, tri, |i, px, py, fx, fy| {
+        interpolate(tri, planes, layout, fx, fy, &mut var);
+        colors[i] = shade(&tri.info, &var, px, py);
+    });
+    tile.color = colors;
 }
 
 /// Fragments shaded together by [`fill_triangle_batched`].
@@ -145,9 +161,10 @@ pub const BATCH: usize = crate::lanes::LANES;
 
 /// As [`fill_triangle`], but the fragments that pass the depth test are
 /// shaded [`BATCH`] at a time: `shade` gets their varyings (the first `n`
-/// entries are real) and their indices in the tile, and writes their colors. Coverage, depth and the
-/// varyings are exactly those of [`fill_triangle`]; only the color writes
-/// are deferred, which is safe since a triangle visits each pixel once.
+/// entries are real) and their indices in the tile, and writes their
+/// colors. Coverage, depth and the varyings are exactly those of
+/// [`fill_triangle`]; only the color writes are deferred, which is safe
+/// since a triangle visits each pixel once.
 pub fn fill_triangle_batched<F>(
     tile: &mut TileBuffer,
     tri: &RasterTri,
@@ -157,51 +174,30 @@ pub fn fill_triangle_batched<F>(
 ) where
     F: FnMut(&PrimInfo, &[Varyings; BATCH], usize, &[usize; BATCH], &mut [[u8; 3]; BATCH]),
 {
-    let x0 = tri.bbox[0].max(tile.x0 as i32);
-    let y0 = tri.bbox[1].max(tile.y0 as i32);
-    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
-    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
-    if x0 > x1 || y0 > y1 {
-        return;
-    }
-    let edges = edges(&tri.x, &tri.y);
-    let half = SUBPIXEL_ONE / 2;
     let mut vars = [[0.0f32; MAX_VARYINGS]; BATCH];
     let mut at = [0usize; BATCH];
     let mut out = [[0u8; 3]; BATCH];
     let mut n = 0;
-    for py in y0..=y1 {
-        let cy = py as i64 * SUBPIXEL_ONE + half;
-        let Some((sx0, sx1)) = row_span(&edges, cy, x0, x1) else {
-            continue;
-        };
-        let fy = py as f32 + 0.5 - tri.ref_y;
-        let row = ((py as u32 - tile.y0) * tile.width) as usize;
-        for px in sx0..=sx1 {
-            let fx = px as f32 + 0.5 - tri.ref_x;
-            let z = tri.z.at(fx, fy);
-            let i = row + (px as u32 - tile.x0) as usize;
-            if z < tile.depth[i] {
-                tile.depth[i] = z;
-                interpolate(tri, planes, layout, fx, fy, &mut vars[n]);
-                at[n] = i;
-                n += 1;
-                if n == BATCH {
-                    shade(&tri.info, &vars, n, &at, &mut out);
-                    for k in 0..n {
-                        tile.color[at[k]] = out[k];
-                    }
-                    n = 0;
-                }
+    let mut colors = std::mem::take(&mut tile.color);
+    walk(tile, tri, |i, _, _, fx, fy| {
+        interpolate(tri, planes, layout, fx, fy, &mut vars[n]);
+        at[n] = i;
+        n += 1;
+        if n == BATCH {
+            shade(&tri.info, &vars, n, &at, &mut out);
+            for k in 0..n {
+                colors[at[k]] = out[k];
             }
+            n = 0;
         }
-    }
+    });
     if n > 0 {
         shade(&tri.info, &vars, n, &at, &mut out);
         for k in 0..n {
-            tile.color[at[k]] = out[k];
+            colors[at[k]] = out[k];
         }
     }
+    tile.color = colors;
 }
 
 #[cfg(test)]

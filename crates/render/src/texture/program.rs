@@ -123,6 +123,41 @@ struct Coords {
     m: Vec3,
 }
 
+/// λ belongs to a 2×2 quad: computed once per quad and kept for the quad's
+/// other pixels. The row below comes after the whole row, so one row of a
+/// 64-pixel tile's quads is kept.
+struct QuadLods {
+    x0: u32,
+    row_qy: u32,
+    valid: u64,
+    row: [(f32, f32); 64],
+}
+
+impl QuadLods {
+    fn new(x0: u32) -> QuadLods {
+        QuadLods {
+            x0,
+            row_qy: u32::MAX,
+            valid: 0,
+            row: [(0.0, 0.0); 64],
+        }
+    }
+
+    #[inline]
+    fn get(&mut self, px: u32, py: u32, compute: impl FnOnce() -> (f32, f32)) -> (f32, f32) {
+        let (qy, k) = (py / 2, ((px - self.x0) / 2) as usize % 64);
+        if qy != self.row_qy {
+            self.row_qy = qy;
+            self.valid = 0;
+        }
+        if self.valid & (1 << k) == 0 {
+            self.row[k] = compute();
+            self.valid |= 1 << k;
+        }
+        self.row[k]
+    }
+}
+
 /// The picture coordinates of a tile's pixel index.
 #[inline]
 fn pixel_of(i: usize, x0: u32, y0: u32, width: u32) -> (u32, u32) {
@@ -360,30 +395,17 @@ impl<'a> TexDraw<'a> {
         if self.per_pixel && self.shadow.is_none() {
             return self.fill_batched::<S>(tile, tri, planes);
         }
-        // λ belongs to a 2×2 quad: computed once per quad of the tile and
-        // kept for the quad's other pixels (the row below comes next but
-        // one, so a row of quads is kept).
-        let x0 = tile.x0;
-        let mut row_qy = u32::MAX;
-        let mut valid = 0u64;
-        let mut row = [(0.0f32, 0.0f32); 64];
+        let mut quads = QuadLods::new(tile.x0);
         fill_triangle(tile, tri, planes, &self.layout, |prim, var, px, py| {
             let lods = if S::NEEDS_LOD {
-                let (qy, k) = (py / 2, ((px - x0) / 2) as usize % 64);
-                if qy != row_qy {
-                    row_qy = qy;
-                    valid = 0;
-                }
-                if valid & (1 << k) == 0 {
-                    row[k] = self.lods::<S::W>(Quad {
+                quads.get(px, py, || {
+                    self.lods::<S::W>(Quad {
                         tri,
                         planes,
                         px,
                         py,
-                    });
-                    valid |= 1 << k;
-                }
-                row[k]
+                    })
+                })
             } else {
                 (0.0, 0.0)
             };
@@ -402,28 +424,19 @@ impl<'a> TexDraw<'a> {
         } else {
             &self.material.front
         };
-        let mut row_qy = u32::MAX;
-        let mut valid = 0u64;
-        let mut row = [(0.0f32, 0.0f32); 64];
+        let mut quads = QuadLods::new(x0);
         let mut lods = |px: u32, py: u32| {
             if !S::NEEDS_LOD {
                 return (0.0, 0.0);
             }
-            let (qy, k) = (py / 2, ((px - x0) / 2) as usize % 64);
-            if qy != row_qy {
-                row_qy = qy;
-                valid = 0;
-            }
-            if valid & (1 << k) == 0 {
-                row[k] = self.lods::<S::W>(Quad {
+            quads.get(px, py, || {
+                self.lods::<S::W>(Quad {
                     tri,
                     planes,
                     px,
                     py,
-                });
-                valid |= 1 << k;
-            }
-            row[k]
+                })
+            })
         };
         let tile_width = tile.width;
         let tile_y0 = tile.y0;
