@@ -44,8 +44,13 @@ fn index(word: &str, count: usize, line: usize, what: &str) -> Result<u32, Strin
         .map_err(|_| format!("line {line}: bad face: expected a {what} index, got '{word}'"))?;
     let resolved = if i > 0 { i - 1 } else { count as i64 + i };
     if i == 0 || resolved < 0 || resolved >= count as i64 {
+        let things = if what == "vertex" {
+            "vertices".to_string()
+        } else {
+            format!("{what}s")
+        };
         return Err(format!(
-            "line {line}: face {what} index {i} is out of range ({count} {what}s read so far)"
+            "line {line}: face {what} index {i} is out of range ({count} {things} read so far)"
         ));
     }
     Ok(resolved as u32)
