@@ -17,8 +17,6 @@
 
 mod common;
 
-use tiler_render::{RenderOptions, Renderer};
-
 const MIN_PSNR_DB: f64 = 45.0;
 const MAX_FRAC_GT8: f64 = 0.001;
 
@@ -31,71 +29,12 @@ fn by_eye_only(name: &str) -> bool {
 fn foundation_matches_mesa() {
     let rows = common::manifest("foundation");
     assert!(rows.len() >= 20, "the manifest lists {} scenes", rows.len());
-    let scenes = common::tests_dir().join("scenes").join("foundation");
-    let refs = common::tests_dir().join("ref").join("foundation");
-    let out = common::output_dir("mesa_foundation");
-    let mut failures = Vec::new();
-    let mut report = Vec::new();
-    for row in &rows {
-        let name = row.name().to_string();
-        let result = (|| -> Result<Option<common::Diff>, String> {
-            let scene = tiler_sdl::load_file(&scenes.join(&row.scene)).map_err(|e| e.render())?;
-            let options = RenderOptions {
-                width: row.width,
-                height: row.height,
-                threads: 2,
-            };
-            let renderer = Renderer::new(&scene, options).map_err(|e| e.to_string())?;
-            let picture = renderer
-                .render(&renderer.scene_camera())
-                .map_err(|e| e.to_string())?;
-            if by_eye_only(&name) {
-                common::write_png(&out.join(format!("{name}.tiler.png")), &picture);
-                return Ok(None);
-            }
-            let reference = common::read_png(&refs.join(format!("{name}.png")))?;
-            let diff = common::compare(&picture, &reference).ok_or_else(|| {
-                format!(
-                    "size {}x{} but the reference is {}x{}",
-                    picture.width, picture.height, reference.width, reference.height
-                )
-            })?;
-            if diff.psnr_db < MIN_PSNR_DB || diff.frac_gt8 > MAX_FRAC_GT8 {
-                let tiler_png = out.join(format!("{name}.tiler.png"));
-                let heat_png = out.join(format!("{name}.heat.png"));
-                common::write_png(&tiler_png, &picture);
-                common::write_png(&heat_png, &common::heat_map(&picture, &reference));
-                return Err(format!(
-                    "PSNR {:.2} dB (≥ {MIN_PSNR_DB}), frac_gt8 {:.6} (≤ {MAX_FRAC_GT8}), max_abs {}; see {} and {}",
-                    diff.psnr_db,
-                    diff.frac_gt8,
-                    diff.max_abs,
-                    tiler_png.display(),
-                    heat_png.display()
-                ));
-            }
-            Ok(Some(diff))
-        })();
-        match result {
-            Ok(Some(d)) => report.push(format!(
-                "{name:24} {:>8.2} dB  frac_gt8 {:.6}  max_abs {:3}",
-                d.psnr_db, d.frac_gt8, d.max_abs
-            )),
-            Ok(None) => report.push(format!("{name:24} (rendered, compare by eye)")),
-            Err(msg) => {
-                report.push(format!("{name:24} FAILED"));
-                failures.push(format!("{name} ({}): {msg}", row.purpose));
-            }
-        }
-    }
-    eprintln!("{}", report.join("\n"));
-    assert!(
-        failures.is_empty(),
-        "{} of {} foundation scenes differ from Mesa:\n{}",
-        failures.len(),
-        rows.len(),
-        failures.join("\n")
-    );
+    common::check_set_against_mesa("foundation", |name| {
+        (!by_eye_only(name)).then_some(common::Bar {
+            min_psnr_db: MIN_PSNR_DB,
+            max_frac_gt8: MAX_FRAC_GT8,
+        })
+    });
 }
 
 /// Every foundation scene has its reference picture, of the manifest's size.

@@ -32,62 +32,12 @@ fn shadows_match_mesa() {
         .filter(|r| r.name().starts_with("buffer_textured_"))
         .count();
     assert!(textured >= 4, "{textured} textured shadow-buffer scenes");
-    let scenes = common::tests_dir().join("scenes").join("shadows");
-    let refs = common::tests_dir().join("ref").join("shadows");
-    let out = common::output_dir("mesa_shadows");
-    let mut failures = Vec::new();
-    let mut report = Vec::new();
-    for row in &rows {
-        let name = row.name().to_string();
-        let result = (|| -> Result<common::Diff, String> {
-            let scene = tiler_sdl::load_file(&scenes.join(&row.scene)).map_err(|e| e.render())?;
-            let options = RenderOptions {
-                width: row.width,
-                height: row.height,
-                threads: 2,
-            };
-            let renderer = Renderer::new(&scene, options).map_err(|e| e.to_string())?;
-            let picture = renderer
-                .render(&renderer.scene_camera())
-                .map_err(|e| e.to_string())?;
-            let reference = common::read_png(&refs.join(format!("{name}.png")))?;
-            let diff = common::compare(&picture, &reference)
-                .ok_or_else(|| "size differs from the reference".to_string())?;
-            if diff.psnr_db < MIN_PSNR_DB || diff.frac_gt8 > MAX_FRAC_GT8 {
-                let tiler_png = out.join(format!("{name}.tiler.png"));
-                let heat_png = out.join(format!("{name}.heat.png"));
-                common::write_png(&tiler_png, &picture);
-                common::write_png(&heat_png, &common::heat_map(&picture, &reference));
-                return Err(format!(
-                    "PSNR {:.2} dB (≥ {MIN_PSNR_DB}), frac_gt8 {:.6} (≤ {MAX_FRAC_GT8}), max_abs {}; see {} and {}",
-                    diff.psnr_db,
-                    diff.frac_gt8,
-                    diff.max_abs,
-                    tiler_png.display(),
-                    heat_png.display()
-                ));
-            }
-            Ok(diff)
-        })();
-        match result {
-            Ok(d) => report.push(format!(
-                "{name:28} {:>8.2} dB  frac_gt8 {:.6}  max_abs {:3}",
-                d.psnr_db, d.frac_gt8, d.max_abs
-            )),
-            Err(msg) => {
-                report.push(format!("{name:28} FAILED"));
-                failures.push(format!("{name} ({}): {msg}", row.purpose));
-            }
-        }
-    }
-    eprintln!("{}", report.join("\n"));
-    assert!(
-        failures.is_empty(),
-        "{} of {} shadow scenes differ from Mesa:\n{}",
-        failures.len(),
-        rows.len(),
-        failures.join("\n")
-    );
+    common::check_set_against_mesa("shadows", |_| {
+        Some(common::Bar {
+            min_psnr_db: MIN_PSNR_DB,
+            max_frac_gt8: MAX_FRAC_GT8,
+        })
+    });
 }
 
 /// The shadows are really there: each scene with its shadows turned off

@@ -16,80 +16,31 @@
 
 mod common;
 
-use tiler_render::{Picture, RenderOptions, Renderer};
+use tiler_render::Picture;
 
-fn limits(name: &str) -> (f64, f64) {
-    if name.starts_with("bump") {
-        (40.0, 0.005)
+fn bar(name: &str) -> Option<common::Bar> {
+    Some(if name.starts_with("bump") {
+        common::Bar {
+            min_psnr_db: 40.0,
+            max_frac_gt8: 0.005,
+        }
     } else {
-        (45.0, 0.001)
-    }
+        common::Bar {
+            min_psnr_db: 45.0,
+            max_frac_gt8: 0.001,
+        }
+    })
 }
 
 fn render(name: &str, width: u32, height: u32) -> Result<Picture, String> {
-    let path = common::tests_dir().join("scenes/textures").join(name);
-    let scene = tiler_sdl::load_file(&path).map_err(|e| e.render())?;
-    let options = RenderOptions {
-        width,
-        height,
-        threads: 2,
-    };
-    let renderer = Renderer::new(&scene, options).map_err(|e| e.to_string())?;
-    renderer
-        .render(&renderer.scene_camera())
-        .map_err(|e| e.to_string())
+    common::render_scene("textures", name, width, height)
 }
 
 #[test]
 fn textures_match_mesa() {
     let rows = common::manifest("textures");
     assert!(rows.len() >= 15, "the manifest lists {} scenes", rows.len());
-    let refs = common::tests_dir().join("ref").join("textures");
-    let out = common::output_dir("mesa_textures");
-    let mut failures = Vec::new();
-    let mut report = Vec::new();
-    for row in &rows {
-        let name = row.name().to_string();
-        let (min_psnr, max_frac) = limits(&name);
-        let result = (|| -> Result<common::Diff, String> {
-            let picture = render(&row.scene, row.width, row.height)?;
-            let reference = common::read_png(&refs.join(format!("{name}.png")))?;
-            let diff = common::compare(&picture, &reference)
-                .ok_or_else(|| "size differs from the reference".to_string())?;
-            if diff.psnr_db < min_psnr || diff.frac_gt8 > max_frac {
-                let tiler_png = out.join(format!("{name}.tiler.png"));
-                let heat_png = out.join(format!("{name}.heat.png"));
-                common::write_png(&tiler_png, &picture);
-                common::write_png(&heat_png, &common::heat_map(&picture, &reference));
-                return Err(format!(
-                    "PSNR {:.2} dB (≥ {min_psnr}), frac_gt8 {:.6} (≤ {max_frac}), max_abs {}; see {}",
-                    diff.psnr_db,
-                    diff.frac_gt8,
-                    diff.max_abs,
-                    heat_png.display()
-                ));
-            }
-            Ok(diff)
-        })();
-        match result {
-            Ok(d) => report.push(format!(
-                "{name:24} {:>8.2} dB  frac_gt8 {:.6}  max_abs {:3}",
-                d.psnr_db, d.frac_gt8, d.max_abs
-            )),
-            Err(msg) => {
-                report.push(format!("{name:24} FAILED"));
-                failures.push(format!("{name} ({}): {msg}", row.purpose));
-            }
-        }
-    }
-    eprintln!("{}", report.join("\n"));
-    assert!(
-        failures.is_empty(),
-        "{} of {} texture scenes differ from Mesa:\n{}",
-        failures.len(),
-        rows.len(),
-        failures.join("\n")
-    );
+    common::check_set_against_mesa("textures", bar);
 }
 
 /// `perspectiveCorrect F` shows the unit's distortion: far from T (which

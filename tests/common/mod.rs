@@ -237,3 +237,94 @@ mod tests {
         assert!(compare(&a, &pic(vec![0, 0, 0])).is_none());
     }
 }
+
+/// What a scene must reach against its Mesa reference; `None`: compared by
+/// eye only (rendered and left in the output folder).
+#[derive(Clone, Copy, Debug)]
+pub struct Bar {
+    pub min_psnr_db: f64,
+    pub max_frac_gt8: f64,
+}
+
+/// Reads a scene of a set and renders it at `width`×`height` on 2 threads.
+pub fn render_scene(set: &str, scene: &str, width: u32, height: u32) -> Result<Picture, String> {
+    let path = tests_dir().join("scenes").join(set).join(scene);
+    let scene = tiler_sdl::load_file(&path).map_err(|e| e.render())?;
+    let options = tiler_render::RenderOptions {
+        width,
+        height,
+        threads: 2,
+    };
+    let renderer = tiler_render::Renderer::new(&scene, options).map_err(|e| e.to_string())?;
+    renderer
+        .render(&renderer.scene_camera())
+        .map_err(|e| e.to_string())
+}
+
+/// Renders every scene of `set`'s manifest and compares it with
+/// `tests/ref/SET/NAME.png` under `bar(name)`; prints one line a scene and
+/// panics listing the scenes that fall short (their picture and a heat map
+/// of the difference are left in `target/test-output/mesa_SET/`).
+pub fn check_set_against_mesa(set: &str, bar: impl Fn(&str) -> Option<Bar>) {
+    let rows = manifest(set);
+    let refs = tests_dir().join("ref").join(set);
+    let out = output_dir(&format!("mesa_{set}"));
+    let mut failures = Vec::new();
+    let mut report = Vec::new();
+    for row in &rows {
+        let name = row.name().to_string();
+        let limits = bar(&name);
+        let result = (|| -> Result<Option<Diff>, String> {
+            let picture = render_scene(set, &row.scene, row.width, row.height)?;
+            let tiler_png = out.join(format!("{name}.tiler.png"));
+            let Some(Bar {
+                min_psnr_db,
+                max_frac_gt8,
+            }) = limits
+            else {
+                write_png(&tiler_png, &picture);
+                return Ok(None);
+            };
+            let reference = read_png(&refs.join(format!("{name}.png")))?;
+            let diff = compare(&picture, &reference).ok_or_else(|| {
+                format!(
+                    "size {}x{} but the reference is {}x{}",
+                    picture.width, picture.height, reference.width, reference.height
+                )
+            })?;
+            if diff.psnr_db < min_psnr_db || diff.frac_gt8 > max_frac_gt8 {
+                let heat_png = out.join(format!("{name}.heat.png"));
+                write_png(&tiler_png, &picture);
+                write_png(&heat_png, &heat_map(&picture, &reference));
+                return Err(format!(
+                    "PSNR {:.2} dB (≥ {min_psnr_db}), frac_gt8 {:.6} (≤ {max_frac_gt8}), max_abs {}; see {} and {}",
+                    diff.psnr_db,
+                    diff.frac_gt8,
+                    diff.max_abs,
+                    tiler_png.display(),
+                    heat_png.display()
+                ));
+            }
+            Ok(Some(diff))
+        })();
+        match result {
+            Ok(Some(d)) => report.push(format!(
+                "{name:28} {:>8.2} dB  frac_gt8 {:.6}  max_abs {:3}",
+                d.psnr_db, d.frac_gt8, d.max_abs
+            )),
+            Ok(None) => report.push(format!("{name:28} (rendered, compare by eye)")),
+            Err(msg) => {
+                report.push(format!("{name:28} FAILED"));
+                failures.push(format!("{name} ({}): {msg}", row.purpose));
+            }
+        }
+    }
+    eprintln!("{}", report.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} of {} {set} scenes differ from Mesa:\n{}",
+        failures.len(),
+        rows.len(),
+        failures.join("\n")
+    );
+}
