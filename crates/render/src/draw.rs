@@ -20,7 +20,7 @@ use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
 use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex};
 use crate::fragment::{FragmentShadow, FragmentState};
 use crate::frame::StencilTile;
-use crate::framebuffer::{assemble, to_unorm8, TileBuffer};
+use crate::framebuffer::{assemble, to_unorm8, TileBuffer, TilePool};
 use crate::probe::Captured;
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::setup::snap_and_bound;
@@ -312,16 +312,26 @@ fn assemble_chunk(
     out
 }
 
+/// What a renderer made once, for all of its frames.
+pub struct Prepared<'a> {
+    pub textures: &'a SceneTextures,
+    pub shadows: &'a SceneShadows,
+    pub tiles: &'a TilePool,
+}
+
 /// Renders one frame. Must run inside the renderer's thread pool.
 pub fn draw_frame(
     scene: &Scene,
-    textures: &SceneTextures,
-    shadows: &SceneShadows,
+    prepared: &Prepared,
     camera: &Camera,
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
     probe: Option<(u32, u32)>,
 ) -> (Vec<u8>, FrameStats, Option<Captured>) {
+    let Prepared {
+        textures,
+        shadows,
+        tiles: tile_pool,
+    } = *prepared;
     let mut stats = FrameStats::default();
     let clock = Instant::now();
     let frame = FrameState::new(scene, camera, width, height);
@@ -412,7 +422,7 @@ pub fn draw_frame(
         .map(|k| {
             let (tx, ty) = (k as u32 % tiles_x, k as u32 / tiles_x);
             let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
-            let mut tile = TileBuffer::new(
+            let mut tile = tile_pool.take(
                 x0,
                 y0,
                 TILE_SIZE.min(width - x0),
@@ -511,6 +521,7 @@ pub fn draw_frame(
     }
     let tiles: Vec<TileBuffer> = tiles.into_iter().map(|(t, _)| t).collect();
     let rgb = assemble(width, height, &tiles);
+    tile_pool.give_back(tiles);
     stats.raster_ms = ms_since(clock) - stats.vertex_ms - stats.assembly_ms - stats.binning_ms;
     (rgb, stats, captured)
 }

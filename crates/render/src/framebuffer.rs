@@ -26,6 +26,47 @@ impl TileBuffer {
     }
 }
 
+impl TileBuffer {
+    /// Makes a used buffer the tile at (x0, y0), cleared: its memory is
+    /// kept from frame to frame (see [`TilePool`]).
+    pub fn reset(&mut self, x0: u32, y0: u32, width: u32, height: u32, clear: [u8; 3]) {
+        let n = (width * height) as usize;
+        (self.x0, self.y0, self.width, self.height) = (x0, y0, width, height);
+        self.color.clear();
+        self.color.resize(n, clear);
+        self.depth.clear();
+        self.depth.resize(n, 1.0);
+    }
+}
+
+/// Tile buffers kept between the frames of one renderer, so that a frame
+/// does not allocate (and fault in) its color and depth afresh. Every
+/// buffer is fully reset before use: the picture does not depend on which
+/// buffer a tile gets.
+#[derive(Default)]
+pub struct TilePool {
+    free: std::sync::Mutex<Vec<TileBuffer>>,
+}
+
+impl TilePool {
+    pub fn take(&self, x0: u32, y0: u32, width: u32, height: u32, clear: [u8; 3]) -> TileBuffer {
+        let reused = self.free.lock().ok().and_then(|mut free| free.pop());
+        match reused {
+            Some(mut t) => {
+                t.reset(x0, y0, width, height, clear);
+                t
+            }
+            None => TileBuffer::new(x0, y0, width, height, clear),
+        }
+    }
+
+    pub fn give_back(&self, tiles: Vec<TileBuffer>) {
+        if let Ok(mut free) = self.free.lock() {
+            free.extend(tiles);
+        }
+    }
+}
+
 /// Converts a color in [0, 1] to 8 bits, rounding to nearest (as GL's
 /// conversion to a normalized fixed-point framebuffer).
 #[inline]

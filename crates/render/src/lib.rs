@@ -97,6 +97,8 @@ pub struct Renderer<'a> {
     textures: texture::SceneTextures,
     /// Projected-shadow polygons or shadow maps, made once.
     shadows: shadow::SceneShadows,
+    /// Tile buffers reused from frame to frame.
+    tiles: framebuffer::TilePool,
 }
 
 impl<'a> Renderer<'a> {
@@ -118,6 +120,7 @@ impl<'a> Renderer<'a> {
             pool,
             textures,
             shadows,
+            tiles: framebuffer::TilePool::default(),
         })
     }
 
@@ -141,6 +144,14 @@ impl<'a> Renderer<'a> {
             .sum()
     }
 
+    fn prepared(&self) -> draw::Prepared<'_> {
+        draw::Prepared {
+            textures: &self.textures,
+            shadows: &self.shadows,
+            tiles: &self.tiles,
+        }
+    }
+
     /// The scene's own camera for this picture's aspect ratio.
     pub fn scene_camera(&self) -> Camera {
         self.scene
@@ -156,15 +167,7 @@ impl<'a> Renderer<'a> {
     pub fn render_with_stats(&self, camera: &Camera) -> Result<(Picture, FrameStats), RenderError> {
         let RenderOptions { width, height, .. } = self.options;
         let (rgb, stats, _) = self.pool.install(|| {
-            draw::draw_frame(
-                self.scene,
-                &self.textures,
-                &self.shadows,
-                camera,
-                width,
-                height,
-                None,
-            )
+            draw::draw_frame(self.scene, &self.prepared(), camera, (width, height), None)
         });
         Ok((Picture { width, height, rgb }, stats))
     }
@@ -180,11 +183,9 @@ impl<'a> Renderer<'a> {
         let (rgb, _, captured) = self.pool.install(|| {
             draw::draw_frame(
                 self.scene,
-                &self.textures,
-                &self.shadows,
+                &self.prepared(),
                 camera,
-                width,
-                height,
+                (width, height),
                 Some((x, y)),
             )
         });
