@@ -74,6 +74,25 @@ fn fixture_scenes_are_identical_on_1_and_2_threads() {
     }
 }
 
+#[test]
+fn texture_and_shadow_scenes_are_identical_on_1_2_and_3_threads() {
+    for (set, name) in [
+        ("textures", "plane_mipmap"),
+        ("textures", "bump"),
+        ("textures", "envmap_phong"),
+        ("textures", "perspective_F"),
+        ("shadows", "projected_textured"),
+        ("shadows", "buffer_point_gouraud"),
+        ("shadows", "buffer_textured_phong"),
+    ] {
+        let scene = common::tests_dir()
+            .join("scenes")
+            .join(set)
+            .join(format!("{name}.sdl"));
+        check(name, Some(scene), "320x240", &[1, 2, 3]);
+    }
+}
+
 /// An odd size whose tiles do not divide it evenly, on many threads.
 #[test]
 fn odd_size_is_identical_on_1_and_7_threads() {
