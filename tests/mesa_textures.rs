@@ -64,3 +64,22 @@ fn perspective_false_differs_from_true_by_a_large_margin() {
     // Mesa's own T and F differ as much.
     assert!(common::compare(&mesa_t, &mesa_f).unwrap().psnr_db < 25.0);
 }
+
+/// Bump mapping against softpipe, Mesa's other driver, whose texture
+/// filtering is in float (llvmpipe's bilinear weights have 8 bits, and the
+/// central differences of a bump map amplify that): here the bump scene
+/// meets the full bar, 45 dB and 0.1 %. `tests/ref/textures/softpipe/bump.png`
+/// is `glref bump.sdl --size 256x192 --driver softpipe`.
+#[test]
+fn bump_meets_the_full_bar_against_softpipe() {
+    let picture = render("bump.sdl", 256, 192).unwrap();
+    let path = common::tests_dir().join("ref/textures/softpipe/bump.png");
+    let softpipe = common::read_png(&path).unwrap();
+    let d = common::compare(&picture, &softpipe).unwrap();
+    assert!(
+        d.psnr_db >= 45.0 && d.frac_gt8 <= 0.001,
+        "bump vs softpipe: {:.2} dB, frac_gt8 {:.6}",
+        d.psnr_db,
+        d.frac_gt8
+    );
+}
