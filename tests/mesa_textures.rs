@@ -10,8 +10,9 @@
 //! Pass: PSNR ≥ 45 dB and at most 0.1 % of the pixels off by more than 8.
 //! Bump mapping differentiates the picture, so rounding differences are
 //! amplified: Mesa's own two drivers differ there by 43.5 dB and 0.14 %
-//! (`tests/ref/textures/noise.tsv`); its bound is that noise floor, 40 dB
-//! and 0.5 %. On failure the tiler picture and a heat map are written to
+//! (`tests/ref/textures/noise.tsv`); its bound against llvmpipe is that
+//! noise floor, 40 dB and 0.5 %, and against softpipe (float filtering) the
+//! full bar (`bump_meets_the_full_bar_against_softpipe`). On failure the tiler picture and a heat map are written to
 //! `target/test-output/mesa_textures/`.
 
 mod common;
