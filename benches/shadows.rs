@@ -12,29 +12,14 @@
 //! `cargo bench --bench shadows` (a few seconds per case; keep it short on
 //! a shared machine). Sample counts are criterion's minimum.
 
-use std::path::PathBuf;
-use std::time::Duration;
-
 use criterion::{criterion_group, criterion_main, Criterion};
+
+mod common;
+use common::{scene, threads};
 use tiler_render::{RenderOptions, Renderer};
 
-fn scene(name: &str) -> tiler_scene::Scene {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/scenes/bench")
-        .join(name);
-    tiler_sdl::load_file(&path).unwrap_or_else(|e| panic!("{}", e.render()))
-}
-
-fn threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
-}
-
 fn shadows(c: &mut Criterion) {
-    let mut group = c.benchmark_group("shadows");
-    group
-        .sample_size(10)
-        .warm_up_time(Duration::from_millis(500))
-        .measurement_time(Duration::from_secs(4));
+    let mut group = common::group(c, "shadows");
     let name = "shadow_3lights.sdl";
     let scene = scene(name);
     for threads in [1, threads()] {
