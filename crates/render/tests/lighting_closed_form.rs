@@ -4,27 +4,11 @@ use std::sync::Arc;
 
 use tiler_render::{render, RenderOptions};
 use tiler_scene::shapes::{tessellate, GenericShape};
-use tiler_scene::{
-    CameraSpec, DVec3, Light, Mat4, Material, MaterialPair, ProjectionSpec, RayTraceFields, Scene,
-    Shape, Texturing, Vec3,
-};
+use tiler_scene::{CameraSpec, DVec3, Light, Mat4, Material, ProjectionSpec, Scene, Shape, Vec3};
 
 fn shape(kind: GenericShape, world_from_object: Mat4, material: Material) -> Shape {
-    Shape {
-        name: kind.keyword().into(),
-        origin: "test".into(),
-        mesh: Arc::new(tessellate(kind, 32, 16)),
-        world_from_object,
-        material: MaterialPair {
-            front: material,
-            back: material,
-        },
-        texturing: Texturing::default(),
-        ray_trace: RayTraceFields::default(),
-        shadow_receiver: false,
-        is_plane: false,
-        parameters: Vec::new(),
-    }
+    let mesh = Arc::new(tessellate(kind, 32, 16));
+    Shape::new(kind.keyword(), mesh, world_from_object, material)
 }
 
 fn ortho_scene(lights: Vec<Light>, material: Material, global_ambient: Vec3) -> Scene {

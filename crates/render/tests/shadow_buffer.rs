@@ -11,29 +11,16 @@ use std::sync::Arc;
 use tiler_render::{Picture, RenderOptions, Renderer};
 use tiler_scene::shapes::{tessellate, GenericShape};
 use tiler_scene::{
-    Camera, CameraSpec, DVec3, Light, Mat4, Material, MaterialPair, Projection, ProjectionSpec,
-    RayTraceFields, Scene, ShadeModel, Shadows, Shape, Texturing, Vec3,
+    Camera, CameraSpec, DVec3, Light, Mat4, Material, Projection, ProjectionSpec, Scene,
+    ShadeModel, Shadows, Shape, Vec3,
 };
 
 const W: u32 = 160;
 const H: u32 = 120;
 
 fn shape(kind: GenericShape, world_from_object: Mat4, material: Material) -> Shape {
-    Shape {
-        name: kind.keyword().into(),
-        origin: "test".into(),
-        mesh: Arc::new(tessellate(kind, 48, 24)),
-        world_from_object,
-        material: MaterialPair {
-            front: material,
-            back: material,
-        },
-        texturing: Texturing::default(),
-        ray_trace: RayTraceFields::default(),
-        shadow_receiver: false,
-        is_plane: false,
-        parameters: Vec::new(),
-    }
+    let mesh = Arc::new(tessellate(kind, 48, 24));
+    Shape::new(kind.keyword(), mesh, world_from_object, material)
 }
 
 fn material(diffuse: Vec3) -> Material {

@@ -8,7 +8,7 @@ use glam::{DVec3, Mat4, Vec3};
 
 use crate::camera::{Camera, Projection};
 use crate::light::Light;
-use crate::material::MaterialPair;
+use crate::material::{Material, MaterialPair};
 use crate::mesh::Mesh;
 use crate::texture::{Image, TextureFilter, TextureMode, TextureSource, TextureWrap};
 
@@ -224,6 +224,30 @@ pub struct Shape {
     pub is_plane: bool,
     /// Hill's `parameters k …` in effect when the shape was read.
     pub parameters: Vec<f32>,
+}
+
+impl Shape {
+    /// A shape with `mesh` under `world_from_object`, the same material on
+    /// both faces, and every other field at its default (no texture, not a
+    /// receiver, not a plane): what a program that builds scenes itself
+    /// starts from.
+    pub fn new(name: &str, mesh: Arc<Mesh>, world_from_object: Mat4, material: Material) -> Shape {
+        Shape {
+            name: name.into(),
+            origin: String::new(),
+            mesh,
+            world_from_object,
+            material: MaterialPair {
+                front: material,
+                back: material,
+            },
+            texturing: Texturing::default(),
+            ray_trace: RayTraceFields::default(),
+            shadow_receiver: false,
+            is_plane: false,
+            parameters: Vec::new(),
+        }
+    }
 }
 
 /// A whole scene.
