@@ -53,7 +53,7 @@ pub struct AnimateArgs {
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: Size,
     /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N", value_parser = parse_threads)]
+    #[arg(long, value_name = "N", value_parser = crate::cli::parse_threads)]
     pub threads: Option<usize>,
 }
 
@@ -78,15 +78,6 @@ fn parse_duration(text: &str) -> Result<f64, String> {
         Ok(d) if d.is_finite() && d > 0.0 && d <= 86_400.0 => Ok(d),
         _ => Err(format!(
             "expected a duration in seconds above 0, at most 86400, found '{text}'"
-        )),
-    }
-}
-
-fn parse_threads(text: &str) -> Result<usize, String> {
-    match text.trim().parse::<usize>() {
-        Ok(n) if (1..=1024).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "expected a number of threads from 1 to 1024, found '{text}'"
         )),
     }
 }
@@ -201,17 +192,7 @@ impl Flight {
 }
 
 fn load_scene(path: Option<&Path>) -> Result<Scene> {
-    match path {
-        Some(path) => tiler_sdl::load_file(path).map_err(|e| anyhow!("{}", e.render().trim_end())),
-        None => {
-            let base = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-            let mut scene =
-                tiler_sdl::parse_str(crate::cli::DEFAULT_SCENE, "<built-in teapot>", &base)
-                    .map_err(|e| anyhow!("{}", e.render().trim_end()))?;
-            scene.name = crate::cli::DEFAULT_SCENE_NAME.into();
-            Ok(scene)
-        }
-    }
+    crate::cli::read_scene(path).map_err(|e| anyhow!("{e}"))
 }
 
 /// Reads a camera path file.
@@ -232,11 +213,7 @@ pub fn run(args: AnimateArgs) -> Result<()> {
         None => None,
     };
     let scene = load_scene(args.scene.as_deref())?;
-    let threads = args.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
+    let threads = args.threads.unwrap_or_else(crate::cli::default_threads);
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,

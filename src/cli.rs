@@ -137,7 +137,8 @@ pub fn parse_size(text: &str) -> Result<Size, String> {
     })
 }
 
-fn parse_threads(text: &str) -> Result<usize, String> {
+/// `--threads N`: 1 to 1024 (every command's).
+pub fn parse_threads(text: &str) -> Result<usize, String> {
     match text.trim().parse::<usize>() {
         Ok(n) if (1..=1024).contains(&n) => Ok(n),
         _ => Err(format!(
@@ -165,7 +166,8 @@ fn parse_output(text: &str) -> Result<PathBuf, String> {
     }
 }
 
-fn default_threads() -> usize {
+/// The default of `--threads`: the number of CPUs.
+pub fn default_threads() -> usize {
     std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1)
@@ -215,8 +217,10 @@ pub fn run() -> ExitCode {
     }
 }
 
-/// Reads a scene file, or the built-in scene for `None`.
-fn load_scene(path: Option<&Path>) -> Result<Scene, Failure> {
+/// Reads a scene file, or the built-in teapot for `None`; an error comes
+/// back as the user sees it (rustc-style, with the source line and caret).
+/// Every command reads its scene through this.
+pub fn read_scene(path: Option<&Path>) -> Result<Scene, String> {
     let result = match path {
         Some(path) => tiler_sdl::load_file(path),
         None => {
@@ -227,7 +231,11 @@ fn load_scene(path: Option<&Path>) -> Result<Scene, Failure> {
             })
         }
     };
-    result.map_err(|err| Failure::Scene(format_sdl_error(&err)))
+    result.map_err(|err| format_sdl_error(&err))
+}
+
+fn load_scene(path: Option<&Path>) -> Result<Scene, Failure> {
+    read_scene(path).map_err(Failure::Scene)
 }
 
 /// An SDL error as the user sees it: rustc-style, with the source line,

@@ -52,7 +52,7 @@ pub struct CompareArgs {
     #[arg(long, value_name = "WxH", default_value = "320x240", value_parser = parse_size)]
     pub size: Size,
     /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N", value_parser = parse_threads)]
+    #[arg(long, value_name = "N", value_parser = crate::cli::parse_threads)]
     pub threads: Option<usize>,
 }
 
@@ -108,15 +108,6 @@ pub fn parse_vary(text: &str) -> Result<Vary, String> {
         statement: name.to_string(),
         values,
     })
-}
-
-fn parse_threads(text: &str) -> Result<usize, String> {
-    match text.trim().parse::<usize>() {
-        Ok(n) if (1..=1024).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "expected a number of threads from 1 to 1024, found '{text}'"
-        )),
-    }
 }
 
 /// A value as SDL text: `8x4` → `8 4` (an `x` between numbers).
@@ -320,11 +311,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
         .unwrap_or_else(|| PathBuf::from("."));
     let name = args.scene.display().to_string();
     let (_, cols, cells) = cells(&src, &args.vary)?;
-    let threads = args.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
+    let threads = args.threads.unwrap_or_else(crate::cli::default_threads);
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,

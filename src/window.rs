@@ -78,18 +78,7 @@ pub struct Viewer {
 }
 
 fn load(path: Option<&Path>) -> Result<Scene, String> {
-    match path {
-        Some(p) => tiler_sdl::load_file(p).map_err(|e| e.render().trim_end().to_string()),
-        None => {
-            let base = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-            tiler_sdl::parse_str(crate::cli::DEFAULT_SCENE, "<built-in teapot>", &base)
-                .map(|mut s| {
-                    s.name = crate::cli::DEFAULT_SCENE_NAME.into();
-                    s
-                })
-                .map_err(|e| e.render().trim_end().to_string())
-        }
-    }
+    crate::cli::read_scene(path)
 }
 
 fn prepare(scene: Scene, options: RenderOptions) -> Result<Prepared, String> {
@@ -630,11 +619,10 @@ mod shell {
     }
 
     pub fn run(args: ViewArgs) -> Result<()> {
-        let threads = args.threads.filter(|&n| n > 0).unwrap_or_else(|| {
-            std::thread::available_parallelism()
-                .map(|n| n.get())
-                .unwrap_or(1)
-        });
+        let threads = args
+            .threads
+            .filter(|&n| n > 0)
+            .unwrap_or_else(crate::cli::default_threads);
         let options = RenderOptions {
             width: args.size.width,
             height: args.size.height,
