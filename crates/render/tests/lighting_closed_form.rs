@@ -1,31 +1,19 @@
 //! Closed-form checks of the lighting equation through the whole pipeline.
 
-use std::sync::Arc;
+mod common;
 
 use tiler_render::{render, RenderOptions};
-use tiler_scene::shapes::{tessellate, GenericShape};
-use tiler_scene::{CameraSpec, DVec3, Light, Mat4, Material, ProjectionSpec, Scene, Shape, Vec3};
+use tiler_scene::shapes::GenericShape;
+use tiler_scene::{Light, Mat4, Material, Scene, Shape, Vec3};
 
 fn shape(kind: GenericShape, world_from_object: Mat4, material: Material) -> Shape {
-    let mesh = Arc::new(tessellate(kind, 32, 16));
-    Shape::new(kind.keyword(), mesh, world_from_object, material)
+    common::shape(kind, (32, 16), world_from_object, material)
 }
 
 fn ortho_scene(lights: Vec<Light>, material: Material, global_ambient: Vec3) -> Scene {
     let mut scene = Scene::default();
     scene.settings.global_ambient = global_ambient;
-    scene.camera = CameraSpec {
-        set: Some((DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y)),
-        moves: vec![],
-        projection: ProjectionSpec::Ortho {
-            left: -4.0,
-            right: 4.0,
-            bottom: -3.0,
-            top: 3.0,
-            near: 1.0,
-            far: 20.0,
-        },
-    };
+    scene.camera = common::ortho_camera_over_xy();
     scene.lights = lights;
     scene.shapes.push(shape(
         GenericShape::Square,

@@ -6,21 +6,21 @@
 //! lights' diffuse and specular removed (a shadowed point keeps only the
 //! ambient terms), and from the geometry of the shadow.
 
+mod common;
+
 use std::sync::Arc;
 
 use tiler_render::{Picture, RenderOptions, Renderer};
-use tiler_scene::shapes::{tessellate, GenericShape};
+use tiler_scene::shapes::GenericShape;
 use tiler_scene::{
-    Camera, CameraSpec, DVec3, Light, Mat4, Material, Projection, ProjectionSpec, Scene,
-    ShadeModel, Shadows, Shape, Vec3,
+    Camera, DVec3, Light, Mat4, Material, Projection, Scene, ShadeModel, Shadows, Shape, Vec3,
 };
 
 const W: u32 = 160;
 const H: u32 = 120;
 
 fn shape(kind: GenericShape, world_from_object: Mat4, material: Material) -> Shape {
-    let mesh = Arc::new(tessellate(kind, 48, 24));
-    Shape::new(kind.keyword(), mesh, world_from_object, material)
+    common::shape(kind, (48, 24), world_from_object, material)
 }
 
 fn material(diffuse: Vec3) -> Material {
@@ -41,18 +41,7 @@ fn scene(light: Light, shading: ShadeModel, shadows: Shadows, sphere: bool) -> S
     scene.settings.global_ambient = Vec3::splat(0.2);
     scene.settings.shade_model = shading;
     scene.settings.shadows = shadows;
-    scene.camera = CameraSpec {
-        set: Some((DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y)),
-        moves: vec![],
-        projection: ProjectionSpec::Ortho {
-            left: -4.0,
-            right: 4.0,
-            bottom: -3.0,
-            top: 3.0,
-            near: 1.0,
-            far: 20.0,
-        },
-    };
+    scene.camera = common::ortho_camera_over_xy();
     scene.lights = vec![Light {
         ambient: Vec3::splat(0.1),
         ..light

@@ -2,15 +2,16 @@
 //! hand, no SDL): Blinn bump mapping of a linear height ramp, replace and
 //! modulate of a uniform picture, and the sharing of prepared pictures.
 
+mod common;
+
 use std::sync::Arc;
 
 use tiler_render::texture::SceneTextures;
 use tiler_render::{render, RenderOptions};
 use tiler_scene::shapes::{tessellate, GenericShape};
 use tiler_scene::{
-    BumpMap, CameraSpec, DVec3, Image, Light, Mat4, Material, MaterialPair, ProjectionSpec,
-    RayTraceFields, Scene, ShadeModel, Shape, TextureMode, TextureSource, TextureWrap, Texturing,
-    Vec3,
+    BumpMap, Image, Light, Mat4, Material, MaterialPair, RayTraceFields, Scene, ShadeModel, Shape,
+    TextureMode, TextureSource, TextureWrap, Texturing, Vec3,
 };
 
 const W: u32 = 40;
@@ -22,18 +23,7 @@ fn square_scene(light_dir: Vec3, material: Material, texturing: Texturing) -> Sc
     let mut scene = Scene::default();
     scene.settings.global_ambient = Vec3::ZERO;
     scene.settings.background = Vec3::ZERO;
-    scene.camera = CameraSpec {
-        set: Some((DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y)),
-        moves: vec![],
-        projection: ProjectionSpec::Ortho {
-            left: -4.0,
-            right: 4.0,
-            bottom: -3.0,
-            top: 3.0,
-            near: 1.0,
-            far: 20.0,
-        },
-    };
+    scene.camera = common::ortho_camera_over_xy();
     scene.lights = vec![Light::directional(light_dir, Vec3::ONE)];
     scene.shapes.push(Shape {
         name: "square".into(),
