@@ -1,0 +1,146 @@
+//! Same pictures, byte for byte: every scene under `tests/scenes/` (and the
+//! built-in default scene) rendered at two sizes, one of them odd, on 1, 2
+//! and 3 threads, hashed and compared with `tests/hashes/scenes.tsv`.
+//!
+//! The hashes guard refactorings and speed work that must not change a
+//! picture; they were recorded before the renderer's core was reshaped, on
+//! pictures that the Mesa tests (`tests/mesa_*.rs`) check against OpenGL.
+//! A commit that changes pictures on purpose says so, re-checks the Mesa
+//! fixtures and re-records the hashes deliberately with
+//!
+//!     TILER_BLESS_HASHES=1 cargo test --release --test same_bytes
+//!
+//! (and `git diff tests/hashes/scenes.tsv` shows which pictures changed).
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use tiler_render::{RenderOptions, Renderer};
+
+const SIZES: [(u32, u32); 2] = [(320, 240), (211, 157)];
+const THREADS: [usize; 3] = [1, 2, 3];
+
+/// FNV-1a, 64 bits, over the size and the RGB bytes.
+fn fnv1a(width: u32, height: u32, rgb: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in width
+        .to_le_bytes()
+        .iter()
+        .chain(height.to_le_bytes().iter())
+        .chain(rgb)
+    {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+fn scenes(dir: &Path, out: &mut Vec<PathBuf>) {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("read tests/scenes")
+        .map(|e| e.expect("dir entry").path())
+        .collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            scenes(&p, out);
+        } else if p.extension().is_some_and(|e| e == "sdl") {
+            out.push(p);
+        }
+    }
+}
+
+fn hashes_path() -> PathBuf {
+    common::tests_dir().join("hashes").join("scenes.tsv")
+}
+
+/// Renders `scene` at every size and thread count; the key is
+/// `NAME\tWxH` and all thread counts must agree.
+fn hash_scene(name: &str, scene: &tiler_scene::Scene, got: &mut BTreeMap<String, String>) {
+    for (width, height) in SIZES {
+        let mut first: Option<u64> = None;
+        for threads in THREADS {
+            let options = RenderOptions {
+                width,
+                height,
+                threads,
+            };
+            let renderer = Renderer::new(scene, options).expect("renderer");
+            let picture = renderer.render(&renderer.scene_camera()).expect("render");
+            let h = fnv1a(picture.width, picture.height, &picture.rgb);
+            match first {
+                None => first = Some(h),
+                Some(f) => assert_eq!(
+                    f, h,
+                    "{name} at {width}x{height}: {threads} threads differ from 1 thread"
+                ),
+            }
+        }
+        got.insert(
+            format!("{name}\t{width}x{height}"),
+            format!("{:016x}", first.expect("hashed")),
+        );
+    }
+}
+
+#[test]
+fn every_scene_renders_to_the_recorded_bytes() {
+    let root = common::tests_dir().join("scenes");
+    let mut files = Vec::new();
+    scenes(&root, &mut files);
+    assert!(files.len() > 50, "only {} scenes found", files.len());
+    let mut got = BTreeMap::new();
+    let default = tiler_sdl::parse_str(
+        include_str!("../src/default_scene.sdl"),
+        "<default>",
+        Path::new("."),
+    )
+    .expect("default scene");
+    hash_scene("<default>", &default, &mut got);
+    for path in &files {
+        let name = path
+            .strip_prefix(&root)
+            .expect("under tests/scenes")
+            .to_string_lossy()
+            .replace('\\', "/");
+        let scene = tiler_sdl::load_file(path).unwrap_or_else(|e| panic!("{}", e.render()));
+        hash_scene(&name, &scene, &mut got);
+    }
+    let text: String = got.iter().map(|(k, v)| format!("{k}\t{v}\n")).collect();
+    let path = hashes_path();
+    if std::env::var_os("TILER_BLESS_HASHES").is_some() {
+        std::fs::create_dir_all(path.parent().expect("parent")).expect("mkdir");
+        std::fs::write(&path, format!("scene\tsize\tfnv1a64\n{text}")).expect("write hashes");
+        return;
+    }
+    let recorded = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (record with TILER_BLESS_HASHES=1)", path.display()));
+    let mut want = BTreeMap::new();
+    for line in recorded.lines().skip(1) {
+        let mut f = line.split('\t');
+        let (Some(n), Some(s), Some(h)) = (f.next(), f.next(), f.next()) else {
+            panic!("bad line in {}: {line}", path.display());
+        };
+        want.insert(format!("{n}\t{s}"), h.to_string());
+    }
+    let mut diffs = Vec::new();
+    for (k, v) in &got {
+        match want.get(k) {
+            Some(w) if w == v => {}
+            Some(w) => diffs.push(format!("{k}: recorded {w}, now {v}")),
+            None => diffs.push(format!("{k}: not recorded (now {v})")),
+        }
+    }
+    for k in want.keys().filter(|k| !got.contains_key(*k)) {
+        diffs.push(format!("{k}: recorded but no longer rendered"));
+    }
+    assert!(
+        diffs.is_empty(),
+        "{} of {} pictures changed:\n{}",
+        diffs.len(),
+        got.len(),
+        diffs.join("\n")
+    );
+}
