@@ -1,41 +1,37 @@
 //! The only file that knows the stage order of a frame:
 //!
 //! 1. state      — matrices, lights in eye space (`state`)
-//! 2. vertex     — each mesh vertex transformed and lit once (`vertex`)
-//! 3. assembly   — triangles in submission order, in parallel chunks: facing
-//!    from the signed area in clip space, back-face culling, the varyings
-//!    of the face's side, clipping (`clip`), perspective division, the
-//!    viewport, triangle setup (`raster::setup`) or wire edges
-//! 4. binning    — primitives listed per screen tile, in submission order
-//! 5. tiles      — in parallel, each tile filled and shaded (`raster::tile`,
-//!    `fragment`)
-//! 6. assembly of the tiles into the picture (`framebuffer`)
+//! 2. vertex     — each mesh vertex transformed and lit once (`vertex`),
+//!    each shape's fragment program chosen once ([`prepare_draw`])
+//! 3. assembly   — triangles in submission order, in parallel chunks
+//!    (`assembly`): facing, culling, clipping, the viewport, setup
+//! 4. binning    — each chunk lists its primitives per tile (`binning`)
+//! 5. tiles      — in parallel, each tile filled and shaded (`tiles`,
+//!    `raster::tile`, `fragment`, `texture::program`, `frame`)
+//! 6. picture    — the tiles put together (`framebuffer`)
+//!
+//! The depth-only pass of shadow maps (`shadow::buffer`) runs stages 3–6
+//! through the same functions with a depth-only draw.
 
-use std::time::Instant;
-
-use glam::Mat4;
-use rayon::prelude::*;
+use glam::{Mat4, Vec4};
 use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
 
-use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex};
+use crate::assembly::{assemble, Chunk, Facing, Primitives};
+use crate::binning::Grid;
+use crate::clip::ClipVertex;
 use crate::fragment::{FragmentShadow, FragmentState};
 use crate::frame::StencilTile;
-use crate::framebuffer::{assemble, to_unorm8, TileBuffer, TilePool};
+use crate::framebuffer::{assemble_picture, to_unorm8, TileBuffer, TilePool};
 use crate::probe::Captured;
 use crate::raster::line::{draw_line, RasterLine};
-use crate::raster::setup::snap_and_bound;
 use crate::raster::tile::{fill_triangle, fill_triangle_batched};
-use crate::raster::{setup_triangle, Bins, Plane, PrimInfo, RasterTri, WinVertex, TILE_SIZE};
+use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{ambient_only, FrameShadows, SceneShadows, VertexTerms};
 use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
+use crate::tiles::{for_each_tile, lines_of, tris_of};
 use crate::varyings::{Layout, MAX_VARYINGS};
 use crate::vertex::{transform_vertices, EyeVertex, VertexLighting};
-use crate::FrameStats;
-
-/// Triangles per unit of parallel work in the assembly stage (a fixed
-/// number, so that the work split does not depend on the thread count).
-const CHUNK: usize = 4096;
 
 /// One shape's draw: its state and its transformed vertices.
 struct Draw<'a> {
@@ -46,6 +42,7 @@ struct Draw<'a> {
     texturing: Option<TexDraw<'a>>,
     cull_back: bool,
     two_sided: bool,
+    wire: bool,
     /// `shadows projected`: the stencil value the main pass writes where
     /// this draw is the visible surface (a receiver's id, else 0).
     stencil_id: u32,
@@ -143,173 +140,90 @@ fn prepare_draw<'a>(
         texturing,
         cull_back: settings.cull_back_faces,
         two_sided: settings.two_sided,
+        wire: settings.draw_mode == DrawMode::Wire,
         stencil_id: 0,
         shadow_of: None,
     }
 }
 
-/// The primitives one chunk of triangles produced.
-#[derive(Default)]
-struct Assembled {
-    tris: Vec<RasterTri>,
-    planes: Vec<Plane>,
-    lines: Vec<RasterLine>,
-}
+impl Primitives for Draw<'_> {
+    fn triangles(&self) -> &[[u32; 3]] {
+        &self.shape.mesh.triangles
+    }
 
-fn clip_vertex(v: &EyeVertex, layout: &Layout, back: bool, two_sided: bool) -> ClipVertex {
-    let mut var = [0.0; MAX_VARYINGS];
-    if let Some(at) = layout.color {
-        let c = if back && two_sided { v.back } else { v.front };
-        var[at..at + 3].copy_from_slice(&c.to_array());
+    #[inline]
+    fn position(&self, vertex: u32) -> Vec4 {
+        self.vertices[vertex as usize].pos_clip
     }
-    if let Some(at) = layout.normal {
-        var[at..at + 3].copy_from_slice(&v.normal_eye.to_array());
-    }
-    if let Some(at) = layout.pos_eye {
-        var[at..at + 4].copy_from_slice(&v.pos_eye.to_array());
-    }
-    ClipVertex {
-        pos: v.pos_clip,
-        var,
-    }
-}
 
-/// Perspective division and the viewport: image x, y (y down), window z, 1/w.
-fn window_position(pos_clip: glam::Vec4, width: u32, height: u32) -> (f32, f32, f32, f32) {
-    let inv_w = 1.0 / pos_clip.w;
-    let ndc = pos_clip.truncate() * inv_w;
-    (
-        (ndc.x + 1.0) * 0.5 * width as f32,
-        (1.0 - ndc.y) * 0.5 * height as f32,
-        (ndc.z + 1.0) * 0.5,
-        inv_w,
-    )
-}
-
-fn to_window(v: &ClipVertex, width: u32, height: u32) -> WinVertex {
-    let (x, y, z, inv_w) = window_position(v.pos, width, height);
-    WinVertex {
-        x,
-        y,
-        z,
-        inv_w,
-        var: v.var,
-    }
-}
-
-fn assemble_chunk(
-    draw_index: u32,
-    draw: &Draw,
-    range: std::ops::Range<usize>,
-    wire: bool,
-    width: u32,
-    height: u32,
-) -> Assembled {
-    let mut out = Assembled::default();
-    let layout = draw.fragment.layout;
-    let nvar = layout.count;
-    let first = range.start;
-    let wire = wire && draw.shadow_of.is_none();
-    for (ti, tri) in draw.shape.mesh.triangles[range].iter().enumerate() {
-        let v = tri.map(|i| &draw.vertices[i as usize]);
-        let (p0, p1, p2) = (v[0].pos_clip, v[1].pos_clip, v[2].pos_clip);
-        // Orientation of the projected triangle: det[x y w] (front = CCW).
-        let det = glam::Vec3::new(p0.x, p0.y, p0.w)
-            .dot(glam::Vec3::new(p1.x, p1.y, p1.w).cross(glam::Vec3::new(p2.x, p2.y, p2.w)));
-        if det == 0.0 || !det.is_finite() {
-            continue;
+    fn facing(&self) -> Facing {
+        if self.cull_back {
+            Facing::CullBack
+        } else {
+            Facing::Both
         }
-        let back = det < 0.0;
-        if back && draw.cull_back {
-            continue;
-        }
-        let codes = [outcode(p0), outcode(p1), outcode(p2)];
-        if codes[0] & codes[1] & codes[2] != 0 {
-            continue;
-        }
+    }
+
+    fn wire(&self) -> bool {
+        self.wire && self.shadow_of.is_none()
+    }
+
+    fn layout(&self) -> &Layout {
+        &self.fragment.layout
+    }
+
+    fn corners(
+        &self,
+        draw: u32,
+        triangle: u32,
+        tri: [u32; 3],
+        back: bool,
+    ) -> (PrimInfo, [ClipVertex; 3]) {
+        let v = tri.map(|i| &self.vertices[i as usize]);
+        // The face side's colors: back ones only for a back face lit on both sides.
+        let side_back = back && self.two_sided;
         let provoking = v[2];
-        let flat = if back && draw.two_sided {
+        let flat = if side_back {
             provoking.back
         } else {
             provoking.front
         };
         let info = PrimInfo {
-            draw: draw_index,
-            triangle: (first + ti) as u32,
+            draw,
+            triangle,
             back,
             flat: flat.to_array(),
         };
-        let any = codes[0] | codes[1] | codes[2];
-        if !wire && any == 0 {
-            // Most triangles of a dense mesh cover no pixel center: find out
-            // before computing any varying.
-            let xy = v.map(|e| {
-                let (x, y, _, _) = window_position(e.pos_clip, width, height);
-                (x, y)
-            });
-            if snap_and_bound(xy, width, height).is_none() {
-                continue;
+        let layout = &self.fragment.layout;
+        let mut cv = v.map(|e| {
+            let mut var = [0.0; MAX_VARYINGS];
+            if let Some(at) = layout.color {
+                let c = if side_back { e.back } else { e.front };
+                var[at..at + 3].copy_from_slice(&c.to_array());
             }
-        }
-        let mut cv = v.map(|e| clip_vertex(e, &layout, back, draw.two_sided));
-        if let Some(t) = &draw.texturing {
-            t.corners(&mut cv, v, *tri, &draw.shape.mesh, back);
+            if let Some(at) = layout.normal {
+                var[at..at + 3].copy_from_slice(&e.normal_eye.to_array());
+            }
+            if let Some(at) = layout.pos_eye {
+                var[at..at + 4].copy_from_slice(&e.pos_eye.to_array());
+            }
+            ClipVertex {
+                pos: e.pos_clip,
+                var,
+            }
+        });
+        if let Some(t) = &self.texturing {
+            t.corners(&mut cv, v, tri, &self.shape.mesh, back);
         }
         if let Some(at) = layout.shadow {
             for (k, c) in cv.iter_mut().enumerate() {
                 c.var[at..at + 3].fill(0.0);
                 c.var[at + k] = 1.0;
-                c.var[at + 3] = (first + ti) as f32;
+                c.var[at + 3] = triangle as f32;
             }
         }
-        if wire {
-            for k in 0..3 {
-                let (a, b) = (cv[k], cv[(k + 1) % 3]);
-                if let Some((a, b)) = clip_line(a, b, nvar) {
-                    let (a, b) = (to_window(&a, width, height), to_window(&b, width, height));
-                    out.lines.extend(RasterLine::new(a, b, width, height, info));
-                }
-            }
-            continue;
-        }
-        if any == 0 {
-            let win = cv.map(|c| to_window(&c, width, height));
-            out.tris.extend(setup_triangle(
-                [&win[0], &win[1], &win[2]],
-                &layout,
-                width,
-                height,
-                info,
-                &mut out.planes,
-            ));
-            continue;
-        }
-        let poly = clip_triangle(cv, any, nvar);
-        if poly.len < 3
-            || poly.v[..poly.len]
-                .iter()
-                .any(|v| v.pos.w.is_nan() || v.pos.w <= 0.0)
-        {
-            continue;
-        }
-        let mut win = [to_window(&poly.v[0], width, height); crate::clip::MAX_POLY];
-        for k in 1..poly.len {
-            win[k] = to_window(&poly.v[k], width, height);
-        }
-        for k in 1..poly.len - 1 {
-            if let Some(t) = setup_triangle(
-                [&win[0], &win[k], &win[k + 1]],
-                &layout,
-                width,
-                height,
-                info,
-                &mut out.planes,
-            ) {
-                out.tris.push(t);
-            }
-        }
+        (info, cv)
     }
-    out
 }
 
 /// What a renderer made once, for all of its frames.
@@ -317,23 +231,22 @@ pub struct Prepared<'a> {
     pub textures: &'a SceneTextures,
     pub shadows: &'a SceneShadows,
     pub tiles: &'a TilePool,
+    /// The assembly chunks, kept from frame to frame.
+    pub chunks: &'a std::sync::Mutex<Vec<Chunk>>,
 }
 
-/// Renders one frame. Must run inside the renderer's thread pool.
+/// Renders one frame; with `probe`, also records which fragment finally
+/// colored that pixel. Must run inside the renderer's thread pool.
 pub fn draw_frame(
     scene: &Scene,
     prepared: &Prepared,
     camera: &Camera,
     (width, height): (u32, u32),
     probe: Option<(u32, u32)>,
-) -> (Vec<u8>, FrameStats, Option<Captured>) {
+) -> (Vec<u8>, Option<Captured>) {
     let Prepared {
-        textures,
-        shadows,
-        tiles: tile_pool,
+        textures, shadows, ..
     } = *prepared;
-    let mut stats = FrameStats::default();
-    let clock = Instant::now();
     let frame = FrameState::new(scene, camera, width, height);
     let none = ShapeTextures::default();
     let ambient = ambient_only(&frame.lighting);
@@ -366,164 +279,198 @@ pub fn draw_frame(
         d.shadow_of = Some(p.id);
         draws.push(d);
     }
-    let wire = scene.settings.draw_mode == DrawMode::Wire;
-    stats.vertex_ms = ms_since(clock);
-
-    // Assembly, in fixed chunks of triangles, results kept in submission order.
-    let mut jobs = Vec::new();
-    for (d, draw) in draws.iter().enumerate() {
-        let n = draw.shape.mesh.triangles.len();
-        let mut start = 0;
-        while start < n {
-            let end = (start + CHUNK).min(n);
-            jobs.push((d, start..end));
-            start = end;
-        }
-    }
-    let parts: Vec<Assembled> = jobs
-        .into_par_iter()
-        .map(|(d, range)| assemble_chunk(d as u32, &draws[d], range, wire, width, height))
-        .collect();
-
-    stats.assembly_ms = ms_since(clock) - stats.vertex_ms;
-
-    // Merge and bin.
-    let mut tris = Vec::with_capacity(parts.iter().map(|p| p.tris.len()).sum());
-    let mut planes = Vec::with_capacity(parts.iter().map(|p| p.planes.len()).sum());
-    let mut lines = Vec::new();
-    for mut p in parts {
-        let base = planes.len() as u32;
-        for t in &mut p.tris {
-            t.planes += base;
-        }
-        tris.append(&mut p.tris);
-        planes.append(&mut p.planes);
-        lines.append(&mut p.lines);
-    }
-    let mut tri_bins = Bins::new(width, height);
-    for (i, t) in tris.iter().enumerate() {
-        tri_bins.insert(i as u32, t.bbox);
-    }
-    let mut line_bins = Bins::new(width, height);
-    for (i, l) in lines.iter().enumerate() {
-        line_bins.insert(i as u32, l.bbox);
-    }
-
-    stats.triangles_rasterized = tris.len();
-    stats.lines_rasterized = lines.len();
-    stats.binning_ms = ms_since(clock) - stats.vertex_ms - stats.assembly_ms;
-
-    // Tiles.
+    let mut chunks = prepared
+        .chunks
+        .lock()
+        .map(|mut c| std::mem::take(&mut *c))
+        .unwrap_or_default();
+    assemble(&draws, (width, height), &mut chunks);
     let bg = scene.settings.background;
-    let clear = [to_unorm8(bg.x), to_unorm8(bg.y), to_unorm8(bg.z)];
-    let tiles_x = tri_bins.tiles_x;
-    let tiles: Vec<(TileBuffer, Option<Captured>)> = (0..tri_bins.bins.len())
-        .into_par_iter()
-        .map(|k| {
-            let (tx, ty) = (k as u32 % tiles_x, k as u32 / tiles_x);
-            let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
-            let mut tile = tile_pool.take(
-                x0,
-                y0,
-                TILE_SIZE.min(width - x0),
-                TILE_SIZE.min(height - y0),
-                clear,
-            );
-            let mut stencil = shadows.stencil().then(|| StencilTile::new(&tile));
-            // The probed pixel, if in this tile: a primitive is the visible
-            // one there when it lowered the depth (it passed GL_LESS).
-            let probe_at = probe
-                .filter(|&(px, py)| {
-                    px >= x0 && py >= y0 && px < x0 + tile.width && py < y0 + tile.height
+    let pass = ColorPass {
+        draws: &draws,
+        chunks: &chunks,
+        grid: Grid::new(width, height),
+        stencil: shadows.stencil(),
+        clear: [to_unorm8(bg.x), to_unorm8(bg.y), to_unorm8(bg.z)],
+        tile_pool: prepared.tiles,
+        size: (width, height),
+    };
+    let (rgb, captured) = match probe {
+        None => (pass.run(|_| NoProbe).0, None),
+        Some(pixel) => pass.probed(pixel),
+    };
+    if let Ok(mut kept) = prepared.chunks.lock() {
+        *kept = chunks;
+    }
+    (rgb, captured)
+}
+
+/// Stages 5 and 6 of the color pass.
+struct ColorPass<'a> {
+    draws: &'a [Draw<'a>],
+    chunks: &'a [Chunk],
+    grid: Grid,
+    stencil: bool,
+    clear: [u8; 3],
+    tile_pool: &'a TilePool,
+    size: (u32, u32),
+}
+
+impl ColorPass<'_> {
+    fn run<O: Observer>(&self, observer: impl Fn(&TileBuffer) -> O + Sync) -> (Vec<u8>, Vec<O>) {
+        let tiles = for_each_tile(
+            self.grid,
+            self.size,
+            self.tile_pool,
+            self.clear,
+            |k, tile| {
+                let mut o = observer(tile);
+                self.tile(k, tile, &mut o);
+                o
+            },
+        );
+        let (buffers, observed): (Vec<TileBuffer>, Vec<O>) = tiles.into_iter().unzip();
+        let rgb = assemble_picture(self.size, &buffers);
+        self.tile_pool.give_back(buffers);
+        (rgb, observed)
+    }
+
+    /// The frame with the fragment that finally colored `(px, py)`, and
+    /// for a textured one what its fragment program computed there.
+    fn probed(&self, (px, py): (u32, u32)) -> (Vec<u8>, Option<Captured>) {
+        let (rgb, watches) = self.run(|tile| Watch {
+            at: (px >= tile.x0
+                && py >= tile.y0
+                && px < tile.x0 + tile.width
+                && py < tile.y0 + tile.height)
+                .then(|| ((py - tile.y0) * tile.width + (px - tile.x0)) as usize),
+            draws: self.draws,
+            captured: None,
+        });
+        let mut captured = watches.into_iter().find_map(|w| w.captured);
+        if let Some(c) = &mut captured {
+            if let Some((d, Some((chunk, i)))) = c.shown_by {
+                let chunk = &self.chunks[chunk as usize];
+                let t = &chunk.tris[i as usize];
+                if let Some(tx) = &self.draws[d as usize].texturing {
+                    c.texture = Some(tx.explain(&t.info, t, &chunk.planes, px, py));
+                }
+            }
+        }
+        (rgb, captured)
+    }
+
+    /// Tile `k`: its triangles, then its wire edges, in submission order;
+    /// under projected shadows, the shadow polygons last through the stencil.
+    fn tile<O: Observer>(&self, k: usize, tile: &mut TileBuffer, o: &mut O) {
+        let mut stencil = self.stencil.then(|| StencilTile::new(tile));
+        for (at, t, planes) in tris_of(self.chunks, k) {
+            let d = &self.draws[t.info.draw as usize];
+            let fill = |tile: &mut TileBuffer| fill_one(tile, t, d, planes);
+            match (&mut stencil, d.shadow_of) {
+                (None, _) => o.fill(tile, &t.info, Some(at), fill),
+                (Some(s), None) => s.record(tile, t.bbox, d.stencil_id, |tile| {
+                    o.fill(tile, &t.info, Some(at), fill)
+                }),
+                (Some(_), Some(_)) => {} // after the lines
+            }
+        }
+        for l in lines_of(self.chunks, k) {
+            let d = &self.draws[l.info.draw as usize];
+            let fill = |tile: &mut TileBuffer| line_one(tile, l, d);
+            match &mut stencil {
+                None => o.fill(tile, &l.info, None, fill),
+                Some(s) => s.record(tile, l.bbox, d.stencil_id, |tile| {
+                    o.fill(tile, &l.info, None, fill)
+                }),
+            }
+        }
+        if let Some(s) = &mut stencil {
+            for (at, t, planes) in tris_of(self.chunks, k) {
+                let d = &self.draws[t.info.draw as usize];
+                if let Some(id) = d.shadow_of {
+                    s.stenciled(tile, t.bbox, id, |tile| {
+                        o.fill(tile, &t.info, Some(at), |tile| fill_one(tile, t, d, planes))
+                    });
+                }
+            }
+            s.finish(tile);
+        }
+    }
+}
+
+/// Watches every fill of a tile: the plain frame's observer does nothing
+/// (and compiles to nothing); the probe's notes the fragment that lowered
+/// the depth at its pixel.
+trait Observer: Send {
+    /// Runs `fill` (primitive `info`; `at` its chunk and index, None for a
+    /// wire edge) on `tile`.
+    fn fill<F: FnOnce(&mut TileBuffer)>(
+        &mut self,
+        tile: &mut TileBuffer,
+        info: &PrimInfo,
+        at: Option<(u32, u32)>,
+        fill: F,
+    );
+}
+
+struct NoProbe;
+
+impl Observer for NoProbe {
+    #[inline(always)]
+    fn fill<F: FnOnce(&mut TileBuffer)>(
+        &mut self,
+        tile: &mut TileBuffer,
+        _: &PrimInfo,
+        _: Option<(u32, u32)>,
+        fill: F,
+    ) {
+        fill(tile)
+    }
+}
+
+/// The probed pixel, if in this tile: a primitive is the visible one there
+/// when it lowered the depth (it passed `GL_LESS`).
+struct Watch<'a> {
+    at: Option<usize>,
+    draws: &'a [Draw<'a>],
+    captured: Option<Captured>,
+}
+
+impl Observer for Watch<'_> {
+    fn fill<F: FnOnce(&mut TileBuffer)>(
+        &mut self,
+        tile: &mut TileBuffer,
+        info: &PrimInfo,
+        at: Option<(u32, u32)>,
+        fill: F,
+    ) {
+        let before = self.at.map(|i| tile.depth[i]);
+        fill(tile);
+        let (Some(i), Some(b)) = (self.at, before) else {
+            return;
+        };
+        if tile.depth[i] == b {
+            return;
+        }
+        let shown_by = Some((info.draw, at));
+        match &mut self.captured {
+            Some(c) if self.draws[info.draw as usize].shadow_of.is_some() => {
+                c.projected_shadow = true;
+                c.shown_by = shown_by;
+            }
+            _ => {
+                self.captured = Some(Captured {
+                    draw: info.draw,
+                    triangle: info.triangle,
+                    back: info.back,
+                    projected_shadow: false,
+                    shown_by,
+                    texture: None,
                 })
-                .map(|(px, py)| ((py - y0) * tile.width + (px - x0)) as usize);
-            let mut captured: Option<Captured> = None;
-            let mut watch = |tile: &mut TileBuffer,
-                             info: &PrimInfo,
-                             raster_tri: Option<u32>,
-                             fill: &mut dyn FnMut(&mut TileBuffer)| {
-                let before = probe_at.map(|i| tile.depth[i]);
-                fill(tile);
-                if let (Some(i), Some(b)) = (probe_at, before) {
-                    if tile.depth[i] != b {
-                        match &mut captured {
-                            Some(c) if draws[info.draw as usize].shadow_of.is_some() => {
-                                c.projected_shadow = true;
-                                c.shown_by = Some((info.draw, raster_tri));
-                            }
-                            _ => {
-                                captured = Some(Captured {
-                                    draw: info.draw,
-                                    triangle: info.triangle,
-                                    back: info.back,
-                                    projected_shadow: false,
-                                    shown_by: Some((info.draw, raster_tri)),
-                                    texture: None,
-                                })
-                            }
-                        }
-                    }
-                }
-            };
-            for &i in &tri_bins.bins[k] {
-                let t = &tris[i as usize];
-                let d = &draws[t.info.draw as usize];
-                match (&mut stencil, d.shadow_of) {
-                    (None, _) => watch(&mut tile, &t.info, Some(i), &mut |tile| {
-                        fill_one(tile, t, d, &planes)
-                    }),
-                    (Some(s), None) => {
-                        s.record(&mut tile, t.bbox, d.stencil_id, |tile| {
-                            watch(tile, &t.info, Some(i), &mut |tile| {
-                                fill_one(tile, t, d, &planes)
-                            })
-                        });
-                    }
-                    (Some(_), Some(_)) => {} // after the lines
-                }
-            }
-            for &i in &line_bins.bins[k] {
-                let l = &lines[i as usize];
-                let d = &draws[l.info.draw as usize];
-                match &mut stencil {
-                    None => watch(&mut tile, &l.info, None, &mut |tile| line_one(tile, l, d)),
-                    Some(s) => s.record(&mut tile, l.bbox, d.stencil_id, |tile| {
-                        watch(tile, &l.info, None, &mut |tile| line_one(tile, l, d))
-                    }),
-                }
-            }
-            if let Some(s) = &mut stencil {
-                for &i in &tri_bins.bins[k] {
-                    let t = &tris[i as usize];
-                    let d = &draws[t.info.draw as usize];
-                    if let Some(id) = d.shadow_of {
-                        s.stenciled(&mut tile, t.bbox, id, |tile| {
-                            watch(tile, &t.info, Some(i), &mut |tile| {
-                                fill_one(tile, t, d, &planes)
-                            })
-                        });
-                    }
-                }
-                s.finish(&mut tile);
-            }
-            (tile, captured)
-        })
-        .collect();
-    let mut captured = tiles.iter().find_map(|(_, c)| *c);
-    // A textured fragment: what its fragment program computed there.
-    if let (Some(c), Some((px, py))) = (&mut captured, probe) {
-        if let Some((d, Some(ti))) = c.shown_by {
-            let t = &tris[ti as usize];
-            if let Some(tx) = &draws[d as usize].texturing {
-                c.texture = Some(tx.explain(&t.info, t, &planes, px, py));
             }
         }
     }
-    let tiles: Vec<TileBuffer> = tiles.into_iter().map(|(t, _)| t).collect();
-    let rgb = assemble(width, height, &tiles);
-    tile_pool.give_back(tiles);
-    stats.raster_ms = ms_since(clock) - stats.vertex_ms - stats.assembly_ms - stats.binning_ms;
-    (rgb, stats, captured)
 }
 
 /// Fills one triangle of a draw into a tile (textured or not).
@@ -554,8 +501,4 @@ fn line_one(tile: &mut TileBuffer, l: &RasterLine, d: &Draw) {
     draw_line(tile, l, &fs.layout, |prim, var, _, _| {
         fs.shade_pixel(prim, var)
     });
-}
-
-fn ms_since(t: Instant) -> f64 {
-    t.elapsed().as_secs_f64() * 1000.0
 }

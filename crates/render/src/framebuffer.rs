@@ -1,6 +1,10 @@
 //! Color and depth: one [`TileBuffer`] per screen tile while drawing, put
 //! together into the final RGB picture (top row first) at the end.
 
+use rayon::prelude::*;
+
+use crate::raster::TILE_SIZE;
+
 /// The piece of the color and depth buffers one tile owns.
 pub struct TileBuffer {
     pub x0: u32,
@@ -74,17 +78,28 @@ pub fn to_unorm8(c: f32) -> u8 {
     (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
-/// Copies the tiles into one RGB picture, top row first.
-pub fn assemble(width: u32, height: u32, tiles: &[TileBuffer]) -> Vec<u8> {
+/// Copies the tiles (in tile order, row by row) into one RGB picture, top
+/// row first: each band of tile rows in parallel.
+pub fn assemble_picture((width, height): (u32, u32), tiles: &[TileBuffer]) -> Vec<u8> {
     let mut rgb = vec![0u8; (width * height * 3) as usize];
-    for t in tiles {
-        for row in 0..t.height {
-            let dst = (((t.y0 + row) * width + t.x0) * 3) as usize;
-            let src = (row * t.width) as usize;
-            for (k, c) in t.color[src..src + t.width as usize].iter().enumerate() {
-                rgb[dst + 3 * k..dst + 3 * k + 3].copy_from_slice(c);
+    let tiles_x = width.div_ceil(TILE_SIZE) as usize;
+    let band = (width * 3 * TILE_SIZE) as usize;
+    rgb.par_chunks_mut(band)
+        .zip(tiles.par_chunks(tiles_x))
+        .for_each(|(out, row)| {
+            for t in row {
+                for r in 0..t.height {
+                    let dst = ((r * width + t.x0) * 3) as usize;
+                    let src = (r * t.width) as usize;
+                    let line = &mut out[dst..dst + 3 * t.width as usize];
+                    for (o, c) in line
+                        .chunks_exact_mut(3)
+                        .zip(&t.color[src..src + t.width as usize])
+                    {
+                        o.copy_from_slice(c);
+                    }
+                }
             }
-        }
-    }
+        });
     rgb
 }

@@ -4,6 +4,8 @@
 // Index loops over varyings read more plainly than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
 
+pub mod assembly;
+pub mod binning;
 pub mod clip;
 pub mod draw;
 pub mod fragment;
@@ -16,6 +18,7 @@ pub mod raster;
 pub mod shadow;
 pub mod state;
 pub mod texture;
+pub mod tiles;
 pub mod varyings;
 pub mod vertex;
 
@@ -57,23 +60,6 @@ impl Picture {
     }
 }
 
-/// Where a frame's time went, and how much work it did.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct FrameStats {
-    /// Frame state and the vertex stage (transform, per-vertex lighting).
-    pub vertex_ms: f64,
-    /// Primitive assembly: culling, clipping, triangle setup.
-    pub assembly_ms: f64,
-    /// Merging the chunks and binning primitives into tiles.
-    pub binning_ms: f64,
-    /// Filling and shading the tiles, and putting the picture together.
-    pub raster_ms: f64,
-    /// Triangles that reached the tiles (covering at least one pixel box).
-    pub triangles_rasterized: usize,
-    /// Wire edges that reached the tiles.
-    pub lines_rasterized: usize,
-}
-
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RenderError {
     #[error("picture size {0}x{1} is out of range (1 to {MAX_SIZE} a side)")]
@@ -99,6 +85,8 @@ pub struct Renderer<'a> {
     shadows: shadow::SceneShadows,
     /// Tile buffers reused from frame to frame.
     tiles: framebuffer::TilePool,
+    /// Assembly chunks reused from frame to frame.
+    chunks: std::sync::Mutex<Vec<assembly::Chunk>>,
 }
 
 impl<'a> Renderer<'a> {
@@ -121,6 +109,7 @@ impl<'a> Renderer<'a> {
             textures,
             shadows,
             tiles: framebuffer::TilePool::default(),
+            chunks: Default::default(),
         })
     }
 
@@ -149,6 +138,7 @@ impl<'a> Renderer<'a> {
             textures: &self.textures,
             shadows: &self.shadows,
             tiles: &self.tiles,
+            chunks: &self.chunks,
         }
     }
 
@@ -160,16 +150,11 @@ impl<'a> Renderer<'a> {
 
     /// Renders one frame through `camera`.
     pub fn render(&self, camera: &Camera) -> Result<Picture, RenderError> {
-        self.render_with_stats(camera).map(|(picture, _)| picture)
-    }
-
-    /// Renders one frame and says where its time went.
-    pub fn render_with_stats(&self, camera: &Camera) -> Result<(Picture, FrameStats), RenderError> {
         let RenderOptions { width, height, .. } = self.options;
-        let (rgb, stats, _) = self.pool.install(|| {
+        let (rgb, _) = self.pool.install(|| {
             draw::draw_frame(self.scene, &self.prepared(), camera, (width, height), None)
         });
-        Ok((Picture { width, height, rgb }, stats))
+        Ok(Picture { width, height, rgb })
     }
 
     /// Renders one frame and takes the lighting equation apart at pixel
@@ -180,7 +165,7 @@ impl<'a> Renderer<'a> {
         if x >= width || y >= height {
             return Err(RenderError::OutsidePicture(x, y, width, height));
         }
-        let (rgb, _, captured) = self.pool.install(|| {
+        let (rgb, captured) = self.pool.install(|| {
             draw::draw_frame(
                 self.scene,
                 &self.prepared(),

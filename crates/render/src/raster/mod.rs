@@ -13,4 +13,4 @@ pub mod setup;
 pub mod tile;
 
 pub use setup::{setup_triangle, Plane, PrimInfo, RasterTri, WinVertex};
-pub use tile::{Bins, TILE_SIZE};
+pub use tile::TILE_SIZE;

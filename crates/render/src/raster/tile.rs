@@ -13,38 +13,6 @@ use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 
 pub const TILE_SIZE: u32 = 64;
 
-/// Which primitives touch which tile, in submission order.
-pub struct Bins {
-    pub tiles_x: u32,
-    pub tiles_y: u32,
-    pub bins: Vec<Vec<u32>>,
-}
-
-impl Bins {
-    pub fn new(width: u32, height: u32) -> Bins {
-        let tiles_x = width.div_ceil(TILE_SIZE);
-        let tiles_y = height.div_ceil(TILE_SIZE);
-        Bins {
-            tiles_x,
-            tiles_y,
-            bins: vec![Vec::new(); (tiles_x * tiles_y) as usize],
-        }
-    }
-
-    /// Adds primitive `index` to every tile its pixel box [x0..=x1]×[y0..=y1] touches.
-    pub fn insert(&mut self, index: u32, bbox: [i32; 4]) {
-        let tx0 = bbox[0] as u32 / TILE_SIZE;
-        let ty0 = bbox[1] as u32 / TILE_SIZE;
-        let tx1 = bbox[2] as u32 / TILE_SIZE;
-        let ty1 = bbox[3] as u32 / TILE_SIZE;
-        for ty in ty0..=ty1 {
-            for tx in tx0..=tx1 {
-                self.bins[(ty * self.tiles_x + tx) as usize].push(index);
-            }
-        }
-    }
-}
-
 impl Plane {
     #[inline]
     pub fn at(&self, dx: f32, dy: f32) -> f32 {

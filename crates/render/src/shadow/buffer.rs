@@ -32,17 +32,16 @@
 //! one frame's eye space.
 
 use glam::{DMat4, DVec3, Mat4, Vec3, Vec4};
-use rayon::prelude::*;
 use tiler_scene::{Camera, Light, Projection, Scene};
 
-use crate::clip::{clip_triangle, outcode, ClipVertex, MAX_POLY};
-use crate::framebuffer::TileBuffer;
+use crate::assembly::{assemble, Chunk, Facing, Primitives};
+use crate::binning::Grid;
+use crate::clip::ClipVertex;
+use crate::framebuffer::TilePool;
 use crate::raster::tile::fill_triangle;
-use crate::raster::{setup_triangle, Bins, PrimInfo, RasterTri, WinVertex, TILE_SIZE};
+use crate::raster::PrimInfo;
+use crate::tiles::{for_each_tile, tris_of};
 use crate::varyings::{Layout, MAX_VARYINGS};
-
-/// Triangles per unit of parallel work (fixed: independent of threads).
-const CHUNK: usize = 4096;
 
 /// A spotlight wider than this gets six maps.
 pub const MAX_SPOT_CUTOFF: f32 = 80.0;
@@ -146,134 +145,79 @@ pub fn light_cameras(scene: &Scene, light: &Light) -> Vec<(DMat4, bool, f64, f64
         .collect()
 }
 
-fn to_window(pos: Vec4, size: u32) -> WinVertex {
-    let inv_w = 1.0 / pos.w;
-    let ndc = pos.truncate() * inv_w;
-    let s = size as f32;
-    WinVertex {
-        x: (ndc.x + 1.0) * 0.5 * s,
-        y: (1.0 - ndc.y) * 0.5 * s,
-        z: (ndc.z + 1.0) * 0.5,
-        inv_w,
-        var: [0.0; MAX_VARYINGS],
-    }
+/// One shape as the depth-only pass draws it: positions in the light's
+/// clip space, no varyings, no facing (every face casts).
+struct DepthDraw<'a> {
+    positions: Vec<Vec4>,
+    triangles: &'a [[u32; 3]],
+    /// No varyings.
+    layout: Layout,
 }
 
-/// The triangles of `positions` (light clip space) ready for the tiles.
-fn assemble(positions: &[Vec4], triangles: &[[u32; 3]], size: u32) -> Vec<RasterTri> {
-    let layout = Layout::default();
-    let mut arena = Vec::new();
-    let mut out = Vec::new();
-    let info = PrimInfo::default();
-    for tri in triangles {
-        let p = tri.map(|i| positions[i as usize]);
-        let codes = p.map(outcode);
-        if codes[0] & codes[1] & codes[2] != 0 {
-            continue;
-        }
-        let any = codes[0] | codes[1] | codes[2];
-        if any == 0 {
-            let w = p.map(|q| to_window(q, size));
-            out.extend(setup_triangle(
-                [&w[0], &w[1], &w[2]],
-                &layout,
-                size,
-                size,
-                info,
-                &mut arena,
-            ));
-            continue;
-        }
-        let cv = p.map(|pos| ClipVertex {
-            pos,
+impl Primitives for DepthDraw<'_> {
+    fn triangles(&self) -> &[[u32; 3]] {
+        self.triangles
+    }
+
+    #[inline]
+    fn position(&self, vertex: u32) -> Vec4 {
+        self.positions[vertex as usize]
+    }
+
+    fn facing(&self) -> Facing {
+        Facing::Ignored
+    }
+
+    fn wire(&self) -> bool {
+        false
+    }
+
+    fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    #[inline]
+    fn corners(&self, _: u32, _: u32, tri: [u32; 3], _: bool) -> (PrimInfo, [ClipVertex; 3]) {
+        let cv = tri.map(|i| ClipVertex {
+            pos: self.positions[i as usize],
             var: [0.0; MAX_VARYINGS],
         });
-        let poly = clip_triangle(cv, any, 0);
-        if poly.len < 3
-            || poly.v[..poly.len]
-                .iter()
-                .any(|v| v.pos.w.is_nan() || v.pos.w <= 0.0)
-        {
-            continue;
-        }
-        let mut win = [to_window(poly.v[0].pos, size); MAX_POLY];
-        for k in 1..poly.len {
-            win[k] = to_window(poly.v[k].pos, size);
-        }
-        for k in 1..poly.len - 1 {
-            out.extend(setup_triangle(
-                [&win[0], &win[k], &win[k + 1]],
-                &layout,
-                size,
-                size,
-                info,
-                &mut arena,
-            ));
-        }
+        (PrimInfo::default(), cv)
     }
-    out
 }
 
 /// Renders the depth of every shape of the scene through `clip_from_world`
-/// into a `size`×`size` map (the depth-only path of the rasterizer).
-pub fn render_depth(scene: &Scene, clip_from_world: DMat4, size: u32) -> Vec<f32> {
-    let mut jobs = Vec::new();
-    let transformed: Vec<Vec<Vec4>> = scene
+/// into a `size`×`size` map: the frame's stages 3–6 (draw.rs) with a
+/// depth-only draw and fill.
+pub fn render_depth(
+    scene: &Scene,
+    clip_from_world: DMat4,
+    size: u32,
+    chunks: &mut Vec<Chunk>,
+    tiles: &TilePool,
+) -> Vec<f32> {
+    let draws: Vec<DepthDraw> = scene
         .shapes
         .iter()
         .map(|s| {
             let m = (clip_from_world * s.world_from_object.as_dmat4()).as_mat4();
-            s.mesh.positions.iter().map(|&p| m * p).collect()
-        })
-        .collect();
-    for (d, s) in scene.shapes.iter().enumerate() {
-        let n = s.mesh.triangles.len();
-        let mut start = 0;
-        while start < n {
-            let end = (start + CHUNK).min(n);
-            jobs.push((d, start..end));
-            start = end;
-        }
-    }
-    let parts: Vec<Vec<RasterTri>> = jobs
-        .into_par_iter()
-        .map(|(d, range)| {
-            assemble(
-                &transformed[d],
-                &scene.shapes[d].mesh.triangles[range],
-                size,
-            )
-        })
-        .collect();
-    let tris: Vec<RasterTri> = parts.into_iter().flatten().collect();
-    let mut bins = Bins::new(size, size);
-    for (i, t) in tris.iter().enumerate() {
-        bins.insert(i as u32, t.bbox);
-    }
-    let layout = Layout::default();
-    let tiles_x = bins.tiles_x;
-    let tiles: Vec<TileBuffer> = (0..bins.bins.len())
-        .into_par_iter()
-        .map(|k| {
-            let (tx, ty) = (k as u32 % tiles_x, k as u32 / tiles_x);
-            let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
-            let mut tile = TileBuffer::new(
-                x0,
-                y0,
-                TILE_SIZE.min(size - x0),
-                TILE_SIZE.min(size - y0),
-                [0; 3],
-            );
-            for &i in &bins.bins[k] {
-                fill_triangle(&mut tile, &tris[i as usize], &[], &layout, |_, _, _, _| {
-                    [0; 3]
-                });
+            DepthDraw {
+                positions: s.mesh.positions.iter().map(|&p| m * p).collect(),
+                triangles: &s.mesh.triangles,
+                layout: Layout::default(),
             }
-            tile
         })
         .collect();
+    assemble(&draws, (size, size), chunks);
+    let grid = Grid::new(size, size);
+    let layout = Layout::default();
+    let filled = for_each_tile(grid, (size, size), tiles, [0; 3], |k, tile| {
+        for (_, t, planes) in tris_of(chunks, k) {
+            fill_triangle(tile, t, planes, &layout, |_, _, _, _| [0; 3]);
+        }
+    });
     let mut depth = vec![1.0f32; (size * size) as usize];
-    for t in &tiles {
+    for (t, ()) in &filled {
         for row in 0..t.height {
             let dst = ((t.y0 + row) * size + t.x0) as usize;
             let src = (row * t.width) as usize;
@@ -281,6 +225,7 @@ pub fn render_depth(scene: &Scene, clip_from_world: DMat4, size: u32) -> Vec<f32
                 .copy_from_slice(&t.depth[src..src + t.width as usize]);
         }
     }
+    tiles.give_back(filled.into_iter().map(|(t, ())| t).collect());
     depth
 }
 
@@ -288,6 +233,8 @@ impl ShadowBuffers {
     /// Renders every light's maps. Must run inside the renderer's pool.
     pub fn build(scene: &Scene) -> ShadowBuffers {
         let size = scene.settings.shadow_buffer_size.clamp(1, 8192);
+        let mut chunks = Vec::new();
+        let tiles = TilePool::default();
         let lights = scene
             .lights
             .iter()
@@ -302,7 +249,7 @@ impl ShadowBuffers {
                             far,
                             texel: width / size as f64,
                             size,
-                            depth: render_depth(scene, clip_from_world, size),
+                            depth: render_depth(scene, clip_from_world, size, &mut chunks, &tiles),
                         })
                         .collect()
                 })

@@ -1,0 +1,242 @@
+//! Stage 3, assembly: triangles in submission order, in fixed chunks of
+//! [`CHUNK`] (so the work split never depends on the thread count), each
+//! chunk on its own thread → facing from det[x y w] of the clip-space
+//! corners (CCW = front), culling, the cheap "covers no pixel center"
+//! rejection, the face side's varyings, Sutherland–Hodgman clipping
+//! (`clip`), division by w, the viewport (image space, y down), triangle
+//! setup (`raster::setup`) or wire edges — and each chunk bins its own
+//! primitives (`binning`), so no serial merge follows.
+//!
+//! The color pass (draw.rs) and the depth-only pass of shadow maps
+//! (`shadow::buffer`) both assemble through [`assemble`]; a draw says what
+//! it is through [`Primitives`].
+
+use std::ops::Range;
+
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
+
+use crate::binning::{Bins, Grid};
+use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex, MAX_POLY};
+use crate::raster::line::RasterLine;
+use crate::raster::setup::snap_and_bound;
+use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, WinVertex};
+use crate::varyings::Layout;
+
+/// Triangles per unit of parallel work (a fixed number, so that the work
+/// split does not depend on the thread count).
+pub const CHUNK: usize = 4096;
+
+/// How a draw's triangles face.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Facing {
+    /// Not computed: every triangle is drawn as a front face (depth maps).
+    Ignored,
+    /// Front and back faces drawn (`back` tells which).
+    Both,
+    /// Back faces culled.
+    CullBack,
+}
+
+/// What assembly asks of one draw.
+pub trait Primitives: Sync {
+    /// The draw's triangles, in submission order.
+    fn triangles(&self) -> &[[u32; 3]];
+    /// A vertex's clip-space position.
+    fn position(&self, vertex: u32) -> Vec4;
+    fn facing(&self) -> Facing;
+    /// Drawn as wire edges (`drawMode wire`).
+    fn wire(&self) -> bool;
+    fn layout(&self) -> &Layout;
+    /// Mesh triangle `triangle` (vertices `tri`) seen from its `back` or
+    /// front: what the fragment stage keeps of it, and its corners with
+    /// their varyings.
+    fn corners(
+        &self,
+        draw: u32,
+        triangle: u32,
+        tri: [u32; 3],
+        back: bool,
+    ) -> (PrimInfo, [ClipVertex; 3]);
+}
+
+/// The primitives one chunk of triangles produced, binned per tile. Its
+/// buffers are kept from frame to frame (cleared, never shrunk).
+#[derive(Default)]
+pub struct Chunk {
+    pub tris: Vec<RasterTri>,
+    /// The varyings' planes of `tris` (`RasterTri::planes` indexes here).
+    pub planes: Vec<Plane>,
+    pub lines: Vec<RasterLine>,
+    pub tri_bins: Bins,
+    pub line_bins: Bins,
+}
+
+impl Chunk {
+    fn clear(&mut self, grid: Grid) {
+        self.tris.clear();
+        self.planes.clear();
+        self.lines.clear();
+        self.tri_bins.reset(grid);
+        self.line_bins.reset(grid);
+    }
+}
+
+/// Perspective division and the viewport: image x, y (y down), window z, 1/w.
+#[inline]
+pub fn window_position(pos_clip: Vec4, width: u32, height: u32) -> (f32, f32, f32, f32) {
+    let inv_w = 1.0 / pos_clip.w;
+    let ndc = pos_clip.truncate() * inv_w;
+    (
+        (ndc.x + 1.0) * 0.5 * width as f32,
+        (1.0 - ndc.y) * 0.5 * height as f32,
+        (ndc.z + 1.0) * 0.5,
+        inv_w,
+    )
+}
+
+#[inline]
+fn to_window(v: &ClipVertex, width: u32, height: u32) -> WinVertex {
+    let (x, y, z, inv_w) = window_position(v.pos, width, height);
+    WinVertex {
+        x,
+        y,
+        z,
+        inv_w,
+        var: v.var,
+    }
+}
+
+/// The chunks of every draw, in submission order: (draw, triangle range).
+fn jobs(counts: impl Iterator<Item = usize>) -> Vec<(usize, Range<usize>)> {
+    let mut jobs = Vec::new();
+    for (d, n) in counts.enumerate() {
+        let mut start = 0;
+        while start < n {
+            let end = (start + CHUNK).min(n);
+            jobs.push((d, start..end));
+            start = end;
+        }
+    }
+    jobs
+}
+
+/// Assembles every draw into `chunks` (resized to the number of chunks;
+/// their buffers reused) for a `width`×`height` target. Must run inside
+/// the renderer's thread pool.
+pub fn assemble<P: Primitives>(draws: &[P], (width, height): (u32, u32), chunks: &mut Vec<Chunk>) {
+    let jobs = jobs(draws.iter().map(|d| d.triangles().len()));
+    let grid = Grid::new(width, height);
+    if chunks.len() < jobs.len() {
+        chunks.resize_with(jobs.len(), Chunk::default);
+    }
+    chunks.truncate(jobs.len());
+    chunks
+        .par_iter_mut()
+        .zip(jobs)
+        .for_each(|(chunk, (d, range))| {
+            chunk.clear(grid);
+            assemble_chunk(d as u32, &draws[d], range, (width, height), chunk);
+            for (i, t) in chunk.tris.iter().enumerate() {
+                chunk.tri_bins.insert(i as u32, t.bbox);
+            }
+            for (i, l) in chunk.lines.iter().enumerate() {
+                chunk.line_bins.insert(i as u32, l.bbox);
+            }
+            chunk.tri_bins.finish();
+            chunk.line_bins.finish();
+        });
+}
+
+fn assemble_chunk<P: Primitives>(
+    draw_index: u32,
+    draw: &P,
+    range: Range<usize>,
+    (width, height): (u32, u32),
+    out: &mut Chunk,
+) {
+    let layout = *draw.layout();
+    let nvar = layout.count;
+    let first = range.start;
+    let wire = draw.wire();
+    let facing = draw.facing();
+    for (ti, tri) in draw.triangles()[range].iter().enumerate() {
+        let p = tri.map(|i| draw.position(i));
+        let back = match facing {
+            Facing::Ignored => false,
+            Facing::Both | Facing::CullBack => {
+                // Orientation of the projected triangle: det[x y w] (front = CCW).
+                let det = Vec3::new(p[0].x, p[0].y, p[0].w).dot(
+                    Vec3::new(p[1].x, p[1].y, p[1].w).cross(Vec3::new(p[2].x, p[2].y, p[2].w)),
+                );
+                if det == 0.0 || !det.is_finite() {
+                    continue;
+                }
+                if det < 0.0 && facing == Facing::CullBack {
+                    continue;
+                }
+                det < 0.0
+            }
+        };
+        let codes = p.map(outcode);
+        if codes[0] & codes[1] & codes[2] != 0 {
+            continue;
+        }
+        let any = codes[0] | codes[1] | codes[2];
+        if !wire && any == 0 {
+            // Most triangles of a dense mesh cover no pixel center: find out
+            // before computing any varying.
+            let xy = p.map(|q| {
+                let (x, y, _, _) = window_position(q, width, height);
+                (x, y)
+            });
+            if snap_and_bound(xy, width, height).is_none() {
+                continue;
+            }
+        }
+        let (info, cv) = draw.corners(draw_index, (first + ti) as u32, *tri, back);
+        if wire {
+            for k in 0..3 {
+                if let Some((a, b)) = clip_line(cv[k], cv[(k + 1) % 3], nvar) {
+                    let (a, b) = (to_window(&a, width, height), to_window(&b, width, height));
+                    out.lines.extend(RasterLine::new(a, b, width, height, info));
+                }
+            }
+            continue;
+        }
+        if any == 0 {
+            let win = cv.map(|c| to_window(&c, width, height));
+            out.tris.extend(setup_triangle(
+                [&win[0], &win[1], &win[2]],
+                &layout,
+                width,
+                height,
+                info,
+                &mut out.planes,
+            ));
+            continue;
+        }
+        let poly = clip_triangle(cv, any, nvar);
+        if poly.len < 3
+            || poly.v[..poly.len]
+                .iter()
+                .any(|v| v.pos.w.is_nan() || v.pos.w <= 0.0)
+        {
+            continue;
+        }
+        let mut win = [to_window(&poly.v[0], width, height); MAX_POLY];
+        for k in 1..poly.len {
+            win[k] = to_window(&poly.v[k], width, height);
+        }
+        for k in 1..poly.len - 1 {
+            out.tris.extend(setup_triangle(
+                [&win[0], &win[k], &win[k + 1]],
+                &layout,
+                width,
+                height,
+                info,
+                &mut out.planes,
+            ));
+        }
+    }
+}
