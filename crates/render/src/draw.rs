@@ -2,7 +2,7 @@
 //!
 //! 1. state      — matrices, lights in eye space (`state`)
 //! 2. vertex     — each mesh vertex transformed and lit once (`vertex`),
-//!    each shape's fragment program chosen once ([`prepare_draw`])
+//!    each shape's fragment program chosen once (`prepare_draw`)
 //! 3. assembly   — triangles in submission order, in parallel chunks
 //!    (`assembly`): facing, culling, clipping, the viewport, setup
 //! 4. binning    — each chunk lists its primitives per tile (`binning`)
