@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use crate::binning::{Bins, Grid};
 use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex, MAX_POLY};
 use crate::raster::line::RasterLine;
-use crate::raster::setup::snap_and_bound;
+use crate::raster::setup::{bound_snapped, setup_snapped, snap};
 use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, WinVertex};
 use crate::varyings::Layout;
 
@@ -44,6 +44,8 @@ pub trait Primitives: Sync {
     fn triangles(&self) -> &[[u32; 3]];
     /// A vertex's clip-space position.
     fn position(&self, vertex: u32) -> Vec4;
+    /// The vertex's outcode and snapped window position ([`screen_vertices`]).
+    fn screen(&self, vertex: u32) -> ScreenVertex;
     fn facing(&self) -> Facing;
     /// Drawn as wire edges (`drawMode wire`).
     fn wire(&self) -> bool;
@@ -79,6 +81,61 @@ impl Chunk {
         self.lines.clear();
         self.tri_bins.reset(grid);
         self.line_bins.reset(grid);
+    }
+}
+
+/// A vertex's clipping outcode and, inside the view volume, its window
+/// position snapped to the sub-pixel grid: computed once per vertex, not
+/// once per triangle corner.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ScreenVertex {
+    pub x: i32,
+    pub y: i32,
+    pub code: u8,
+}
+
+/// The screen vertex of clip position `pos` for a `width`×`height` target.
+#[inline]
+pub fn screen_vertex(pos: Vec4, (width, height): (u32, u32)) -> ScreenVertex {
+    let code = outcode(pos);
+    if code != 0 {
+        return ScreenVertex { x: 0, y: 0, code };
+    }
+    // Inside the view volume |x/w|, |y/w| ≤ 1: the window position is in
+    // the picture, and its fixed-point value fits in 32 bits.
+    let (x, y, _, _) = window_position(pos, width, height);
+    let fit = |v: i64| v.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+    ScreenVertex {
+        x: fit(snap(x)),
+        y: fit(snap(y)),
+        code,
+    }
+}
+
+/// Vertices per unit of parallel work in [`screen_vertices`].
+const SCREEN_RUN: usize = 8192;
+
+/// Every vertex's screen vertex into `out` (its memory reused), in
+/// parallel for big meshes.
+pub fn screen_vertices(
+    n: usize,
+    position: impl Fn(usize) -> Vec4 + Sync,
+    size: (u32, u32),
+    out: &mut Vec<ScreenVertex>,
+) {
+    out.clear();
+    out.resize(n, ScreenVertex::default());
+    let run = |start: usize, part: &mut [ScreenVertex]| {
+        for (k, s) in part.iter_mut().enumerate() {
+            *s = screen_vertex(position(start + k), size);
+        }
+    };
+    if n > SCREEN_RUN {
+        out.par_chunks_mut(SCREEN_RUN)
+            .enumerate()
+            .for_each(|(c, part)| run(c * SCREEN_RUN, part));
+    } else {
+        run(0, out);
     }
 }
 
@@ -178,19 +235,19 @@ fn assemble_chunk<P: Primitives>(
                 det < 0.0
             }
         };
-        let codes = p.map(outcode);
+        let sv = tri.map(|i| draw.screen(i));
+        let codes = sv.map(|s| s.code);
         if codes[0] & codes[1] & codes[2] != 0 {
             continue;
         }
         let any = codes[0] | codes[1] | codes[2];
+        let mut snapped = None;
         if !wire && any == 0 {
             // Most triangles of a dense mesh cover no pixel center: find out
             // before computing any varying.
-            let xy = p.map(|q| {
-                let (x, y, _, _) = window_position(q, width, height);
-                (x, y)
-            });
-            if snap_and_bound(xy, width, height).is_none() {
+            let (x, y) = (sv.map(|s| s.x as i64), sv.map(|s| s.y as i64));
+            snapped = bound_snapped(x, y, width, height);
+            if snapped.is_none() {
                 continue;
             }
         }
@@ -204,13 +261,12 @@ fn assemble_chunk<P: Primitives>(
             }
             continue;
         }
-        if any == 0 {
+        if let Some(snapped) = snapped {
             let win = cv.map(|c| to_window(&c, width, height));
-            out.tris.extend(setup_triangle(
+            out.tris.extend(setup_snapped(
                 [&win[0], &win[1], &win[2]],
+                snapped,
                 &layout,
-                width,
-                height,
                 info,
                 &mut out.planes,
             ));

@@ -16,7 +16,7 @@
 use glam::{Mat4, Vec4};
 use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
 
-use crate::assembly::{assemble, Chunk, Facing, Primitives};
+use crate::assembly::{assemble, screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
 use crate::binning::Grid;
 use crate::clip::ClipVertex;
 use crate::fragment::{FragmentShadow, FragmentState};
@@ -31,12 +31,14 @@ use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
 use crate::tiles::{for_each_tile, lines_of, tris_of};
 use crate::varyings::{Layout, MAX_VARYINGS};
-use crate::vertex::{transform_vertices, EyeVertex, VertexLighting};
+use crate::vertex::{transform_vertices_into, EyeVertex, VertexLighting};
 
 /// One shape's draw: its state and its transformed vertices.
 struct Draw<'a> {
     shape: &'a Shape,
     vertices: Vec<EyeVertex>,
+    /// Each vertex's outcode and snapped window position.
+    screen: Vec<ScreenVertex>,
     fragment: FragmentState<'a>,
     /// The textured fragment program, when the shape needs one (`texture`).
     texturing: Option<TexDraw<'a>>,
@@ -64,14 +66,34 @@ fn layout_for(shade_model: ShadeModel) -> Layout {
     layout
 }
 
-fn prepare_draw<'a>(
+/// Buffers a frame fills and the next frame reuses: no allocation (and no
+/// page fault) per frame once the first frame has grown them.
+#[derive(Default)]
+pub struct FrameMemory {
+    chunks: Vec<Chunk>,
+    vertices: Vec<Vec<EyeVertex>>,
+    screens: Vec<Vec<ScreenVertex>>,
+}
+
+/// What a draw is made of: the shape, its state, and the frame's buffers.
+struct DrawInput<'a> {
     scene: &'a Scene,
     frame: &'a FrameState,
-    shape: &'a Shape,
+    size: (u32, u32),
     textures: &'a ShapeTextures,
-    lighting_state: &'a LightingState,
+    lighting: &'a LightingState,
     shadows: Option<&'a FrameShadows<'a>>,
-) -> Draw<'a> {
+}
+
+fn prepare_draw<'a>(input: &DrawInput<'a>, shape: &'a Shape, memory: &mut FrameMemory) -> Draw<'a> {
+    let &DrawInput {
+        scene,
+        frame,
+        size,
+        textures,
+        lighting: lighting_state,
+        shadows,
+    } = input;
     let settings = &scene.settings;
     let eye_from_object: Mat4 =
         (frame.eye_from_world.as_dmat4() * shape.world_from_object.as_dmat4()).as_mat4();
@@ -98,12 +120,16 @@ fn prepare_draw<'a>(
         Some(t) => t.lit_per_vertex(),
         None => shade_model != ShadeModel::Phong && !shadow_terms,
     };
-    let vertices = transform_vertices(
+    let mut vertices = memory.vertices.pop().unwrap_or_default();
+    transform_vertices_into(
         &shape.mesh,
         eye_from_object,
         frame.clip_from_eye,
         per_vertex.then_some(&lighting),
+        &mut vertices,
     );
+    let mut screen = memory.screens.pop().unwrap_or_default();
+    screen_vertices(vertices.len(), |i| vertices[i].pos_clip, size, &mut screen);
     if let Some(t) = &mut texturing {
         t.light_vertices(&vertices);
     }
@@ -129,6 +155,7 @@ fn prepare_draw<'a>(
     Draw {
         shape,
         vertices,
+        screen,
         fragment: FragmentState {
             shade_model,
             layout,
@@ -154,6 +181,11 @@ impl Primitives for Draw<'_> {
     #[inline]
     fn position(&self, vertex: u32) -> Vec4 {
         self.vertices[vertex as usize].pos_clip
+    }
+
+    #[inline]
+    fn screen(&self, vertex: u32) -> ScreenVertex {
+        self.screen[vertex as usize]
     }
 
     fn facing(&self) -> Facing {
@@ -231,8 +263,8 @@ pub struct Prepared<'a> {
     pub textures: &'a SceneTextures,
     pub shadows: &'a SceneShadows,
     pub tiles: &'a TilePool,
-    /// The assembly chunks, kept from frame to frame.
-    pub chunks: &'a std::sync::Mutex<Vec<Chunk>>,
+    /// The frame's buffers, kept from frame to frame.
+    pub memory: &'a std::sync::Mutex<FrameMemory>,
 }
 
 /// Renders one frame; with `probe`, also records which fragment finally
@@ -255,36 +287,43 @@ pub fn draw_frame(
         .as_ref()
         .map(|b| b.for_frame(camera.eye_from_world().inverse()));
     let tex = |i: usize| textures.shapes.get(i).unwrap_or(&none);
-    let mut draws: Vec<Draw> = scene
-        .shapes
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            let mut d = prepare_draw(
-                scene,
-                &frame,
-                s,
-                tex(i),
-                &frame.lighting,
-                frame_shadows.as_ref(),
-            );
-            d.stencil_id = shadows.receiver_ids.get(i).copied().unwrap_or(0);
-            d
-        })
-        .collect();
+    let mut memory = prepared
+        .memory
+        .lock()
+        .map(|mut m| std::mem::take(&mut *m))
+        .unwrap_or_default();
+    let size = (width, height);
+    let mut draws: Vec<Draw> = Vec::with_capacity(scene.shapes.len() + shadows.projected.len());
+    for (i, s) in scene.shapes.iter().enumerate() {
+        let input = DrawInput {
+            scene,
+            frame: &frame,
+            size,
+            textures: tex(i),
+            lighting: &frame.lighting,
+            shadows: frame_shadows.as_ref(),
+        };
+        let mut d = prepare_draw(&input, s, &mut memory);
+        d.stencil_id = shadows.receiver_ids.get(i).copied().unwrap_or(0);
+        draws.push(d);
+    }
     // Projected shadows: each receiver's polygons, drawn with the receiver's
     // state under the lights' ambient terms only, after everything else.
     for p in &shadows.projected {
-        let mut d = prepare_draw(scene, &frame, &p.shape, tex(p.receiver), &ambient, None);
+        let input = DrawInput {
+            scene,
+            frame: &frame,
+            size,
+            textures: tex(p.receiver),
+            lighting: &ambient,
+            shadows: None,
+        };
+        let mut d = prepare_draw(&input, &p.shape, &mut memory);
         d.shadow_of = Some(p.id);
         draws.push(d);
     }
-    let mut chunks = prepared
-        .chunks
-        .lock()
-        .map(|mut c| std::mem::take(&mut *c))
-        .unwrap_or_default();
-    assemble(&draws, (width, height), &mut chunks);
+    let mut chunks = std::mem::take(&mut memory.chunks);
+    assemble(&draws, size, &mut chunks);
     let bg = scene.settings.background;
     let pass = ColorPass {
         draws: &draws,
@@ -299,8 +338,13 @@ pub fn draw_frame(
         None => (pass.run(|_| NoProbe).0, None),
         Some(pixel) => pass.probed(pixel),
     };
-    if let Ok(mut kept) = prepared.chunks.lock() {
-        *kept = chunks;
+    memory.chunks = chunks;
+    for d in draws {
+        memory.vertices.push(d.vertices);
+        memory.screens.push(d.screen);
+    }
+    if let Ok(mut kept) = prepared.memory.lock() {
+        *kept = memory;
     }
     (rgb, captured)
 }

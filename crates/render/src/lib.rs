@@ -85,8 +85,8 @@ pub struct Renderer<'a> {
     shadows: shadow::SceneShadows,
     /// Tile buffers reused from frame to frame.
     tiles: framebuffer::TilePool,
-    /// Assembly chunks reused from frame to frame.
-    chunks: std::sync::Mutex<Vec<assembly::Chunk>>,
+    /// The buffers of a frame, reused by the next.
+    memory: std::sync::Mutex<draw::FrameMemory>,
 }
 
 impl<'a> Renderer<'a> {
@@ -109,7 +109,7 @@ impl<'a> Renderer<'a> {
             textures,
             shadows,
             tiles: framebuffer::TilePool::default(),
-            chunks: Default::default(),
+            memory: Default::default(),
         })
     }
 
@@ -138,7 +138,7 @@ impl<'a> Renderer<'a> {
             textures: &self.textures,
             shadows: &self.shadows,
             tiles: &self.tiles,
-            chunks: &self.chunks,
+            memory: &self.memory,
         }
     }
 

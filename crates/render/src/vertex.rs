@@ -59,6 +59,19 @@ pub fn transform_vertices(
     clip_from_eye: Mat4,
     lighting: Option<&VertexLighting>,
 ) -> Vec<EyeVertex> {
+    let mut out = Vec::new();
+    transform_vertices_into(mesh, eye_from_object, clip_from_eye, lighting, &mut out);
+    out
+}
+
+/// As [`transform_vertices`], into `out` (its memory reused from frame to frame).
+pub fn transform_vertices_into(
+    mesh: &Mesh,
+    eye_from_object: Mat4,
+    clip_from_eye: Mat4,
+    lighting: Option<&VertexLighting>,
+    out: &mut Vec<EyeVertex>,
+) {
     let normal_from_object = normal_matrix(eye_from_object);
     let unlit = |i: usize| {
         let pos_eye = eye_from_object * mesh.positions[i];
@@ -118,14 +131,14 @@ pub fn transform_vertices(
         batches.into_remainder().iter_mut().for_each(light_one);
     };
     let n = mesh.positions.len();
-    let mut out = vec![EyeVertex::default(); n];
+    out.clear();
+    out.resize(n, EyeVertex::default());
     if n >= PAR_THRESHOLD {
         const RUN: usize = 1024;
         out.par_chunks_mut(RUN)
             .enumerate()
             .for_each(|(c, chunk)| run(c * RUN, chunk));
     } else {
-        run(0, &mut out);
+        run(0, out);
     }
-    out
 }

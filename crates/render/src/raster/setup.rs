@@ -65,7 +65,7 @@ pub struct PrimInfo {
 
 /// To the sub-pixel grid, rounding half away from zero (without a libm call).
 #[inline]
-fn snap(v: f32) -> i64 {
+pub fn snap(v: f32) -> i64 {
     let t = v as f64 * SUBPIXEL_ONE as f64;
     if t >= 0.0 {
         (t + 0.5) as i64
@@ -134,13 +134,18 @@ pub fn pixel_center(i: i64) -> i64 {
 /// the triangle has zero area or covers no pixel center of the picture: the
 /// cheap test that lets most of a million tiny triangles go before any
 /// varying is computed.
-pub fn snap_and_bound(
-    corners: [(f32, f32); 3],
-    width: u32,
-    height: u32,
-) -> Option<([i64; 3], [i64; 3], [i32; 4])> {
-    let mut x = corners.map(|c| snap(c.0));
-    let mut y = corners.map(|c| snap(c.1));
+pub fn snap_and_bound(corners: [(f32, f32); 3], width: u32, height: u32) -> Option<Snapped> {
+    bound_snapped(
+        corners.map(|c| snap(c.0)),
+        corners.map(|c| snap(c.1)),
+        width,
+        height,
+    )
+}
+
+/// As [`snap_and_bound`] on corners already snapped.
+#[inline]
+pub fn bound_snapped(mut x: [i64; 3], mut y: [i64; 3], width: u32, height: u32) -> Option<Snapped> {
     let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
     if area == 0 {
         return None;
@@ -187,11 +192,27 @@ pub fn setup_triangle(
     info: PrimInfo,
     arena: &mut Vec<Plane>,
 ) -> Option<RasterTri> {
-    let (x, y, bbox) = snap_and_bound(
+    let snapped = snap_and_bound(
         [(v[0].x, v[0].y), (v[1].x, v[1].y), (v[2].x, v[2].y)],
         width,
         height,
     )?;
+    setup_snapped(v, snapped, layout, info, arena)
+}
+
+/// The snapped, oriented corners and pixel box of a triangle
+/// ([`snap_and_bound`]'s result).
+pub type Snapped = ([i64; 3], [i64; 3], [i32; 4]);
+
+/// As [`setup_triangle`], the corners already snapped and bounded by
+/// [`snap_and_bound`] (or [`bound_snapped`]) from the same window positions.
+pub fn setup_snapped(
+    v: [&WinVertex; 3],
+    (x, y, bbox): Snapped,
+    layout: &Layout,
+    info: PrimInfo,
+    arena: &mut Vec<Plane>,
+) -> Option<RasterTri> {
     // Plane equations from the (unsnapped-order) vertices, in f64.
     let (x0, y0) = (v[0].x as f64, v[0].y as f64);
     let (e1x, e1y) = (v[1].x as f64 - x0, v[1].y as f64 - y0);

@@ -34,7 +34,7 @@
 use glam::{DMat4, DVec3, Mat4, Vec3, Vec4};
 use tiler_scene::{Camera, Light, Projection, Scene};
 
-use crate::assembly::{assemble, Chunk, Facing, Primitives};
+use crate::assembly::{assemble, screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
 use crate::binning::Grid;
 use crate::clip::ClipVertex;
 use crate::framebuffer::TilePool;
@@ -149,6 +149,7 @@ pub fn light_cameras(scene: &Scene, light: &Light) -> Vec<(DMat4, bool, f64, f64
 /// clip space, no varyings, no facing (every face casts).
 struct DepthDraw<'a> {
     positions: Vec<Vec4>,
+    screen: Vec<ScreenVertex>,
     triangles: &'a [[u32; 3]],
     /// No varyings.
     layout: Layout,
@@ -162,6 +163,11 @@ impl Primitives for DepthDraw<'_> {
     #[inline]
     fn position(&self, vertex: u32) -> Vec4 {
         self.positions[vertex as usize]
+    }
+
+    #[inline]
+    fn screen(&self, vertex: u32) -> ScreenVertex {
+        self.screen[vertex as usize]
     }
 
     fn facing(&self) -> Facing {
@@ -201,8 +207,12 @@ pub fn render_depth(
         .iter()
         .map(|s| {
             let m = (clip_from_world * s.world_from_object.as_dmat4()).as_mat4();
+            let positions: Vec<Vec4> = s.mesh.positions.iter().map(|&p| m * p).collect();
+            let mut screen = Vec::new();
+            screen_vertices(positions.len(), |i| positions[i], (size, size), &mut screen);
             DepthDraw {
-                positions: s.mesh.positions.iter().map(|&p| m * p).collect(),
+                positions,
+                screen,
                 triangles: &s.mesh.triangles,
                 layout: Layout::default(),
             }
