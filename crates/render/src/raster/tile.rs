@@ -48,7 +48,7 @@ pub fn interpolate(
 /// centers the edges cover: solving E(px) = a·(256·px + 128) + b·cy + c ≥ 0
 /// for px exactly in integers, so the row's pixels are visited without a
 /// test each, and the result is that of testing each center.
-#[inline]
+#[cfg(test)]
 fn row_span(edges: &[Edge; 3], cy: i64, x0: i32, x1: i32) -> Option<(i32, i32)> {
     let (mut lo, mut hi) = (x0 as i64, x1 as i64);
     for g in edges {
@@ -67,14 +67,116 @@ fn row_span(edges: &[Edge; 3], cy: i64, x0: i32, x1: i32) -> Option<(i32, i32)> 
     (lo <= hi).then_some((lo as i32, hi as i32))
 }
 
-/// The tiler's double loop over `tri`'s pixels in `tile` (the unit's §4.2):
-/// row by row, each row's covered span, the depth tested (`GL_LESS`) and
-/// written; `fragment(i, px, py, depth)` is called for each fragment that
-/// passes, with its index in the tile. The one walk both fills share.
+/// One edge's bound on a row's pixels, stepped from row to row without a
+/// division: E(px) = a·(256·px + 128) + b·cy + c ≥ 0 is px ≥ ⌈−k/s⌉ (a > 0)
+/// or px ≤ ⌊k/s⌋ (a < 0) with k = b·cy + c + 128·a and s = 256·|a|; k
+/// grows by 256·b a row, so ⌊k/s⌋ = q and k mod s = r are carried on.
+#[derive(Clone, Copy)]
+struct EdgeStep {
+    /// 1: a left bound (a > 0), -1: a right bound (a < 0), 0: horizontal.
+    side: i8,
+    /// Horizontal edges: k itself; others: ⌊k/s⌋.
+    q: i64,
+    r: i64,
+    s: i64,
+    dq: i64,
+    dr: i64,
+    /// Horizontal edges: k's growth per row.
+    dk: i64,
+}
+
+impl EdgeStep {
+    #[inline]
+    fn new(g: &Edge, cy: i64) -> EdgeStep {
+        let k = g.b * cy + g.c + g.a * (SUBPIXEL_ONE / 2);
+        let dk = g.b * SUBPIXEL_ONE;
+        let step = g.a * SUBPIXEL_ONE;
+        if step == 0 {
+            return EdgeStep {
+                side: 0,
+                q: k,
+                r: 0,
+                s: 1,
+                dq: 0,
+                dr: 0,
+                dk,
+            };
+        }
+        let s = step.abs();
+        EdgeStep {
+            side: if step > 0 { 1 } else { -1 },
+            q: k.div_euclid(s),
+            r: k.rem_euclid(s),
+            s,
+            dq: dk.div_euclid(s),
+            dr: dk.rem_euclid(s),
+            dk,
+        }
+    }
+
+    #[inline]
+    fn next_row(&mut self) {
+        if self.side == 0 {
+            self.q += self.dk;
+            return;
+        }
+        self.q += self.dq;
+        self.r += self.dr;
+        if self.r >= self.s {
+            self.r -= self.s;
+            self.q += 1;
+        }
+    }
+}
+
+/// The pixels of the current row (inclusive, clipped to [x0, x1]) whose
+/// centers the three edges cover: [`row_span`] without its divisions.
 #[inline]
-fn walk<F>(tile: &mut TileBuffer, tri: &RasterTri, mut fragment: F)
+fn step_span(steps: &[EdgeStep; 3], x0: i32, x1: i32) -> Option<(i32, i32)> {
+    let (mut lo, mut hi) = (x0 as i64, x1 as i64);
+    for e in steps {
+        match e.side {
+            1 => lo = lo.max(-e.q),
+            -1 => hi = hi.min(e.q),
+            _ => {
+                if e.q < 0 {
+                    return None;
+                }
+            }
+        }
+    }
+    (lo <= hi).then_some((lo as i32, hi as i32))
+}
+
+/// Pixels of a row span handled together (the lanes of the raster core).
+pub const LANES: usize = crate::lanes::LANES;
+
+/// Up to [`LANES`] consecutive pixels of one row of a triangle that passed
+/// the depth test (their depth already written).
+#[derive(Clone, Copy, Debug)]
+pub struct Group {
+    /// The tile index of the first lane's pixel.
+    pub i: usize,
+    /// The first lane's pixel.
+    pub px: u32,
+    pub py: u32,
+    /// Offsets of each lane's pixel center from the triangle's reference
+    /// point (lanes past the span hold the values they would have).
+    pub fx: [f32; LANES],
+    pub fy: f32,
+    /// Bit k: lane k passed.
+    pub pass: u32,
+}
+
+/// The tiler's double loop over `tri`'s pixels in `tile` (the unit's §4.2):
+/// row by row, each row's covered span (exact, from the integer edge
+/// functions), [`LANES`] pixels at a time: depth evaluated, tested
+/// (`GL_LESS`) and written; `group` is called for each group where some
+/// pixel passed. The one walk every fill shares.
+#[inline]
+pub fn walk_groups<F>(tile: &mut TileBuffer, tri: &RasterTri, mut group: F)
 where
-    F: FnMut(usize, u32, u32, f32, f32),
+    F: FnMut(&Group),
 {
     let x0 = tri.bbox[0].max(tile.x0 as i32);
     let y0 = tri.bbox[1].max(tile.y0 as i32);
@@ -83,22 +185,84 @@ where
     if x0 > x1 || y0 > y1 {
         return;
     }
-    let edges = edges(&tri.x, &tri.y);
+    let e = edges(&tri.x, &tri.y);
     let half = SUBPIXEL_ONE / 2;
+    let cy0 = y0 as i64 * SUBPIXEL_ONE + half;
+    let mut steps = [
+        EdgeStep::new(&e[0], cy0),
+        EdgeStep::new(&e[1], cy0),
+        EdgeStep::new(&e[2], cy0),
+    ];
+    let z = tri.z;
     for py in y0..=y1 {
-        let cy = py as i64 * SUBPIXEL_ONE + half;
-        let Some((sx0, sx1)) = row_span(&edges, cy, x0, x1) else {
+        let span = step_span(&steps, x0, x1);
+        for s in &mut steps {
+            s.next_row();
+        }
+        let Some((sx0, sx1)) = span else {
             continue;
         };
         let fy = py as f32 + 0.5 - tri.ref_y;
+        let zy = z.dy * fy;
         let row = ((py as u32 - tile.y0) * tile.width) as usize;
-        for px in sx0..=sx1 {
-            let fx = px as f32 + 0.5 - tri.ref_x;
-            let z = tri.z.at(fx, fy);
+        let mut px = sx0;
+        while px <= sx1 {
+            let n = ((sx1 - px + 1) as usize).min(LANES);
+            let fx: [f32; LANES] =
+                std::array::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
+            // Plane::at, lane by lane: a + dx·fx + dy·fy in that order.
+            let zs: [f32; LANES] = std::array::from_fn(|k| z.a + z.dx * fx[k] + zy);
             let i = row + (px as u32 - tile.x0) as usize;
-            if z < tile.depth[i] {
-                tile.depth[i] = z;
-                fragment(i, px as u32, py as u32, fx, fy);
+            let depth = &mut tile.depth[i..i + n];
+            let mut pass = 0u32;
+            for (k, d) in depth.iter_mut().enumerate() {
+                if zs[k] < *d {
+                    *d = zs[k];
+                    pass |= 1 << k;
+                }
+            }
+            if pass != 0 {
+                group(&Group {
+                    i,
+                    px: px as u32,
+                    py: py as u32,
+                    fx,
+                    fy,
+                    pass,
+                });
+            }
+            px += n as i32;
+        }
+    }
+}
+
+/// The varyings of a group's lanes, structure of arrays: `v[k][lane]`,
+/// each lane exactly [`interpolate`]'s value at its pixel.
+pub type LaneVaryings = [[f32; LANES]; MAX_VARYINGS];
+
+/// Interpolates the first `layout.count` varyings of `tri` at every lane of `g`.
+#[inline]
+pub fn interpolate_lanes(
+    tri: &RasterTri,
+    planes: &[Plane],
+    layout: &Layout,
+    g: &Group,
+    out: &mut LaneVaryings,
+) {
+    let iw = tri.inv_w;
+    let iwy = iw.dy * g.fy;
+    let w: [f32; LANES] = std::array::from_fn(|k| 1.0 / (iw.a + iw.dx * g.fx[k] + iwy));
+    let p = &planes[tri.planes as usize..tri.planes as usize + layout.count];
+    for (j, plane) in p.iter().enumerate() {
+        let py = plane.dy * g.fy;
+        let o = &mut out[j];
+        if layout.screen_linear & (1 << j) != 0 {
+            for k in 0..LANES {
+                o[k] = plane.a + plane.dx * g.fx[k] + py;
+            }
+        } else {
+            for k in 0..LANES {
+                o[k] = (plane.a + plane.dx * g.fx[k] + py) * w[k];
             }
         }
     }
@@ -115,11 +279,21 @@ pub fn fill_triangle<F>(
 ) where
     F: FnMut(&PrimInfo, &Varyings, u32, u32) -> [u8; 3],
 {
+    let mut lanes = [[0.0f32; LANES]; MAX_VARYINGS];
     let mut var = [0.0f32; MAX_VARYINGS];
+    let nvar = layout.count;
     let mut colors = std::mem::take(&mut tile.color);
-    walk(tile, tri, |i, px, py, fx, fy| {
-        interpolate(tri, planes, layout, fx, fy, &mut var);
-        colors[i] = shade(&tri.info, &var, px, py);
+    walk_groups(tile, tri, |g| {
+        interpolate_lanes(tri, planes, layout, g, &mut lanes);
+        let mut pass = g.pass;
+        while pass != 0 {
+            let k = pass.trailing_zeros() as usize;
+            pass &= pass - 1;
+            for j in 0..nvar {
+                var[j] = lanes[j][k];
+            }
+            colors[g.i + k] = shade(&tri.info, &var, g.px + k as u32, g.py);
+        }
     });
     tile.color = colors;
 }
@@ -142,21 +316,31 @@ pub fn fill_triangle_batched<F>(
 ) where
     F: FnMut(&PrimInfo, &[Varyings; BATCH], usize, &[usize; BATCH], &mut [[u8; 3]; BATCH]),
 {
+    let mut lanes = [[0.0f32; LANES]; MAX_VARYINGS];
     let mut vars = [[0.0f32; MAX_VARYINGS]; BATCH];
     let mut at = [0usize; BATCH];
     let mut out = [[0u8; 3]; BATCH];
     let mut n = 0;
+    let nvar = layout.count;
     let mut colors = std::mem::take(&mut tile.color);
-    walk(tile, tri, |i, _, _, fx, fy| {
-        interpolate(tri, planes, layout, fx, fy, &mut vars[n]);
-        at[n] = i;
-        n += 1;
-        if n == BATCH {
-            shade(&tri.info, &vars, n, &at, &mut out);
-            for k in 0..n {
-                colors[at[k]] = out[k];
+    walk_groups(tile, tri, |g| {
+        interpolate_lanes(tri, planes, layout, g, &mut lanes);
+        let mut pass = g.pass;
+        while pass != 0 {
+            let k = pass.trailing_zeros() as usize;
+            pass &= pass - 1;
+            for j in 0..nvar {
+                vars[n][j] = lanes[j][k];
             }
-            n = 0;
+            at[n] = g.i + k;
+            n += 1;
+            if n == BATCH {
+                shade(&tri.info, &vars, n, &at, &mut out);
+                for m in 0..n {
+                    colors[at[m]] = out[m];
+                }
+                n = 0;
+            }
         }
     });
     if n > 0 {
@@ -172,6 +356,46 @@ pub fn fill_triangle_batched<F>(
 mod tests {
     use super::*;
     use crate::raster::setup::pixel_center;
+
+    #[test]
+    fn stepped_spans_equal_divided_spans() {
+        let mut seed = 7u64;
+        let mut rnd = |m: i64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            ((seed >> 33) as i64) % m
+        };
+        for t in 0..20000 {
+            // Small and huge triangles, some with far-off corners.
+            let range = if t % 3 == 0 { 4000 * 256 } else { 60 * 256 };
+            let mut x = [rnd(range), rnd(range), rnd(range)].map(|v| v - range / 4);
+            let mut y = [rnd(range), rnd(range), rnd(range)].map(|v| v - range / 4);
+            if t % 7 == 0 {
+                y[1] = y[0]; // a horizontal edge
+            }
+            let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+            if area == 0 {
+                continue;
+            }
+            if area < 0 {
+                x.swap(1, 2);
+                y.swap(1, 2);
+            }
+            let e = edges(&x, &y);
+            let y0 = rnd(50) as i32 - 10;
+            let mut steps = [
+                EdgeStep::new(&e[0], pixel_center(y0 as i64)),
+                EdgeStep::new(&e[1], pixel_center(y0 as i64)),
+                EdgeStep::new(&e[2], pixel_center(y0 as i64)),
+            ];
+            for py in y0..y0 + 80 {
+                let want = row_span(&e, pixel_center(py as i64), -5, 70);
+                assert_eq!(step_span(&steps, -5, 70), want, "row {py} of {x:?} {y:?}");
+                for s in &mut steps {
+                    s.next_row();
+                }
+            }
+        }
+    }
 
     #[test]
     fn row_span_is_exactly_the_covered_centers() {
