@@ -19,12 +19,11 @@ use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
 use crate::assembly::{assemble, screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
 use crate::binning::Grid;
 use crate::clip::ClipVertex;
-use crate::fragment::{FragmentShadow, FragmentState};
+use crate::fragment::{FragmentShadow, FragmentState, Program};
 use crate::frame::StencilTile;
 use crate::framebuffer::{assemble_picture, to_unorm8, TileBuffer, TilePool};
 use crate::probe::Captured;
 use crate::raster::line::{draw_line, RasterLine};
-use crate::raster::tile::{fill_triangle, fill_triangle_batched};
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{ambient_only, FrameShadows, SceneShadows, VertexTerms};
 use crate::state::{FrameState, LightingState};
@@ -40,6 +39,8 @@ struct Draw<'a> {
     /// Each vertex's outcode and snapped window position.
     screen: Vec<ScreenVertex>,
     fragment: FragmentState<'a>,
+    /// The untextured fragment program, chosen once.
+    program: Program,
     /// The textured fragment program, when the shape needs one (`texture`).
     texturing: Option<TexDraw<'a>>,
     cull_back: bool,
@@ -152,18 +153,20 @@ fn prepare_draw<'a>(input: &DrawInput<'a>, shape: &'a Shape, memory: &mut FrameM
         }),
         triangles: &shape.mesh.triangles,
     });
+    let fragment = FragmentState {
+        shade_model,
+        layout,
+        material: shape.material,
+        lighting: lighting_state,
+        two_sided: settings.two_sided,
+        shadow,
+    };
     Draw {
         shape,
         vertices,
         screen,
-        fragment: FragmentState {
-            shade_model,
-            layout,
-            material: shape.material,
-            lighting: lighting_state,
-            two_sided: settings.two_sided,
-            shadow,
-        },
+        program: fragment.program(),
+        fragment,
         texturing,
         cull_back: settings.cull_back_faces,
         two_sided: settings.two_sided,
@@ -519,20 +522,10 @@ impl Observer for Watch<'_> {
 
 /// Fills one triangle of a draw into a tile (textured or not).
 fn fill_one(tile: &mut TileBuffer, t: &RasterTri, d: &Draw, planes: &[Plane]) {
-    if let Some(tx) = &d.texturing {
-        tx.fill(tile, t, planes);
-        return;
+    match &d.texturing {
+        Some(tx) => tx.fill(tile, t, planes),
+        None => d.fragment.fill(d.program, tile, t, planes),
     }
-    let fs = &d.fragment;
-    if fs.batched() {
-        fill_triangle_batched(tile, t, planes, &fs.layout, |prim, vars, n, _, out| {
-            fs.shade_batch(prim, vars, n, out)
-        });
-        return;
-    }
-    fill_triangle(tile, t, planes, &fs.layout, |prim, var, _, _| {
-        fs.shade_pixel(prim, var)
-    });
 }
 
 /// Draws one wire edge of a draw into a tile (textured or not).

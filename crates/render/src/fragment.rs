@@ -8,10 +8,13 @@ use glam::{Vec3, Vec4};
 use tiler_scene::{MaterialPair, ShadeModel};
 
 use crate::framebuffer::to_unorm8;
+use crate::framebuffer::TileBuffer;
 use crate::lanes::shade_lanes;
 use crate::lighting::{clamp_color, shade};
-use crate::raster::tile::BATCH;
-use crate::raster::PrimInfo;
+use crate::raster::tile::{
+    fill_triangle, fill_triangle_batched, fill_triangle_flat, fill_triangle_lanes, BATCH, LANES,
+};
+use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{shade_shadowed, FrameShadows, VertexTerms};
 use crate::state::LightingState;
 use crate::varyings::{Layout, Varyings};
@@ -40,7 +43,65 @@ fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
     Vec3::new(var[at], var[at + 1], var[at + 2])
 }
 
+/// How an untextured draw's fragments are colored, chosen once per draw
+/// ([`FragmentState::program`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Program {
+    /// Flat shading: one color per triangle, no varying.
+    Flat,
+    /// Gouraud: the interpolated vertex color, lane by lane.
+    Gouraud,
+    /// Phong: the equation on [`BATCH`] fragments at a time.
+    PhongBatched,
+    /// Shadow buffers: the equation (or the per-light vertex terms) gated
+    /// per pixel.
+    PerPixel,
+}
+
 impl FragmentState<'_> {
+    /// The draw's fragment program.
+    pub fn program(&self) -> Program {
+        match (self.shade_model, self.shadow.is_some()) {
+            (_, true) => Program::PerPixel,
+            (ShadeModel::Flat, false) => Program::Flat,
+            (ShadeModel::Gouraud, false) => Program::Gouraud,
+            (ShadeModel::Phong, false) => Program::PhongBatched,
+        }
+    }
+
+    /// Fills one triangle with `program` (this draw's [`Self::program`]).
+    pub fn fill(&self, program: Program, tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane]) {
+        match program {
+            Program::Flat => {
+                let c = Vec3::from(t.info.flat);
+                let c = [to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z)];
+                fill_triangle_flat(tile, t, c);
+            }
+            Program::Gouraud => {
+                let at = self.layout.color.unwrap_or(0);
+                fill_triangle_lanes(tile, t, planes, &self.layout, |g, v, out| {
+                    let (r, gr, b) = (&v[at], &v[at + 1], &v[at + 2]);
+                    let c: [[u8; 3]; LANES] = std::array::from_fn(|k| {
+                        [to_unorm8(r[k]), to_unorm8(gr[k]), to_unorm8(b[k])]
+                    });
+                    for (k, o) in out.iter_mut().enumerate() {
+                        if g.pass & (1 << k) != 0 {
+                            *o = c[k];
+                        }
+                    }
+                });
+            }
+            Program::PhongBatched => {
+                fill_triangle_batched(tile, t, planes, &self.layout, |prim, vars, n, _, out| {
+                    self.shade_batch(prim, vars, n, out)
+                });
+            }
+            Program::PerPixel => fill_triangle(tile, t, planes, &self.layout, |prim, var, _, _| {
+                self.shade_pixel(prim, var)
+            }),
+        }
+    }
+
     /// The final, clamped color of a fragment.
     #[inline]
     pub fn color(&self, prim: &PrimInfo, var: &Varyings) -> Vec3 {
@@ -77,13 +138,8 @@ impl FragmentState<'_> {
         }
     }
 
-    /// Whether fragments can be shaded [`BATCH`] at a time (Phong without
-    /// shadow buffers: the equation on eight lanes, `lanes::shade_lanes`).
-    pub fn batched(&self) -> bool {
-        self.shade_model == ShadeModel::Phong && self.shadow.is_none()
-    }
-
-    /// The colors of the first `n` of `vars` (see [`Self::batched`]): the
+    /// The colors of the first `n` of `vars` ([`Program::PhongBatched`]: the
+    /// equation on eight lanes, `lanes::shade_lanes`): the
     /// same bits as [`Self::shade_pixel`] on each.
     pub fn shade_batch(
         &self,

@@ -298,6 +298,43 @@ pub fn fill_triangle<F>(
     tile.color = colors;
 }
 
+/// Fills `tri` into `tile` lane-wise: `shade` gets each group with its
+/// varyings and writes the colors of its passing lanes (`colors` starts at
+/// the group's first pixel).
+pub fn fill_triangle_lanes<F>(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    planes: &[Plane],
+    layout: &Layout,
+    mut shade: F,
+) where
+    F: FnMut(&Group, &LaneVaryings, &mut [[u8; 3]]),
+{
+    let mut lanes = [[0.0f32; LANES]; MAX_VARYINGS];
+    let mut colors = std::mem::take(&mut tile.color);
+    walk_groups(tile, tri, |g| {
+        interpolate_lanes(tri, planes, layout, g, &mut lanes);
+        // Up to the last passing lane.
+        let n = 32 - g.pass.leading_zeros() as usize;
+        shade(g, &lanes, &mut colors[g.i..g.i + n]);
+    });
+    tile.color = colors;
+}
+
+/// Fills `tri` into `tile` in one color (flat shading: no varying).
+pub fn fill_triangle_flat(tile: &mut TileBuffer, tri: &RasterTri, color: [u8; 3]) {
+    let mut colors = std::mem::take(&mut tile.color);
+    walk_groups(tile, tri, |g| {
+        let mut pass = g.pass;
+        while pass != 0 {
+            let k = pass.trailing_zeros() as usize;
+            pass &= pass - 1;
+            colors[g.i + k] = color;
+        }
+    });
+    tile.color = colors;
+}
+
 /// Fragments shaded together by [`fill_triangle_batched`].
 pub const BATCH: usize = crate::lanes::LANES;
 
