@@ -28,7 +28,7 @@ use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{ambient_only, FrameShadows, SceneShadows, VertexTerms};
 use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
-use crate::tiles::{for_each_tile, lines_of, tris_of};
+use crate::tiles::{busy, for_each_tile, lines_of, tris_of};
 use crate::varyings::{Layout, MAX_VARYINGS};
 use crate::vertex::{transform_vertices_into, EyeVertex, VertexLighting};
 
@@ -364,19 +364,18 @@ struct ColorPass<'a> {
 }
 
 impl ColorPass<'_> {
-    fn run<O: Observer>(&self, observer: impl Fn(&TileBuffer) -> O + Sync) -> (Vec<u8>, Vec<O>) {
-        let tiles = for_each_tile(
-            self.grid,
-            self.size,
-            self.tile_pool,
-            self.clear,
-            |k, tile| {
-                let mut o = observer(tile);
-                self.tile(k, tile, &mut o);
-                o
-            },
-        );
-        let (buffers, observed): (Vec<TileBuffer>, Vec<O>) = tiles.into_iter().unzip();
+    fn run<O: Observer>(
+        &self,
+        observer: impl Fn(&TileBuffer) -> O + Sync,
+    ) -> (Vec<u8>, Vec<Option<O>>) {
+        let busy = |k| busy(self.chunks, k);
+        let body = |k, tile: &mut TileBuffer| {
+            let mut o = observer(tile);
+            self.tile(k, tile, &mut o);
+            o
+        };
+        let tiles = for_each_tile(self.grid, self.size, self.tile_pool, self.clear, busy, body);
+        let (buffers, observed): (Vec<TileBuffer>, Vec<Option<O>>) = tiles.into_iter().unzip();
         let rgb = assemble_picture(self.size, &buffers);
         self.tile_pool.give_back(buffers);
         (rgb, observed)
@@ -394,7 +393,7 @@ impl ColorPass<'_> {
             draws: self.draws,
             captured: None,
         });
-        let mut captured = watches.into_iter().find_map(|w| w.captured);
+        let mut captured = watches.into_iter().flatten().find_map(|w| w.captured);
         if let Some(c) = &mut captured {
             if let Some((d, Some((chunk, i)))) = c.shown_by {
                 let chunk = &self.chunks[chunk as usize];

@@ -14,6 +14,9 @@ pub struct TileBuffer {
     pub color: Vec<[u8; 3]>,
     /// Window depth, cleared to 1.0 (the far plane).
     pub depth: Vec<f32>,
+    /// A tile no primitive touches: never cleared nor drawn, its buffers
+    /// empty; the picture gets `clear` there (and a depth map 1.0).
+    pub blank: Option<[u8; 3]>,
 }
 
 impl TileBuffer {
@@ -26,6 +29,20 @@ impl TileBuffer {
             height,
             color: vec![clear; n],
             depth: vec![1.0; n],
+            blank: None,
+        }
+    }
+
+    /// A tile no primitive touches, in color `clear` (no memory).
+    pub fn blank(x0: u32, y0: u32, width: u32, height: u32, clear: [u8; 3]) -> TileBuffer {
+        TileBuffer {
+            x0,
+            y0,
+            width,
+            height,
+            color: Vec::new(),
+            depth: Vec::new(),
+            blank: Some(clear),
         }
     }
 }
@@ -36,6 +53,7 @@ impl TileBuffer {
     pub fn reset(&mut self, x0: u32, y0: u32, width: u32, height: u32, clear: [u8; 3]) {
         let n = (width * height) as usize;
         (self.x0, self.y0, self.width, self.height) = (x0, y0, width, height);
+        self.blank = None;
         self.color.clear();
         self.color.resize(n, clear);
         self.depth.clear();
@@ -66,7 +84,7 @@ impl TilePool {
 
     pub fn give_back(&self, tiles: Vec<TileBuffer>) {
         if let Ok(mut free) = self.free.lock() {
-            free.extend(tiles);
+            free.extend(tiles.into_iter().filter(|t| t.blank.is_none()));
         }
     }
 }
@@ -88,6 +106,15 @@ pub fn assemble_picture((width, height): (u32, u32), tiles: &[TileBuffer]) -> Ve
         .zip(tiles.par_chunks(tiles_x))
         .for_each(|(out, row)| {
             for t in row {
+                if let Some(c) = t.blank {
+                    for r in 0..t.height {
+                        let dst = ((r * width + t.x0) * 3) as usize;
+                        for o in out[dst..dst + 3 * t.width as usize].chunks_exact_mut(3) {
+                            o.copy_from_slice(&c);
+                        }
+                    }
+                    continue;
+                }
                 for r in 0..t.height {
                     let dst = ((r * width + t.x0) * 3) as usize;
                     let src = (r * t.width) as usize;

@@ -12,16 +12,19 @@ use crate::framebuffer::{TileBuffer, TilePool};
 use crate::raster::line::RasterLine;
 use crate::raster::{Plane, RasterTri, TILE_SIZE};
 
-/// Runs `body` on every tile of a `width`×`height` target in parallel,
-/// each on a cleared buffer from `pool`; the buffers come back in tile
-/// order (row by row), with what `body` returned.
+/// Runs `body` on every tile of a `width`×`height` target that `busy`
+/// says some primitive touches, in parallel, each on a cleared buffer from
+/// `pool`; the other tiles stay blank (`TileBuffer::blank`: not cleared,
+/// not drawn). The buffers come back in tile order (row by row), with what
+/// `body` returned.
 pub fn for_each_tile<R, F>(
     grid: Grid,
     (width, height): (u32, u32),
     pool: &TilePool,
     clear: [u8; 3],
+    busy: impl Fn(usize) -> bool + Sync,
     body: F,
-) -> Vec<(TileBuffer, R)>
+) -> Vec<(TileBuffer, Option<R>)>
 where
     R: Send,
     F: Fn(usize, &mut TileBuffer) -> R + Sync,
@@ -31,15 +34,13 @@ where
         .map(|k| {
             let (tx, ty) = (k as u32 % grid.tiles_x, k as u32 / grid.tiles_x);
             let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
-            let mut tile = pool.take(
-                x0,
-                y0,
-                TILE_SIZE.min(width - x0),
-                TILE_SIZE.min(height - y0),
-                clear,
-            );
+            let (w, h) = (TILE_SIZE.min(width - x0), TILE_SIZE.min(height - y0));
+            if !busy(k) {
+                return (TileBuffer::blank(x0, y0, w, h, clear), None);
+            }
+            let mut tile = pool.take(x0, y0, w, h, clear);
             let r = body(k, &mut tile);
-            (tile, r)
+            (tile, Some(r))
         })
         .collect()
 }
@@ -60,6 +61,13 @@ pub fn tris_of(
             )
         })
     })
+}
+
+/// Whether any triangle or wire edge of `chunks` touches tile `tile`.
+pub fn busy(chunks: &[Chunk], tile: usize) -> bool {
+    chunks
+        .iter()
+        .any(|c| !c.tri_bins.tile(tile).is_empty() || !c.line_bins.tile(tile).is_empty())
 }
 
 /// Tile `tile`'s wire edges in submission order.

@@ -40,7 +40,7 @@ use crate::clip::ClipVertex;
 use crate::framebuffer::TilePool;
 use crate::raster::tile::fill_triangle;
 use crate::raster::PrimInfo;
-use crate::tiles::{for_each_tile, tris_of};
+use crate::tiles::{busy, for_each_tile, tris_of};
 use crate::varyings::{Layout, MAX_VARYINGS};
 
 /// A spotlight wider than this gets six maps.
@@ -221,13 +221,14 @@ pub fn render_depth(
     assemble(&draws, (size, size), chunks);
     let grid = Grid::new(size, size);
     let layout = Layout::default();
-    let filled = for_each_tile(grid, (size, size), tiles, [0; 3], |k, tile| {
+    let busy = |k| busy(chunks, k);
+    let filled = for_each_tile(grid, (size, size), tiles, [0; 3], busy, |k, tile| {
         for (_, t, planes) in tris_of(chunks, k) {
             fill_triangle(tile, t, planes, &layout, |_, _, _, _| [0; 3]);
         }
     });
     let mut depth = vec![1.0f32; (size * size) as usize];
-    for (t, ()) in &filled {
+    for (t, _) in filled.iter().filter(|(t, _)| t.blank.is_none()) {
         for row in 0..t.height {
             let dst = ((t.y0 + row) * size + t.x0) as usize;
             let src = (row * t.width) as usize;
@@ -235,7 +236,7 @@ pub fn render_depth(
                 .copy_from_slice(&t.depth[src..src + t.width as usize]);
         }
     }
-    tiles.give_back(filled.into_iter().map(|(t, ())| t).collect());
+    tiles.give_back(filled.into_iter().map(|(t, _)| t).collect());
     depth
 }
 
