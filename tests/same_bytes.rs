@@ -1,6 +1,7 @@
 //! Same pictures, byte for byte: every scene under `tests/scenes/` (and the
 //! built-in default scene) rendered at two sizes, one of them odd, on 1, 2
-//! and 3 threads, hashed and compared with `tests/hashes/scenes.tsv`.
+//! and 3 threads, under every SIMD variant this CPU has (`TILER_SIMD`,
+//! `tiler_render::simd`), hashed and compared with `tests/hashes/scenes.tsv`.
 //!
 //! The hashes guard refactorings and speed work that must not change a
 //! picture; they were recorded before the renderer's core was reshaped, on
@@ -86,7 +87,16 @@ fn hash_scene(name: &str, scene: &tiler_scene::Scene, got: &mut BTreeMap<String,
 }
 
 #[test]
-fn every_scene_renders_to_the_recorded_bytes() {
+fn every_scene_renders_to_the_recorded_bytes_under_every_simd_variant() {
+    let variants = tiler_render::simd::available();
+    eprintln!("SIMD variants on this CPU: {variants:?}");
+    for isa in variants {
+        assert!(tiler_render::simd::force(isa));
+        check_all_scenes(isa.name());
+    }
+}
+
+fn check_all_scenes(variant: &str) {
     let root = common::tests_dir().join("scenes");
     let mut files = Vec::new();
     scenes(&root, &mut files);
@@ -138,7 +148,7 @@ fn every_scene_renders_to_the_recorded_bytes() {
     }
     assert!(
         diffs.is_empty(),
-        "{} of {} pictures changed:\n{}",
+        "{variant}: {} of {} pictures changed:\n{}",
         diffs.len(),
         got.len(),
         diffs.join("\n")

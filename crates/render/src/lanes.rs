@@ -90,9 +90,9 @@ fn pow01_lanes(x: &L, f: f32) -> L {
 }
 
 /// The unclamped equation at eight finite eye-space points `pos` with unit
-/// normals `m` — `lighting::shade` lane by lane. Compiled for AVX2 as well
-/// as the baseline, chosen at run time (`multiversion`); no FMA, so every
-/// variant rounds alike and gives the same bits.
+/// normals `m` — `lighting::shade` lane by lane. Compiled for AVX2 and
+/// AVX-512 as well as the baseline, chosen at run time (`simd`); no FMA,
+/// so every variant rounds alike and gives the same bits.
 pub fn shade_lanes(
     state: &LightingState,
     material: &Material,
@@ -113,10 +113,20 @@ pub fn shade_separate_lanes(
     shade_lanes_parts(state, material, pos, m, true)
 }
 
-/// The equation on eight lanes: with `separate`, (primary, secondary);
-/// without, (the whole sum, zero).
-#[multiversion::multiversion(targets("x86_64+avx2"))]
-fn shade_lanes_parts(
+crate::simd::dispatch! {
+    /// The equation on eight lanes: with `separate`, (primary, secondary);
+    /// without, (the whole sum, zero); compiled for each `simd` variant.
+    fn shade_lanes_parts(
+        state: &LightingState,
+        material: &Material,
+        pos: &[Vec4; LANES],
+        m: &[Vec3; LANES],
+        separate: bool,
+    ) -> ([Vec3; LANES], [Vec3; LANES]) = shade_lanes_body;
+}
+
+#[inline(always)]
+fn shade_lanes_body(
     state: &LightingState,
     material: &Material,
     pos: &[Vec4; LANES],
@@ -302,7 +312,12 @@ mod tests {
             seed = seed.wrapping_mul(1664525).wrapping_add(1013904223);
             (seed >> 8) as f32 / (1u32 << 24) as f32 * 2.0 - 1.0
         };
-        for local_viewer in [false, true] {
+        // Every variant of `simd` this CPU has (the kernel is dispatched).
+        for (isa, local_viewer) in crate::simd::available()
+            .into_iter()
+            .flat_map(|i| [(i, false), (i, true)])
+        {
+            assert!(crate::simd::force(isa));
             for specular_model in [SpecularModel::Blinn, SpecularModel::Mirror] {
                 let state = LightingState {
                     lights: lights(),

@@ -3,6 +3,9 @@
 
 // Index loops over varyings read more plainly than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
+// `unsafe` lives in `simd` alone (the calls of its `#[target_feature]`
+// variants).
+#![deny(unsafe_code)]
 
 pub mod assembly;
 pub mod binning;
@@ -16,6 +19,7 @@ pub mod lighting;
 pub mod probe;
 pub mod raster;
 pub mod shadow;
+pub mod simd;
 pub mod state;
 pub mod texture;
 pub mod tiles;

@@ -240,9 +240,20 @@ where
 /// each lane exactly [`interpolate`]'s value at its pixel.
 pub type LaneVaryings = [[f32; LANES]; MAX_VARYINGS];
 
-/// Interpolates the first `layout.count` varyings of `tri` at every lane of `g`.
-#[inline]
-pub fn interpolate_lanes(
+crate::simd::dispatch! {
+    /// Interpolates the first `layout.count` varyings of `tri` at every
+    /// lane of `g`; compiled for each `simd` variant.
+    pub fn interpolate_lanes(
+        tri: &RasterTri,
+        planes: &[Plane],
+        layout: &Layout,
+        g: &Group,
+        out: &mut LaneVaryings,
+    ) -> () = interpolate_lanes_body;
+}
+
+#[inline(always)]
+fn interpolate_lanes_body(
     tri: &RasterTri,
     planes: &[Plane],
     layout: &Layout,
@@ -429,6 +440,55 @@ mod tests {
                 assert_eq!(step_span(&steps, -5, 70), want, "row {py} of {x:?} {y:?}");
                 for s in &mut steps {
                     s.next_row();
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn interpolated_lanes_equal_scalar_interpolation_under_every_variant() {
+        use crate::raster::setup::{setup_triangle, WinVertex};
+        let mut seed = 11u32;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(1664525).wrapping_add(1013904223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        let mut layout = Layout::default();
+        layout.reserve(5, false);
+        layout.reserve(3, true);
+        for isa in crate::simd::available() {
+            assert!(crate::simd::force(isa));
+            for _ in 0..300 {
+                let v: [WinVertex; 3] = std::array::from_fn(|_| WinVertex {
+                    x: rnd() * 60.0,
+                    y: rnd() * 60.0,
+                    z: rnd(),
+                    inv_w: 0.1 + rnd(),
+                    var: std::array::from_fn(|_| rnd() * 4.0 - 2.0),
+                });
+                let mut arena = Vec::new();
+                let info = PrimInfo::default();
+                let Some(t) =
+                    setup_triangle([&v[0], &v[1], &v[2]], &layout, 64, 64, info, &mut arena)
+                else {
+                    continue;
+                };
+                let g = Group {
+                    i: 0,
+                    px: 3,
+                    py: 5,
+                    fx: std::array::from_fn(|k| (3 + k) as f32 + 0.5 - t.ref_x),
+                    fy: 5.5 - t.ref_y,
+                    pass: 0xff,
+                };
+                let mut lanes = [[0.0; LANES]; MAX_VARYINGS];
+                interpolate_lanes(&t, &arena, &layout, &g, &mut lanes);
+                for k in 0..LANES {
+                    let mut var = [0.0; MAX_VARYINGS];
+                    interpolate(&t, &arena, &layout, g.fx[k], g.fy, &mut var);
+                    for j in 0..layout.count {
+                        assert_eq!(lanes[j][k].to_bits(), var[j].to_bits(), "{isa:?} lane {k}");
+                    }
                 }
             }
         }
