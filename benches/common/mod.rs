@@ -8,7 +8,9 @@ use std::time::Duration;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion};
 
-/// A scene of `tests/scenes/bench/`, read and tessellated.
+/// A scene of `tests/scenes/bench/`, read and tessellated (not every bench
+/// reads one this way).
+#[allow(dead_code)]
 pub fn scene(name: &str) -> tiler_scene::Scene {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("tests/scenes/bench")
