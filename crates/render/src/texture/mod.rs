@@ -44,22 +44,20 @@ pub struct Level {
     pub width: u32,
     pub height: u32,
     pub texels: Vec<[u8; 3]>,
-    /// The same texels as c/255 in f32, made once so that the filters read
-    /// floats (the very values they would compute from the bytes).
-    pub rgb: Vec<Vec3>,
+    /// The same texels packed in 4 bytes (the fourth unused), which the
+    /// filters read and turn into c·(1/255) in f32: one aligned load per
+    /// texel, a quarter of the memory of f32 texels.
+    pub rgba: Vec<[u8; 4]>,
 }
 
 impl Level {
     pub fn new(width: u32, height: u32, texels: Vec<[u8; 3]>) -> Level {
-        let rgb = texels
-            .iter()
-            .map(|c| Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) * (1.0 / 255.0))
-            .collect();
+        let rgba = texels.iter().map(|c| [c[0], c[1], c[2], 0]).collect();
         Level {
             width,
             height,
             texels,
-            rgb,
+            rgba,
         }
     }
 

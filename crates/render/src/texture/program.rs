@@ -39,7 +39,9 @@ use crate::framebuffer::{to_unorm8, TileBuffer};
 use crate::lanes::shade_separate_lanes;
 use crate::lighting::clamp_color;
 use crate::raster::line::{draw_line, RasterLine};
-use crate::raster::tile::{fill_triangle, fill_triangle_batched, interpolate, BATCH};
+use crate::raster::tile::{
+    fill_triangle, fill_triangle_batched, fill_triangle_lanes, interpolate, BATCH, LANES,
+};
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{shade_separate_shadowed, FrameShadows, VertexTerms};
 use crate::state::LightingState;
@@ -190,6 +192,16 @@ fn interpolate_st(
         Vec2::new(v[0] / v[2], v[1] / v[2])
     } else {
         Vec2::ZERO
+    }
+}
+
+/// (x, y, z)/w with w = 1, or the point at infinity (w = 0) as it is.
+#[inline]
+fn dehomogenize(p: Vec4) -> Vec4 {
+    if p.w != 0.0 {
+        (p.truncate() / p.w).extend(1.0)
+    } else {
+        p
     }
 }
 
@@ -392,6 +404,9 @@ impl<'a> TexDraw<'a> {
     }
 
     fn fill_with<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
+        if self.shadow.is_none() && self.env.is_none() && self.bump.is_none() {
+            return self.fill_lanes::<S>(tile, tri, planes);
+        }
         if self.per_pixel && self.shadow.is_none() {
             return self.fill_batched::<S>(tile, tri, planes);
         }
@@ -411,6 +426,113 @@ impl<'a> TexDraw<'a> {
             };
             self.shade::<S>(prim, var, lods)
         });
+    }
+
+    /// Texture (or none) without env map, bump map or shadow buffers: each
+    /// group of a row's pixels as lanes — texture coordinates, per pixel the
+    /// normal, the position and the equation (`lanes::shade_separate_lanes`)
+    /// — then each passing lane textured. The same arithmetic as
+    /// [`Self::parts`] on each pixel, so the same bits.
+    fn fill_lanes<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
+        let back = tri.info.back && self.two_sided;
+        let material = if back {
+            &self.material.back
+        } else {
+            &self.material.front
+        };
+        let mut quads = QuadLods::new(tile.x0);
+        let layout = self.layout;
+        let prim = tri.info;
+        fill_triangle_lanes(tile, tri, planes, &layout, |g, v, out| {
+            let mut st = [Vec2::ZERO; LANES];
+            if let Some(at) = layout.texcoord {
+                for k in 0..LANES {
+                    let q = v[at + 2][k];
+                    if q != 0.0 {
+                        st[k] = Vec2::new(v[at][k] / q, v[at + 1][k] / q);
+                    }
+                }
+            }
+            let lane3 = |at: usize, k: usize| Vec3::new(v[at][k], v[at + 1][k], v[at + 2][k]);
+            let mut m = [Vec3::ZERO; LANES];
+            let mut primary = [Vec3::ZERO; LANES];
+            let mut secondary = [Vec3::ZERO; LANES];
+            if self.per_pixel {
+                let (n_at, p_at) = (layout.normal.unwrap_or(0), layout.pos_eye.unwrap_or(0));
+                let pos: [Vec4; LANES] = std::array::from_fn(|k| {
+                    dehomogenize(Vec4::new(
+                        v[p_at][k],
+                        v[p_at + 1][k],
+                        v[p_at + 2][k],
+                        v[p_at + 3][k],
+                    ))
+                });
+                m = std::array::from_fn(|k| lane3(n_at, k).normalize_or_zero());
+                let at_infinity = (0..LANES).any(|k| g.pass & (1 << k) != 0 && pos[k].w == 0.0);
+                if at_infinity {
+                    // The scalar equation's homogeneous rules, pixel by pixel.
+                    for (k, o) in out.iter_mut().enumerate() {
+                        if g.pass & (1 << k) != 0 {
+                            let var: Varyings = std::array::from_fn(|j| v[j][k]);
+                            let (px, py) = (g.px + k as u32, g.py);
+                            let lods = self.quad_lods::<S>(&mut quads, tri, planes, px, py);
+                            *o = self.shade::<S>(&prim, &var, lods);
+                        }
+                    }
+                    return;
+                }
+                let side: [Vec3; LANES] = std::array::from_fn(|k| if back { -m[k] } else { m[k] });
+                let (p, s) = shade_separate_lanes(self.lighting, material, &pos, &side);
+                primary = p.map(clamp_color);
+                secondary = s.map(clamp_color);
+            } else {
+                let c_at = layout.color.unwrap_or(0);
+                for k in 0..LANES {
+                    primary[k] = lane3(c_at, k);
+                    if let Some(at) = layout.specular {
+                        secondary[k] = lane3(at, k);
+                    }
+                }
+            }
+            for (k, o) in out.iter_mut().enumerate() {
+                if g.pass & (1 << k) == 0 {
+                    continue;
+                }
+                let c = Coords {
+                    st: st[k],
+                    env: Vec2::ZERO,
+                    m: m[k],
+                };
+                let (px, py) = (g.px + k as u32, g.py);
+                let lods = self.quad_lods::<S>(&mut quads, tri, planes, px, py);
+                let col = self.finish::<S>(&c, lods, primary[k], secondary[k]).color;
+                *o = [to_unorm8(col.x), to_unorm8(col.y), to_unorm8(col.z)];
+            }
+        });
+    }
+
+    /// λ of the quad of pixel (px, py), computed once per quad (when the
+    /// sampler reads it).
+    #[inline]
+    fn quad_lods<S: Sampler>(
+        &self,
+        quads: &mut QuadLods,
+        tri: &RasterTri,
+        planes: &[Plane],
+        px: u32,
+        py: u32,
+    ) -> (f32, f32) {
+        if !S::NEEDS_LOD {
+            return (0.0, 0.0);
+        }
+        quads.get(px, py, || {
+            self.lods::<S::W>(Quad {
+                tri,
+                planes,
+                px,
+                py,
+            })
+        })
     }
 
     /// Per-pixel lighting without shadow buffers: fragments lit eight at a
@@ -522,12 +644,7 @@ impl<'a> TexDraw<'a> {
     #[inline]
     fn position(&self, var: &Varyings) -> Vec4 {
         let at = self.layout.pos_eye.unwrap_or(0);
-        let p = Vec4::new(var[at], var[at + 1], var[at + 2], var[at + 3]);
-        if p.w != 0.0 {
-            (p.truncate() / p.w).extend(1.0)
-        } else {
-            p
-        }
+        dehomogenize(Vec4::new(var[at], var[at + 1], var[at + 2], var[at + 3]))
     }
 
     /// λ of the texture and of the env map across the fragment's quad.

@@ -17,7 +17,7 @@
 
 use std::marker::PhantomData;
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec3A};
 
 use super::{Level, Texture};
 
@@ -72,9 +72,12 @@ impl Wrap for Clamp {
     }
 }
 
-#[inline]
-fn fetch(level: &Level, i: i32, j: i32) -> Vec3 {
-    level.rgb[(j as u32 * level.width + i as u32) as usize]
+/// Texel (i, j) as c·(1/255) (the product glam's `Vec3 * f32` would give,
+/// lane by lane).
+#[inline(always)]
+fn fetch(level: &Level, i: i32, j: i32) -> Vec3A {
+    let c = level.rgba[(j as u32 * level.width + i as u32) as usize];
+    Vec3A::new(c[0] as f32, c[1] as f32, c[2] as f32) * (1.0 / 255.0)
 }
 
 /// `GL_NEAREST` on one level.
@@ -83,7 +86,7 @@ pub fn nearest<W: Wrap>(level: &Level, st: Vec2) -> Vec3 {
     let (w, h) = (level.width as i32, level.height as i32);
     let i = W::index((W::coord(st.x) * w as f32).floor() as i32, w);
     let j = W::index((W::coord(st.y) * h as f32).floor() as i32, h);
-    fetch(level, i, j)
+    fetch(level, i, j).into()
 }
 
 /// `GL_LINEAR` on one level.
@@ -99,7 +102,7 @@ pub fn bilinear<W: Wrap>(level: &Level, st: Vec2) -> Vec3 {
     let (i0, j0) = (W::index(i0, w), W::index(j0, h));
     let bottom = fetch(level, i0, j0).lerp(fetch(level, i1, j0), a);
     let top = fetch(level, i0, j1).lerp(fetch(level, i1, j1), a);
-    bottom.lerp(top, b)
+    bottom.lerp(top, b).into()
 }
 
 /// `GL_LINEAR_MIPMAP_LINEAR` with level of detail `lambda`.
