@@ -8,11 +8,11 @@ use glam::{Vec3, Vec4};
 use tiler_scene::{MaterialPair, ShadeModel};
 
 use crate::framebuffer::to_unorm8;
-use crate::framebuffer::TileBuffer;
+use crate::framebuffer::{to_unorm8_lanes, TileBuffer};
 use crate::lanes::shade_lanes;
 use crate::lighting::{clamp_color, shade};
 use crate::raster::tile::{
-    fill_triangle, fill_triangle_batched, fill_triangle_flat, fill_triangle_lanes, BATCH, LANES,
+    fill_triangle, fill_triangle_batched, fill_triangle_flat, fill_triangle_lanes, BATCH,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{shade_shadowed, FrameShadows, VertexTerms};
@@ -80,13 +80,12 @@ impl FragmentState<'_> {
             Program::Gouraud => {
                 let at = self.layout.color.unwrap_or(0);
                 fill_triangle_lanes(tile, t, planes, &self.layout, |g, v, out| {
-                    let (r, gr, b) = (&v[at], &v[at + 1], &v[at + 2]);
-                    let c: [[u8; 3]; LANES] = std::array::from_fn(|k| {
-                        [to_unorm8(r[k]), to_unorm8(gr[k]), to_unorm8(b[k])]
-                    });
+                    let r = to_unorm8_lanes(&v[at]);
+                    let gr = to_unorm8_lanes(&v[at + 1]);
+                    let b = to_unorm8_lanes(&v[at + 2]);
                     for (k, o) in out.iter_mut().enumerate() {
                         if g.pass & (1 << k) != 0 {
-                            *o = c[k];
+                            *o = [r[k], gr[k], b[k]];
                         }
                     }
                 });

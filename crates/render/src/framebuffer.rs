@@ -3,6 +3,7 @@
 
 use rayon::prelude::*;
 
+use crate::lanes::LANES;
 use crate::raster::TILE_SIZE;
 
 /// The piece of the color and depth buffers one tile owns.
@@ -96,6 +97,22 @@ pub fn to_unorm8(c: f32) -> u8 {
     (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
+/// [`to_unorm8`] on [`LANES`] values, written so that it vectorizes: NaN and
+/// values below 0 go to 0 first (where `clamp` keeps NaN and the cast then
+/// gives 0), so x = 255c + ½ is in [0.5, 255.5] and its truncation is
+/// ⌊x⌋, read off the bits of ⌊x⌋ + 2²³ (exact: an integer below 2²³ then
+/// sits in the low mantissa bits). The same bytes as `to_unorm8` on each
+/// (tested on every class of input).
+#[inline(always)]
+pub fn to_unorm8_lanes(c: &[f32; LANES]) -> [u8; LANES] {
+    let mut out = [0u8; LANES];
+    for k in 0..LANES {
+        let x = if c[k] >= 0.0 { c[k].min(1.0) } else { 0.0 };
+        out[k] = ((x * 255.0 + 0.5).floor() + 8_388_608.0).to_bits() as u8;
+    }
+    out
+}
+
 /// Copies the tiles (in tile order, row by row) into one RGB picture, top
 /// row first: each band of tile rows in parallel.
 pub fn assemble_picture((width, height): (u32, u32), tiles: &[TileBuffer]) -> Vec<u8> {
@@ -129,4 +146,45 @@ pub fn assemble_picture((width, height): (u32, u32), tiles: &[TileBuffer]) -> Ve
             }
         });
     rgb
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unorm8_lanes_equal_to_unorm8() {
+        let mut values = vec![
+            f32::NAN,
+            -f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -0.0,
+            0.0,
+            1.0,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            1.0 + f32::EPSILON,
+            f32::MAX,
+            f32::MIN,
+        ];
+        // Every 8-bit boundary and its neighbours, and a sweep of [−1, 2].
+        for i in 0..=256 {
+            let b = (i as f32 - 0.5) / 255.0;
+            values.extend([
+                b,
+                f32::from_bits(b.to_bits() + 1),
+                f32::from_bits(b.to_bits() - 1),
+            ]);
+        }
+        values.extend((0..300_000).map(|i| i as f32 / 100_000.0 - 1.0));
+        for chunk in values.chunks(LANES) {
+            let mut c = [0.0f32; LANES];
+            c[..chunk.len()].copy_from_slice(chunk);
+            let got = to_unorm8_lanes(&c);
+            for k in 0..LANES {
+                assert_eq!(got[k], to_unorm8(c[k]), "{}", c[k]);
+            }
+        }
+    }
 }
