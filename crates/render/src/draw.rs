@@ -282,7 +282,7 @@ pub fn draw_frame(
     let Prepared {
         textures, shadows, ..
     } = *prepared;
-    let frame = FrameState::new(scene, camera, width, height);
+    let frame = FrameState::new(scene, camera);
     let none = ShapeTextures::default();
     let ambient = ambient_only(&frame.lighting);
     let frame_shadows = shadows

@@ -70,8 +70,6 @@ pub enum RenderError {
     BadSize(u32, u32),
     #[error("cannot start {0} threads: {1}")]
     Threads(usize, String),
-    #[error("{0}")]
-    Unsupported(String),
     #[error("pixel {0},{1} is outside the {2}x{3} picture")]
     OutsidePicture(u32, u32, u32, u32),
 }

@@ -236,7 +236,7 @@ fn explain_hit(
 ) -> Option<ProbeHit> {
     let shape = scene.shapes.get(c.draw as usize)?;
     let tri = *shape.mesh.triangles.get(c.triangle as usize)?;
-    let frame = FrameState::new(scene, camera, width, height);
+    let frame = FrameState::new(scene, camera);
     let eye_from_object =
         (frame.eye_from_world.as_dmat4() * shape.world_from_object.as_dmat4()).as_mat4();
     // The three corners through the vertex stage again, unlit.

@@ -40,12 +40,10 @@ pub struct FrameState {
     pub eye_from_world: Mat4,
     pub clip_from_eye: Mat4,
     pub lighting: LightingState,
-    pub width: u32,
-    pub height: u32,
 }
 
 impl FrameState {
-    pub fn new(scene: &Scene, camera: &Camera, width: u32, height: u32) -> FrameState {
+    pub fn new(scene: &Scene, camera: &Camera) -> FrameState {
         let eye_from_world_d = camera.eye_from_world();
         let eye_from_world = eye_from_world_d.as_mat4();
         let settings: &Settings = &scene.settings;
@@ -84,8 +82,6 @@ impl FrameState {
                 local_viewer: settings.local_viewer,
                 specular_model: settings.specular_model,
             },
-            width,
-            height,
         }
     }
 }
