@@ -13,7 +13,7 @@ use glam::{Vec3, Vec4};
 use tiler_scene::{Material, SpecularModel};
 
 use crate::lighting::base_color;
-use crate::state::LightingState;
+use crate::state::{EyeLight, LightingState};
 
 /// Points per batch.
 pub const LANES: usize = 8;
@@ -158,38 +158,7 @@ fn shade_lanes_body(
     }
     let f = material.shininess;
     for light in &state.lights {
-        let (mut sx, mut sy, mut sz) = (splat(0.0), splat(0.0), splat(0.0));
-        let mut att = splat(1.0);
-        if light.position.w == 0.0 {
-            sx = splat(light.direction_unit.x);
-            sy = splat(light.direction_unit.y);
-            sz = splat(light.direction_unit.z);
-        } else {
-            let lp = light.position.truncate() / light.position.w;
-            let [kc, kl, kq] = light.attenuation;
-            for k in 0..LANES {
-                let (dx, dy, dz) = (lp.x - px[k], lp.y - py[k], lp.z - pz[k]);
-                let dist = ((dx * dx) + (dy * dy) + (dz * dz)).sqrt();
-                let pos_dist = dist > 0.0;
-                sx[k] = if pos_dist { dx / dist } else { 0.0 };
-                sy[k] = if pos_dist { dy / dist } else { 0.0 };
-                sz[k] = if pos_dist { dz / dist } else { 0.0 };
-                att[k] = 1.0 / (kc + kl * dist + kq * dist * dist);
-            }
-        }
-        let mut kk = att;
-        if let Some(cos_cutoff) = light.spot_cos_cutoff {
-            let sd = light.spot_direction;
-            let mut c = splat(0.0);
-            for k in 0..LANES {
-                c[k] = ((-sx[k]) * sd.x) + ((-sy[k]) * sd.y) + ((-sz[k]) * sd.z);
-            }
-            let power = pow01_lanes(&c, light.spot_exponent);
-            for k in 0..LANES {
-                let spot = if c[k] < cos_cutoff { 0.0 } else { power[k] };
-                kk[k] = att[k] * spot;
-            }
-        }
+        let ([sx, sy, sz], kk) = light_vector(light, &px, &py, &pz);
         let mut ndotl = splat(0.0);
         for k in 0..LANES {
             ndotl[k] = (mx[k] * sx[k]) + (my[k] * sy[k]) + (mz[k] * sz[k]);
@@ -254,6 +223,45 @@ fn shade_lanes_body(
         std::array::from_fn(|k| Vec3::new(cr[k], cg[k], cb[k])),
         std::array::from_fn(|k| Vec3::new(sr[k], sg[k], sb[k])),
     )
+}
+
+/// The unit vector s to `light` from each point, and its attenuation times
+/// its spotlight factor (`lighting::light_terms`' k), lane by lane.
+#[inline(always)]
+fn light_vector(light: &EyeLight, px: &L, py: &L, pz: &L) -> ([L; 3], L) {
+    let (mut sx, mut sy, mut sz) = (splat(0.0), splat(0.0), splat(0.0));
+    let mut att = splat(1.0);
+    if light.position.w == 0.0 {
+        sx = splat(light.direction_unit.x);
+        sy = splat(light.direction_unit.y);
+        sz = splat(light.direction_unit.z);
+    } else {
+        let lp = light.position.truncate() / light.position.w;
+        let [kc, kl, kq] = light.attenuation;
+        for k in 0..LANES {
+            let (dx, dy, dz) = (lp.x - px[k], lp.y - py[k], lp.z - pz[k]);
+            let dist = ((dx * dx) + (dy * dy) + (dz * dz)).sqrt();
+            let pos_dist = dist > 0.0;
+            sx[k] = if pos_dist { dx / dist } else { 0.0 };
+            sy[k] = if pos_dist { dy / dist } else { 0.0 };
+            sz[k] = if pos_dist { dz / dist } else { 0.0 };
+            att[k] = 1.0 / (kc + kl * dist + kq * dist * dist);
+        }
+    }
+    let mut kk = att;
+    if let Some(cos_cutoff) = light.spot_cos_cutoff {
+        let sd = light.spot_direction;
+        let mut c = splat(0.0);
+        for k in 0..LANES {
+            c[k] = ((-sx[k]) * sd.x) + ((-sy[k]) * sd.y) + ((-sz[k]) * sd.z);
+        }
+        let power = pow01_lanes(&c, light.spot_exponent);
+        for k in 0..LANES {
+            let spot = if c[k] < cos_cutoff { 0.0 } else { power[k] };
+            kk[k] = att[k] * spot;
+        }
+    }
+    ([sx, sy, sz], kk)
 }
 
 #[cfg(test)]

@@ -344,42 +344,8 @@ fn explain_hit(
             (pts, parts)
         }
     };
-    // With a texture: the fragment program's texture color, combined as
-    // its mode says (modulate: texture·primary + secondary), then the env map.
-    let (full, primary, secondary) = predicted;
-    let predicted = match &c.texture {
-        None => full,
-        Some(t) => {
-            let separate = per_pixel || (t.texel.is_some() && t.mode == TextureMode::Modulate);
-            let (p, s) = if separate {
-                (primary, secondary)
-            } else {
-                (full, Vec3::ZERO)
-            };
-            let col = match t.texel {
-                None => p + s,
-                Some(tc) => match t.mode {
-                    TextureMode::Modulate => tc * p + s,
-                    TextureMode::Replace => tc,
-                },
-            };
-            let col = clamp_color(col);
-            match t.env {
-                Some((_, e, k)) => col.lerp(e, k),
-                None => col,
-            }
-        }
-    };
-    let world = shape.world_from_object.as_dmat4()
-        * ((shape.mesh.positions[tri[0] as usize] * b[0]
-            + shape.mesh.positions[tri[1] as usize] * b[1]
-            + shape.mesh.positions[tri[2] as usize] * b[2])
-            .as_dvec4());
-    let point_world = if world.w != 0.0 {
-        (world.truncate() / world.w).as_vec3()
-    } else {
-        world.truncate().as_vec3()
-    };
+    let predicted = textured_prediction(&c.texture, per_pixel, predicted);
+    let point_world = world_point(shape, tri, b);
     Some(ProbeHit {
         shape: c.draw as usize,
         shape_name: shape.name.clone(),
@@ -398,6 +364,90 @@ fn explain_hit(
         projected_shadow: c.projected_shadow,
         texture: c.texture,
     })
+}
+
+/// With a texture: the fragment program's texture color combined with the
+/// (full, primary, secondary) colors as its mode says (modulate:
+/// texture·primary + secondary), clamped, then the env map.
+fn textured_prediction(
+    texture: &Option<FragParts>,
+    per_pixel: bool,
+    (full, primary, secondary): (Vec3, Vec3, Vec3),
+) -> Vec3 {
+    let Some(t) = texture else {
+        return full;
+    };
+    let separate = per_pixel || (t.texel.is_some() && t.mode == TextureMode::Modulate);
+    let (p, s) = if separate {
+        (primary, secondary)
+    } else {
+        (full, Vec3::ZERO)
+    };
+    let col = match t.texel {
+        None => p + s,
+        Some(tc) => match t.mode {
+            TextureMode::Modulate => tc * p + s,
+            TextureMode::Replace => tc,
+        },
+    };
+    let col = clamp_color(col);
+    match t.env {
+        Some((_, e, k)) => col.lerp(e, k),
+        None => col,
+    }
+}
+
+/// The world point at weights `b` of mesh triangle `tri` of `shape`.
+fn world_point(shape: &tiler_scene::Shape, tri: [u32; 3], b: [f32; 3]) -> Vec3 {
+    let world = shape.world_from_object.as_dmat4()
+        * ((shape.mesh.positions[tri[0] as usize] * b[0]
+            + shape.mesh.positions[tri[1] as usize] * b[1]
+            + shape.mesh.positions[tri[2] as usize] * b[2])
+            .as_dvec4());
+    if world.w != 0.0 {
+        (world.truncate() / world.w).as_vec3()
+    } else {
+        world.truncate().as_vec3()
+    }
+}
+
+/// The equation's terms at one point, as `to_text` prints them.
+fn write_lit_point(o: &mut String, p: &LitPoint) {
+    let _ = writeln!(
+        o,
+        "at the {}: position {}  m {}  v {}",
+        p.label,
+        v3(p.pos_eye),
+        v3(p.m),
+        v3(p.v)
+    );
+    let _ = writeln!(o, "  emission            {}", v3(p.emission));
+    let _ = writeln!(o, "  ambient·global      {}", v3(p.global_ambient));
+    for l in &p.lights {
+        let _ = writeln!(
+            o,
+            "  light {}: s {}  h {}  r {}",
+            l.index,
+            v3(l.s),
+            v3(l.h),
+            v3(l.r)
+        );
+        let shadow = match l.visibility {
+            None => "no shadows".to_string(),
+            Some(v) if v >= 1.0 => "lit (shadow test passed)".to_string(),
+            Some(v) if v <= 0.0 => "in shadow: diffuse and specular removed".to_string(),
+            Some(v) => format!("{:.0}% lit (percentage-closer filtering)", v * 100.0),
+        };
+        let _ = writeln!(
+            o,
+            "    lambert {:.4}  phong^f {:.4}  attenuation {:.4}  spot {:.4}  ({shadow})",
+            l.lambert, l.phong_f, l.attenuation, l.spot
+        );
+        let _ = writeln!(o, "    ambient  {}", v3(l.ambient));
+        let _ = writeln!(o, "    diffuse  {}", v3(l.diffuse));
+        let _ = writeln!(o, "    specular {}", v3(l.specular));
+    }
+    let _ = writeln!(o, "  sum {}  clamped {}", v3(p.sum), v3(p.clamped));
 }
 
 fn to8(c: f32) -> u8 {
@@ -510,41 +560,7 @@ impl Probe {
             }
         }
         for p in &h.lit {
-            let _ = writeln!(
-                o,
-                "at the {}: position {}  m {}  v {}",
-                p.label,
-                v3(p.pos_eye),
-                v3(p.m),
-                v3(p.v)
-            );
-            let _ = writeln!(o, "  emission            {}", v3(p.emission));
-            let _ = writeln!(o, "  ambient·global      {}", v3(p.global_ambient));
-            for l in &p.lights {
-                let _ = writeln!(
-                    o,
-                    "  light {}: s {}  h {}  r {}",
-                    l.index,
-                    v3(l.s),
-                    v3(l.h),
-                    v3(l.r)
-                );
-                let shadow = match l.visibility {
-                    None => "no shadows".to_string(),
-                    Some(v) if v >= 1.0 => "lit (shadow test passed)".to_string(),
-                    Some(v) if v <= 0.0 => "in shadow: diffuse and specular removed".to_string(),
-                    Some(v) => format!("{:.0}% lit (percentage-closer filtering)", v * 100.0),
-                };
-                let _ = writeln!(
-                    o,
-                    "    lambert {:.4}  phong^f {:.4}  attenuation {:.4}  spot {:.4}  ({shadow})",
-                    l.lambert, l.phong_f, l.attenuation, l.spot
-                );
-                let _ = writeln!(o, "    ambient  {}", v3(l.ambient));
-                let _ = writeln!(o, "    diffuse  {}", v3(l.diffuse));
-                let _ = writeln!(o, "    specular {}", v3(l.specular));
-            }
-            let _ = writeln!(o, "  sum {}  clamped {}", v3(p.sum), v3(p.clamped));
+            write_lit_point(&mut o, p);
         }
         if h.projected_shadow {
             let _ = writeln!(
