@@ -32,10 +32,11 @@ for rep in $(seq "$reps"); do
             path=tests/scenes/bench/$scene
             [[ $scene == target/* ]] && path=$scene
             echo "rep $rep, $t threads: $scene" >&2
-            "$tiler" bench "$path" --size "$size" --frames "$frames" --threads "$t" \
-                | sed "s/^/tiler\t$rep\t$t\t$scene\t/" >>"$out/runs.tsv"
-            LP_NUM_THREADS=$t "$glref" "$path" -o "$out/g.png" --size "$size" --frames "$frames" 2>/dev/null \
-                | tail -n 1 | sed "s/^/llvmpipe\t$rep\t$t\t$scene\t/" >>"$out/runs.tsv"
+            line=$("$tiler" bench "$path" --size "$size" --frames "$frames" --threads "$t")
+            printf 'tiler\t%s\t%s\t%s\t%s\n' "$rep" "$t" "$scene" "$line" >>"$out/runs.tsv"
+            line=$(LP_NUM_THREADS=$t "$glref" "$path" -o "$out/g.png" --size "$size" \
+                --frames "$frames" 2>/dev/null | tail -n 1)
+            printf 'llvmpipe\t%s\t%s\t%s\t%s\n' "$rep" "$t" "$scene" "$line" >>"$out/runs.tsv"
         done
     done
 done
