@@ -279,6 +279,26 @@ fn interpolate_lanes_body(
     }
 }
 
+/// The passing lanes of a group's mask, lowest first.
+#[inline(always)]
+pub fn passing(mut pass: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (pass != 0).then(|| {
+            let k = pass.trailing_zeros() as usize;
+            pass &= pass - 1;
+            k
+        })
+    })
+}
+
+/// Lane `k`'s first `nvar` varyings into `var`.
+#[inline(always)]
+fn gather(lanes: &LaneVaryings, k: usize, nvar: usize, var: &mut Varyings) {
+    for j in 0..nvar {
+        var[j] = lanes[j][k];
+    }
+}
+
 /// Fills `tri` into `tile`; `shade` gives the color of a fragment from its
 /// interpolated varyings.
 pub fn fill_triangle<F>(
@@ -296,13 +316,8 @@ pub fn fill_triangle<F>(
     let mut colors = std::mem::take(&mut tile.color);
     walk_groups(tile, tri, |g| {
         interpolate_lanes(tri, planes, layout, g, &mut lanes);
-        let mut pass = g.pass;
-        while pass != 0 {
-            let k = pass.trailing_zeros() as usize;
-            pass &= pass - 1;
-            for j in 0..nvar {
-                var[j] = lanes[j][k];
-            }
+        for k in passing(g.pass) {
+            gather(&lanes, k, nvar, &mut var);
             colors[g.i + k] = shade(&tri.info, &var, g.px + k as u32, g.py);
         }
     });
@@ -336,10 +351,7 @@ pub fn fill_triangle_lanes<F>(
 pub fn fill_triangle_flat(tile: &mut TileBuffer, tri: &RasterTri, color: [u8; 3]) {
     let mut colors = std::mem::take(&mut tile.color);
     walk_groups(tile, tri, |g| {
-        let mut pass = g.pass;
-        while pass != 0 {
-            let k = pass.trailing_zeros() as usize;
-            pass &= pass - 1;
+        for k in passing(g.pass) {
             colors[g.i + k] = color;
         }
     });
@@ -373,13 +385,8 @@ pub fn fill_triangle_batched<F>(
     let mut colors = std::mem::take(&mut tile.color);
     walk_groups(tile, tri, |g| {
         interpolate_lanes(tri, planes, layout, g, &mut lanes);
-        let mut pass = g.pass;
-        while pass != 0 {
-            let k = pass.trailing_zeros() as usize;
-            pass &= pass - 1;
-            for j in 0..nvar {
-                vars[n][j] = lanes[j][k];
-            }
+        for k in passing(g.pass) {
+            gather(&lanes, k, nvar, &mut vars[n]);
             at[n] = g.i + k;
             n += 1;
             if n == BATCH {

@@ -412,18 +412,7 @@ impl<'a> TexDraw<'a> {
         }
         let mut quads = QuadLods::new(tile.x0);
         fill_triangle(tile, tri, planes, &self.layout, |prim, var, px, py| {
-            let lods = if S::NEEDS_LOD {
-                quads.get(px, py, || {
-                    self.lods::<S::W>(Quad {
-                        tri,
-                        planes,
-                        px,
-                        py,
-                    })
-                })
-            } else {
-                (0.0, 0.0)
-            };
+            let lods = self.quad_lods::<S>(&mut quads, tri, planes, px, py);
             self.shade::<S>(prim, var, lods)
         });
     }
@@ -547,19 +536,7 @@ impl<'a> TexDraw<'a> {
             &self.material.front
         };
         let mut quads = QuadLods::new(x0);
-        let mut lods = |px: u32, py: u32| {
-            if !S::NEEDS_LOD {
-                return (0.0, 0.0);
-            }
-            quads.get(px, py, || {
-                self.lods::<S::W>(Quad {
-                    tri,
-                    planes,
-                    px,
-                    py,
-                })
-            })
-        };
+        let mut lods = |px: u32, py: u32| self.quad_lods::<S>(&mut quads, tri, planes, px, py);
         let tile_width = tile.width;
         let tile_y0 = tile.y0;
         fill_triangle_batched(tile, tri, planes, &self.layout, |prim, vars, n, at, out| {
