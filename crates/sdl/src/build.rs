@@ -29,7 +29,8 @@ use tiler_scene::{
     TextureFilter, TextureMode, TextureSource, TextureWrap, Texturing,
 };
 
-use crate::lex::{parse_number, source_line, tokenize, Token};
+use crate::lex::{parse_number, source_line, tokenize_at_most, Token};
+use crate::limits::{describe_io_error, describe_kind, read_bounded, Limits};
 use crate::mesh3vn::parse_3vn;
 use crate::obj::parse_obj;
 use crate::picture::load_picture;
@@ -42,6 +43,10 @@ pub const MAX_USE_DEPTH: usize = 64;
 
 /// Errors are boxed inside the reader (they are rare and large).
 type Result<T> = std::result::Result<T, Box<SdlError>>;
+
+/// A generic shape's cached mesh: its keyword, the taper's bits and the
+/// tessellation it really uses.
+type MeshKey = (&'static str, u32, (u32, u32));
 
 struct Def {
     name_tok: usize,
@@ -89,7 +94,20 @@ struct Reader<'a> {
     pixmaps: HashMap<i64, Arc<Image>>,
     images: HashMap<PathBuf, Arc<Image>>,
     polys: HashMap<PathBuf, Arc<PolyMesh>>,
-    generic: HashMap<(&'static str, u32, u32, u32), Arc<Mesh>>,
+    generic: HashMap<MeshKey, Arc<Mesh>>,
+    limits: Limits,
+    /// What the budgets count so far: statements executed, triangles,
+    /// texels of pictures, bytes of files read.
+    statements: u64,
+    triangles: u64,
+    texels: u64,
+    file_bytes: u64,
+    /// The last `shadows` and `shadowBufferSize` statements (for the
+    /// shadow-map budget, checked after the last statement).
+    shadow_stmt: Option<usize>,
+    /// Each definition's expansion: words executed by one `use` of it, and
+    /// whether every name it uses was defined when it was counted.
+    expansion: HashMap<String, (u64, bool)>,
     /// Open booleans: the `union` token and how many objects it still needs.
     booleans: Vec<(usize, u32)>,
     scene: Scene,
@@ -98,8 +116,14 @@ struct Reader<'a> {
 }
 
 /// Reads a whole scene.
-pub fn read_scene(src: &[u8], file: &str, stem: &str, base_dir: &Path) -> Result<Scene> {
-    let toks = tokenize(src);
+pub fn read_scene(
+    src: &[u8],
+    file: &str,
+    stem: &str,
+    base_dir: &Path,
+    limits: &Limits,
+) -> Result<Scene> {
+    let toks = tokenize_at_most(src, limits.tokens);
     let end = toks.len();
     let mut r = Reader {
         src,
@@ -126,6 +150,13 @@ pub fn read_scene(src: &[u8], file: &str, stem: &str, base_dir: &Path) -> Result
         images: HashMap::new(),
         polys: HashMap::new(),
         generic: HashMap::new(),
+        limits: *limits,
+        statements: 0,
+        triangles: 0,
+        texels: 0,
+        file_bytes: src.len() as u64,
+        shadow_stmt: None,
+        expansion: HashMap::new(),
         booleans: Vec::new(),
         scene: Scene {
             name: stem.to_string(),
@@ -133,7 +164,19 @@ pub fn read_scene(src: &[u8], file: &str, stem: &str, base_dir: &Path) -> Result
         },
         unfinished: Vec::new(),
     };
+    if end as u64 > limits.tokens {
+        return Err(r.error(
+            end - 1,
+            format!(
+                "the scene has more than {} words (the budget of tokens in a scene file)",
+                limits.tokens
+            ),
+            "a smaller scene",
+            "more words",
+        ));
+    }
     r.run(0..end)?;
+    r.check_shadow_maps()?;
     if let Some(&(tok, _)) = r.booleans.last() {
         let kw = r.toks[tok].text.clone();
         return Err(r.error(
@@ -145,6 +188,19 @@ pub fn read_scene(src: &[u8], file: &str, stem: &str, base_dir: &Path) -> Result
     }
     r.finish_meshes();
     Ok(r.scene)
+}
+
+/// How many shadow-buffer depth maps a light gets (as the renderer makes
+/// them): none for a light that moves with the camera, one for a
+/// directional light or a spotlight of at most 80°, six otherwise.
+fn shadow_map_count(light: &Light) -> u64 {
+    if light.moves_with_camera {
+        0
+    } else if light.is_directional() || (light.is_spot() && light.spot_cutoff <= 80.0) {
+        1
+    } else {
+        6
+    }
 }
 
 fn v3(f: &[f64]) -> Vec3 {
@@ -159,24 +215,30 @@ fn is_int(x: f64) -> bool {
     x == x.floor()
 }
 
-/// Finds `name` next to the scene, then in the working directory.
+/// Finds `name` next to the scene, then in the working directory. It must
+/// be a regular file (or a link to one); anything else is named.
 fn resolve(base_dir: &Path, name: &str) -> std::result::Result<PathBuf, String> {
     let given = Path::new(name);
-    if given.is_absolute() {
-        return if given.is_file() {
-            Ok(given.to_path_buf())
-        } else {
-            Err("no such file".into())
-        };
+    let candidates = if given.is_absolute() || base_dir.as_os_str().is_empty() {
+        vec![given.to_path_buf()]
+    } else {
+        vec![base_dir.join(given), given.to_path_buf()]
+    };
+    for path in &candidates {
+        match std::fs::metadata(path) {
+            Ok(meta) if meta.is_file() => return Ok(path.clone()),
+            Ok(meta) => {
+                return Err(format!(
+                    "'{}' is {}, not a regular file",
+                    path.display(),
+                    describe_kind(&meta)
+                ))
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(format!("'{}': {}", path.display(), describe_io_error(&e))),
+        }
     }
-    let near = base_dir.join(given);
-    if near.is_file() {
-        return Ok(near);
-    }
-    if given.is_file() {
-        return Ok(given.to_path_buf());
-    }
-    if base_dir.as_os_str().is_empty() {
+    if candidates.len() == 1 {
         Err("no such file".into())
     } else {
         Err(format!(
@@ -199,7 +261,7 @@ impl Reader<'_> {
         let t = &self.toks[tok];
         let mut e = SdlError::new(self.file, t.line, t.col, message);
         e.expected = expected.into();
-        e.found = found.into();
+        e.found = crate::limits::shorten(&found.into()).into_owned();
         e.source_line = source_line(self.src, t.line);
         e.width = t.width();
         for &u in self.uses.iter().rev() {
@@ -234,7 +296,14 @@ impl Reader<'_> {
 
     /// The next token of the statement at `stmt`, or an error naming `what`.
     fn next_tok(&mut self, stmt: usize, what: &str) -> Result<usize> {
+        self.next_tok_lazy(stmt, || what.to_string())
+    }
+
+    /// As [`Self::next_tok`], with `what` made only for the error (the
+    /// statements of a long expansion are read without formatting).
+    fn next_tok_lazy(&mut self, stmt: usize, what: impl FnOnce() -> String) -> Result<usize> {
         if self.pos >= self.end {
+            let what = what();
             let place = if self.uses.is_empty() {
                 "end of file"
             } else {
@@ -253,14 +322,21 @@ impl Reader<'_> {
     }
 
     fn want_number(&mut self, stmt: usize, usage: &str, argno: usize) -> Result<(f64, usize)> {
-        let kw = self.kw(stmt).to_string();
-        let what = if usage.is_empty() {
-            format!("a number (argument {argno} of '{kw}')")
-        } else {
-            format!("a number (argument {argno} of '{kw} {usage}')")
+        let what = |kw: &str| {
+            if usage.is_empty() {
+                format!("a number (argument {argno} of '{kw}')")
+            } else {
+                format!("a number (argument {argno} of '{kw} {usage}')")
+            }
         };
-        let t = self.next_tok(stmt, &what)?;
-        match parse_number(&self.toks[t].text) {
+        let kw = self.kw(stmt).to_string();
+        let t = self.next_tok_lazy(stmt, || what(&kw))?;
+        let parsed = parse_number(&self.toks[t].text);
+        if let Some(x) = parsed.filter(|x| x.is_finite()) {
+            return Ok((x, t));
+        }
+        let what = what(self.kw(stmt));
+        match parsed {
             Some(x) if x.is_finite() => Ok((x, t)),
             Some(_) => {
                 let text = self.toks[t].text.clone();
@@ -324,6 +400,18 @@ impl Reader<'_> {
         while self.pos < self.end {
             let t = self.pos;
             self.pos += 1;
+            self.statements += 1;
+            if self.statements > self.limits.statements {
+                return Err(self.error(
+                    t,
+                    format!(
+                        "the scene executes more than {} statements (the budget; each 'use' runs its definition's statements again)",
+                        self.limits.statements
+                    ),
+                    "fewer statements",
+                    "one more statement",
+                ));
+            }
             let statement = self.statement(t)?;
             let args = self.read_args(t, statement)?;
             self.execute(statement, args)?;
@@ -370,30 +458,34 @@ impl Reader<'_> {
         let Some(sig) = st.args else {
             return Ok(args);
         };
+        args.f.reserve_exact(sig.len());
+        args.tok.reserve_exact(sig.len());
         for (i, arg) in sig.iter().enumerate() {
             let argno = i + 1;
-            let of = format!("argument {argno} of '{} {}'", st.keyword, st.usage);
+            let of = || format!("argument {argno} of '{} {}'", st.keyword, st.usage);
             let (value, tok) = match arg {
                 Arg::Num => self.want_number(stmt, st.usage, argno)?,
                 Arg::Bool => {
-                    let what = format!("T or F ({of})");
-                    let t = self.next_tok(stmt, &what)?;
+                    let what = || format!("T or F ({})", of());
+                    let t = self.next_tok_lazy(stmt, what)?;
                     match self.toks[t].text.as_str() {
                         "T" => (1.0, t),
                         "F" => (0.0, t),
                         other => {
+                            let what = what();
                             let m = format!("expected T or F for '{}', got '{other}'", st.keyword);
                             return Err(self.bad(t, m, what));
                         }
                     }
                 }
                 Arg::Word(list) => {
-                    let what = format!("one of {} ({of})", list.join("|"));
-                    let t = self.next_tok(stmt, &what)?;
+                    let what = || format!("one of {} ({})", list.join("|"), of());
+                    let t = self.next_tok_lazy(stmt, what)?;
                     let text = &self.toks[t].text;
                     match list.iter().position(|w| w == text) {
                         Some(k) => (k as f64, t),
                         None => {
+                            let what = what();
                             let hint = statements::nearest_word(text, list)
                                 .map(|s| format!(" (did you mean '{s}'?)"))
                                 .unwrap_or_default();
@@ -407,14 +499,17 @@ impl Reader<'_> {
                     }
                 }
                 Arg::Name => {
-                    let what = if st.op == Op::Use {
-                        format!("a macro name ({of})")
-                    } else {
-                        format!("a file name ({of})")
+                    let what = || {
+                        if st.op == Op::Use {
+                            format!("a macro name ({})", of())
+                        } else {
+                            format!("a file name ({})", of())
+                        }
                     };
-                    let t = self.next_tok(stmt, &what)?;
+                    let t = self.next_tok_lazy(stmt, what)?;
                     let text = &self.toks[t].text;
                     if text == "{" || text == "}" {
+                        let what = what();
                         let m = format!("expected {what}, got '{text}'");
                         return Err(self.bad(t, m, what));
                     }
@@ -735,12 +830,14 @@ impl Reader<'_> {
             }
             // shadows
             Op::Shadows => {
+                self.shadow_stmt = Some(a.stmt);
                 s.shadows = [Shadows::None, Shadows::Projected, Shadows::Buffer][f[0] as usize]
             }
             Op::ShadowReceiver => self.receiver_next = true,
             Op::ShadowBufferSize => {
                 let n = self.check_int(a.stmt, a.tok[0], f[0], 1, 16, 8192)?;
                 self.scene.settings.shadow_buffer_size = n as u32;
+                self.shadow_stmt = Some(a.stmt);
             }
             Op::ShadowBias => {
                 if f[0] < 0.0 {
@@ -889,10 +986,86 @@ impl Reader<'_> {
             ));
         }
         let body = def.body.clone();
+        let words = self.expansion_words(&name);
+        if self.statements.saturating_add(words) > self.limits.statements {
+            return Err(self.bad(
+                a.stmt,
+                format!(
+                    "use {name}: its expansion runs {} words, more than the budget of {} statements a scene executes (each 'use' runs its definition's statements again)",
+                    if words == u64::MAX { "more than 2^64".to_string() } else { words.to_string() },
+                    self.limits.statements
+                ),
+                format!("at most {} statements", self.limits.statements),
+            ));
+        }
         self.uses.push(a.stmt);
         self.run(body)?;
         self.uses.pop();
         Ok(())
+    }
+
+    /// How many words one `use name` runs: the words of its body, each
+    /// `use` in it replaced by that definition's expansion (an upper bound
+    /// of the statements it executes; every statement has a word).
+    /// Counted without recursion (a chain of a million definitions is
+    /// fine) and remembered once every name in it is defined; a definition
+    /// that uses itself counts once (the nesting limit stops it).
+    fn expansion_words(&mut self, name: &str) -> u64 {
+        struct Frame {
+            name: String,
+            at: usize,
+            end: usize,
+            words: u64,
+            complete: bool,
+        }
+        let frame = |r: &Self, name: &str| {
+            let body = &r.defs[name].body;
+            Frame {
+                name: name.to_string(),
+                at: body.start,
+                end: body.end,
+                words: body.len() as u64,
+                complete: true,
+            }
+        };
+        if let Some(&(words, true)) = self.expansion.get(name) {
+            return words;
+        }
+        let mut stack = vec![frame(self, name)];
+        loop {
+            let top = stack.last_mut().expect("not empty");
+            if top.at >= top.end {
+                let done = stack.pop().expect("not empty");
+                self.expansion
+                    .insert(done.name.clone(), (done.words, done.complete));
+                match stack.last_mut() {
+                    Some(parent) => {
+                        parent.words = parent.words.saturating_add(done.words);
+                        parent.complete &= done.complete;
+                        continue;
+                    }
+                    None => return done.words,
+                }
+            }
+            let i = top.at;
+            top.at += 1;
+            if self.toks[i].text != "use" || i + 1 >= top.end {
+                continue;
+            }
+            let child = &self.toks[i + 1].text;
+            if stack.iter().any(|f| &f.name == child) || !self.defs.contains_key(child) {
+                stack.last_mut().expect("not empty").complete = false;
+                continue;
+            }
+            if let Some(&(words, true)) = self.expansion.get(child) {
+                let top = stack.last_mut().expect("not empty");
+                top.words = top.words.saturating_add(words);
+                continue;
+            }
+            let child = child.clone();
+            let f = frame(self, &child);
+            stack.push(f);
+        }
     }
 
     // ----------------------------------------------------------- files
@@ -914,13 +1087,15 @@ impl Reader<'_> {
             return Ok(im.clone());
         }
         let name = self.toks[tok].text.clone();
-        let image = load_picture(&path, &name).map_err(|why| {
+        let left = self.limits.texels - self.texels;
+        let image = load_picture(&path, &name, left).map_err(|why| {
             self.bad(
                 tok,
                 format!("cannot read picture '{}': {why}", path.display()),
                 "a PNG, JPEG, BMP or PPM picture",
             )
         })?;
+        self.texels += u64::from(image.width) * u64::from(image.height);
         let image = Arc::new(image);
         self.images.insert(path, image.clone());
         Ok(image)
@@ -939,7 +1114,8 @@ impl Reader<'_> {
                         "an OBJ or .3vn mesh",
                     )
                 };
-                let bytes = std::fs::read(&path).map_err(|e| cannot(e.to_string()))?;
+                let left = self.limits.file_bytes.saturating_sub(self.file_bytes);
+                let bytes = read_bounded(&path, left, true).map_err(cannot)?;
                 let text = String::from_utf8_lossy(&bytes);
                 let is_obj = path
                     .extension()
@@ -949,11 +1125,15 @@ impl Reader<'_> {
                 } else {
                     parse_3vn(&text)
                 };
-                let poly = Arc::new(parsed.map_err(cannot)?);
+                let poly = Arc::new(
+                    parsed.map_err(|why| cannot(crate::limits::shorten(&why).into_owned()))?,
+                );
+                self.file_bytes += bytes.len() as u64;
                 self.polys.insert(path, poly.clone());
                 poly
             }
         };
+        self.count_triangles(a.stmt, poly.triangle_count())?;
         let name = format!("mesh {}", self.toks[tok].text);
         self.add_shape(a.stmt, name, Arc::new(Mesh::default()), false, None)?;
         self.unfinished.push((self.scene.shapes.len() - 1, poly));
@@ -979,7 +1159,12 @@ impl Reader<'_> {
             GenericShape::TaperedCylinder(s) => s.to_bits(),
             _ => 0,
         };
-        let key = (shape.keyword(), taper, self.slices, self.stacks);
+        self.count_triangles(a.stmt, shape.triangle_bound(self.slices, self.stacks))?;
+        let key = (
+            shape.keyword(),
+            taper,
+            shape.tessellation_key(self.slices, self.stacks),
+        );
         let mesh = match self.generic.get(&key) {
             Some(m) => m.clone(),
             None => {
@@ -996,6 +1181,51 @@ impl Reader<'_> {
         };
         let square = matches!(shape, GenericShape::Square).then_some(());
         self.add_shape(a.stmt, name, mesh, shape == GenericShape::Plane, square)
+    }
+
+    /// Adds a shape's triangles to the budget, or refuses the shape.
+    fn count_triangles(&mut self, stmt: usize, triangles: u64) -> Result<()> {
+        let total = self.triangles.saturating_add(triangles);
+        if total > self.limits.triangles {
+            let kw = self.kw(stmt).to_string();
+            return Err(self.error(
+                stmt,
+                format!(
+                    "'{kw}' makes {triangles} triangles, {total} in the scene so far: more than the budget of {} (lower 'tessellation', or raise the budget with --max-triangles)",
+                    self.limits.triangles
+                ),
+                format!("at most {} triangles", self.limits.triangles),
+                format!("{total} triangles"),
+            ));
+        }
+        self.triangles = total;
+        Ok(())
+    }
+
+    /// After the last statement: the depth maps of shadow buffers within
+    /// their budget (reported at the last `shadows` or `shadowBufferSize`).
+    fn check_shadow_maps(&self) -> Result<()> {
+        let settings = &self.scene.settings;
+        if settings.shadows != Shadows::Buffer {
+            return Ok(());
+        }
+        let maps: u64 = self.scene.lights.iter().map(shadow_map_count).sum();
+        let size = u64::from(settings.shadow_buffer_size);
+        let texels = maps * size * size;
+        if texels > self.limits.shadow_texels {
+            let at = self.shadow_stmt.unwrap_or(0);
+            return Err(self.error(
+                at,
+                format!(
+                    "shadow buffers of {size}x{size} for {} lights make {maps} depth maps of {texels} texels in all: more than the budget of {} (lower 'shadowBufferSize' or use fewer lights)",
+                    self.scene.lights.len(),
+                    self.limits.shadow_texels
+                ),
+                format!("at most {} shadow-map texels", self.limits.shadow_texels),
+                format!("{texels} texels"),
+            ));
+        }
+        Ok(())
     }
 
     /// Appends a shape with the current state. `square` asks for Hill's

@@ -29,6 +29,12 @@ fn is_space(b: u8) -> bool {
 
 /// Splits `source` into tokens.
 pub fn tokenize(source: &[u8]) -> Vec<Token> {
+    tokenize_at_most(source, u64::MAX)
+}
+
+/// Splits `source` into tokens, stopping after `max` + 1 of them (so that a
+/// caller can tell that there were more than `max`).
+pub fn tokenize_at_most(source: &[u8], max: u64) -> Vec<Token> {
     let mut tokens = Vec::new();
     let (mut line, mut col) = (1u32, 1u32);
     let mut i = 0;
@@ -57,6 +63,9 @@ pub fn tokenize(source: &[u8]) -> Vec<Token> {
                     }
                     i += 1;
                 }
+            }
+            if tokens.len() as u64 > max {
+                break;
             }
             tokens.push(Token {
                 text: String::from_utf8_lossy(&source[start..i]).into_owned(),

@@ -15,6 +15,7 @@
 
 mod build;
 pub mod lex;
+pub mod limits;
 mod mesh3vn;
 mod obj;
 mod picture;
@@ -24,6 +25,8 @@ pub mod statements;
 use std::path::Path;
 
 use tiler_scene::Scene;
+
+pub use limits::Limits;
 
 /// A secondary location of an error: a `use` that expanded the macro the
 /// error is in, or the first definition of a redefined name.
@@ -58,12 +61,14 @@ pub struct SdlError {
 
 impl SdlError {
     /// An error with only a message (expected/found empty, no notes).
+    /// A word of the message longer than [`limits::QUOTE_CHARS`] is cut.
     pub fn new(file: &str, line: u32, column: u32, message: impl Into<String>) -> SdlError {
+        let message: String = message.into();
         SdlError {
             file: file.into(),
             line,
             column,
-            message: message.into(),
+            message: limits::shorten(&message).into_owned(),
             expected: String::new(),
             found: String::new(),
             source_line: None,
@@ -79,15 +84,18 @@ impl SdlError {
         if let Some(src) = &self.source_line {
             let number = self.line.to_string();
             let pad = " ".repeat(number.len());
-            out.push_str(&format!("{pad} |\n{number} | {src}\n{pad} | "));
+            // A long line is shown as a window around the column.
+            let col = (self.column.saturating_sub(1) as usize).min(src.len());
+            let (shown, before_at) = window(src, col);
+            out.push_str(&format!("{pad} |\n{number} | {shown}\n{pad} | "));
             // keep tabs so that the caret lines up under the same tab stops
-            let before: String = src
-                .bytes()
-                .take(self.column.saturating_sub(1) as usize)
-                .map(|b| if b == b'\t' { '\t' } else { ' ' })
+            let before: String = shown[..before_at]
+                .chars()
+                .map(|c| if c == '\t' { '\t' } else { ' ' })
                 .collect();
             out.push_str(&before);
-            out.push_str(&"^".repeat(self.width.max(1) as usize));
+            let width = (self.width.max(1) as usize).min(limits::QUOTE_CHARS);
+            out.push_str(&"^".repeat(width));
             out.push('\n');
         }
         for n in &self.notes {
@@ -98,6 +106,38 @@ impl SdlError {
         }
         out
     }
+}
+
+/// The part of `line` to show for a caret at byte `col`: the whole line
+/// when it is short, else about [`limits::QUOTE_CHARS`] bytes either side
+/// with `…` where it was cut; and the byte offset of the column in it.
+fn window(line: &str, col: usize) -> (String, usize) {
+    let reach = limits::QUOTE_CHARS;
+    if line.len() <= 2 * reach {
+        let at = floor_boundary(line, col);
+        return (line.to_string(), at);
+    }
+    let start = floor_boundary(line, col.saturating_sub(reach / 2));
+    let end = floor_boundary(line, (col + reach).min(line.len()));
+    let mut shown = String::new();
+    if start > 0 {
+        shown.push('…');
+    }
+    let at = shown.len() + floor_boundary(line, col) - start;
+    shown.push_str(&line[start..end]);
+    if end < line.len() {
+        shown.push('…');
+    }
+    (shown, at)
+}
+
+/// The largest char boundary of `s` at or before `i`.
+fn floor_boundary(s: &str, mut i: usize) -> usize {
+    i = i.min(s.len());
+    while !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
 }
 
 impl std::fmt::Display for SdlError {
@@ -116,16 +156,23 @@ impl std::fmt::Display for SdlError {
 
 impl std::error::Error for SdlError {}
 
-/// Reads a scene file (and the meshes and pictures it names). Names in
-/// messages are `path` as given; files are resolved against its folder,
-/// then the working directory.
+/// Reads a scene file (and the meshes and pictures it names) within the
+/// default [`Limits`]. Names in messages are `path` as given; files are
+/// resolved against its folder, then the working directory.
 #[allow(clippy::result_large_err)] // the public API: one error per read
 pub fn load_file(path: &Path) -> Result<Scene, SdlError> {
+    load_file_with(path, &Limits::default())
+}
+
+/// As [`load_file`], within `limits`. The scene file may be a pipe or a
+/// device (read up to the budget of file bytes), not a directory.
+#[allow(clippy::result_large_err)]
+pub fn load_file_with(path: &Path, limits: &Limits) -> Result<Scene, SdlError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| {
-        let mut err = SdlError::new(&name, 0, 0, format!("cannot open scene file: {e}"));
+    let bytes = limits::read_bounded(path, limits.file_bytes, false).map_err(|why| {
+        let mut err = SdlError::new(&name, 0, 0, format!("cannot open scene file: {why}"));
         err.expected = "a readable scene file".into();
-        err.found = e.to_string();
+        err.found = why;
         err
     })?;
     let base = path.parent().unwrap_or(Path::new(""));
@@ -133,7 +180,7 @@ pub fn load_file(path: &Path) -> Result<Scene, SdlError> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    build::read_scene(&bytes, &name, &stem, base).map_err(|e| *e)
+    build::read_scene(&bytes, &name, &stem, base, limits).map_err(|e| *e)
 }
 
 /// Reads a scene from text; `name` is used in messages, files are resolved
@@ -146,11 +193,22 @@ pub fn parse_str(source: &str, name: &str, base_dir: &Path) -> Result<Scene, Sdl
 /// As [`parse_str`], for text that need not be UTF-8.
 #[allow(clippy::result_large_err)]
 pub fn parse_bytes(source: &[u8], name: &str, base_dir: &Path) -> Result<Scene, SdlError> {
+    parse_bytes_with(source, name, base_dir, &Limits::default())
+}
+
+/// As [`parse_bytes`], within `limits`.
+#[allow(clippy::result_large_err)]
+pub fn parse_bytes_with(
+    source: &[u8],
+    name: &str,
+    base_dir: &Path,
+    limits: &Limits,
+) -> Result<Scene, SdlError> {
     let stem = Path::new(name)
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| name.to_string());
-    build::read_scene(source, name, &stem, base_dir).map_err(|e| *e)
+    build::read_scene(source, name, &stem, base_dir, limits).map_err(|e| *e)
 }
 
 #[cfg(test)]

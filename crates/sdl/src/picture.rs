@@ -10,21 +10,50 @@ use std::path::Path;
 
 use tiler_scene::Image;
 
-/// Reads the picture at `path`; `name` is what the scene called it.
-pub fn load_picture(path: &Path, name: &str) -> Result<Image, String> {
-    let reader = image::ImageReader::open(path)
-        .map_err(|e| e.to_string())?
+use crate::limits::describe_io_error;
+
+/// Reads the picture at `path`; `name` is what the scene called it. Its
+/// size is read from the header and checked before it is decoded: at most
+/// `max_texels` texels, and not empty.
+pub fn load_picture(path: &Path, name: &str, max_texels: u64) -> Result<Image, String> {
+    use image::ImageDecoder;
+    let mut reader = image::ImageReader::open(path)
+        .map_err(|e| describe_io_error(&e))?
         .with_guessed_format()
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| describe_io_error(&e))?;
+    let mut limits = image::Limits::default();
+    // the decoded picture (up to 16-bit RGBA) and its conversion
+    limits.max_alloc = Some(max_texels.saturating_mul(8).saturating_add(1 << 20));
+    reader.limits(limits);
     let is_bmp = reader.format() == Some(image::ImageFormat::Bmp);
-    let picture = reader.decode().map_err(|e| e.to_string())?;
-    Ok(from_dynamic(&picture, is_bmp, name))
+    let decoder = reader.into_decoder().map_err(|e| e.to_string())?;
+    let (w, h) = decoder.dimensions();
+    if w == 0 || h == 0 {
+        return Err(format!(
+            "the picture is {w}x{h}: a texture needs at least one texel"
+        ));
+    }
+    let texels = u64::from(w) * u64::from(h);
+    if texels > max_texels {
+        return Err(format!(
+            "the picture is {w}x{h} = {texels} texels, more than the {max_texels} left of the budget of texels of a scene's pictures"
+        ));
+    }
+    let picture = image::DynamicImage::from_decoder(decoder).map_err(|e| e.to_string())?;
+    from_dynamic(&picture, is_bmp, name)
 }
 
-fn from_dynamic(picture: &image::DynamicImage, ignore_alpha: bool, name: &str) -> Image {
+fn from_dynamic(
+    picture: &image::DynamicImage,
+    ignore_alpha: bool,
+    name: &str,
+) -> Result<Image, String> {
     let rgba = picture.to_rgba16();
     let (w, h) = rgba.dimensions();
-    let mut texels = Vec::with_capacity(w as usize * h as usize);
+    let mut texels = Vec::new();
+    texels
+        .try_reserve_exact(w as usize * h as usize)
+        .map_err(|_| format!("cannot allocate the {w}x{h} texels"))?;
     for j in 0..h {
         for i in 0..w {
             let p = rgba.get_pixel(i, h - 1 - j).0;
@@ -37,12 +66,12 @@ fn from_dynamic(picture: &image::DynamicImage, ignore_alpha: bool, name: &str) -
             texels.push([c(p[0]), c(p[1]), c(p[2])]);
         }
     }
-    Image {
+    Ok(Image {
         width: w,
         height: h,
         texels,
         name: name.to_string(),
-    }
+    })
 }
 
 #[cfg(test)]
@@ -56,7 +85,7 @@ mod tests {
         im.put_pixel(1, 0, image::Rgba([200, 100, 50, 128]));
         im.put_pixel(0, 1, image::Rgba([0, 0, 255, 255])); // bottom left
         im.put_pixel(1, 1, image::Rgba([10, 20, 30, 0]));
-        let out = from_dynamic(&image::DynamicImage::ImageRgba8(im), false, "x");
+        let out = from_dynamic(&image::DynamicImage::ImageRgba8(im), false, "x").unwrap();
         assert_eq!(out.texel(0, 0), [0, 0, 255]);
         assert_eq!(out.texel(1, 0), [0, 0, 0]);
         assert_eq!(out.texel(0, 1), [255, 0, 0]);
@@ -67,11 +96,11 @@ mod tests {
     #[test]
     fn gray_and_16_bit_pictures() {
         let g = image::GrayImage::from_raw(1, 1, vec![77]).unwrap();
-        let out = from_dynamic(&image::DynamicImage::ImageLuma8(g), false, "g");
+        let out = from_dynamic(&image::DynamicImage::ImageLuma8(g), false, "g").unwrap();
         assert_eq!(out.texels, vec![[77, 77, 77]]);
         let mut w = image::ImageBuffer::<image::Rgb<u16>, Vec<u16>>::new(1, 1);
         w.put_pixel(0, 0, image::Rgb([65535, 32768, 257]));
-        let out = from_dynamic(&image::DynamicImage::ImageRgb16(w), false, "w");
+        let out = from_dynamic(&image::DynamicImage::ImageRgb16(w), false, "w").unwrap();
         assert_eq!(out.texels, vec![[255, 128, 1]]);
     }
 
@@ -81,13 +110,13 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let p = dir.join("t.ppm");
         std::fs::write(&p, b"P3\n2 1\n255\n255 0 0  0 255 0\n").unwrap();
-        let out = load_picture(&p, "t.ppm").unwrap();
+        let out = load_picture(&p, "t.ppm", 100).unwrap();
         assert_eq!((out.width, out.height), (2, 1));
         assert_eq!(out.texels, vec![[255, 0, 0], [0, 255, 0]]);
         let bad = dir.join("bad.png");
         std::fs::write(&bad, b"not a picture").unwrap();
-        assert!(load_picture(&bad, "bad.png").is_err());
-        assert!(load_picture(&dir.join("missing.png"), "missing.png").is_err());
+        assert!(load_picture(&bad, "bad.png", 100).is_err());
+        assert!(load_picture(&dir.join("missing.png"), "missing.png", 100).is_err());
         std::fs::remove_dir_all(&dir).ok();
     }
 }

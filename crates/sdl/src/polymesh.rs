@@ -50,6 +50,11 @@ pub fn newell(positions: &[Vec3], face: &[Corner]) -> DVec3 {
 }
 
 impl PolyMesh {
+    /// The triangles of its fans: Σ (corners − 2).
+    pub fn triangle_count(&self) -> u64 {
+        self.faces.iter().map(|f| f.len() as u64 - 2).sum()
+    }
+
     /// Whether some corner has no normal.
     pub fn missing_normals(&self) -> bool {
         self.faces.iter().flatten().any(|c| c.n.is_none())

@@ -119,6 +119,7 @@ pub struct Statement {
     pub usage: &'static str,
 }
 
+use std::collections::HashMap;
 use Arg::{Bool as B, Name as S, Num as F};
 
 const fn st(keyword: &'static str, op: Op, args: &'static [Arg], usage: &'static str) -> Statement {
@@ -316,7 +317,12 @@ pub const STATEMENTS: &[Statement] = &[
 
 /// The statement spelled exactly `word`.
 pub fn lookup(word: &str) -> Option<&'static Statement> {
-    STATEMENTS.iter().find(|s| s.keyword == word)
+    static BY_KEYWORD: std::sync::OnceLock<HashMap<&'static str, &'static Statement>> =
+        std::sync::OnceLock::new();
+    BY_KEYWORD
+        .get_or_init(|| STATEMENTS.iter().map(|s| (s.keyword, s)).collect())
+        .get(word)
+        .copied()
 }
 
 /// The nearest statement keyword to `word`, if any is near.
@@ -374,6 +380,11 @@ pub fn nearest_word<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
     let limit = (len / 3).max(1);
     let mut best: Option<(&'a str, usize)> = None;
     for c in candidates {
+        // The distance is at least the difference of the lengths: a huge
+        // word is never compared letter by letter.
+        if c.chars().count().abs_diff(len) > limit {
+            continue;
+        }
         let d = edit_distance(word, c);
         if d <= limit && best.is_none_or(|(_, bd)| d < bd) {
             best = Some((c, d));

@@ -65,6 +65,50 @@ impl GenericShape {
     }
 }
 
+impl GenericShape {
+    /// The tessellation this shape really uses at `tessellation slices
+    /// stacks`: (slices, stacks) after clamping for the curved shapes, the
+    /// teapot's patch grid k = max(2, slices/4) alone (it ignores stacks),
+    /// (0, 0) for the shapes that ignore both. Two statements with the same
+    /// key make the same mesh, so it keys the reader's mesh cache.
+    pub fn tessellation_key(&self, slices: u32, stacks: u32) -> (u32, u32) {
+        let slices = slices.clamp(3, 4096);
+        let stacks = stacks.clamp(2, 4096);
+        match self {
+            GenericShape::Sphere
+            | GenericShape::Cylinder
+            | GenericShape::Cone
+            | GenericShape::TaperedCylinder(_)
+            | GenericShape::Torus => (slices, stacks),
+            GenericShape::Teapot => ((slices / 4).max(2), 0),
+            _ => (0, 0),
+        }
+    }
+
+    /// An upper bound of the triangles [`tessellate`] makes at `slices` ×
+    /// `stacks`, computed without tessellating (exact but for the
+    /// degenerate triangles that are dropped), so that a scene's triangle
+    /// budget is checked before a byte is allocated.
+    pub fn triangle_bound(&self, slices: u32, stacks: u32) -> u64 {
+        let (a, b) = self.tessellation_key(slices, stacks);
+        let (a, b) = (u64::from(a), u64::from(b));
+        match self {
+            GenericShape::Sphere | GenericShape::Torus => 2 * a * b,
+            // the wall, the base disk and the cap disk
+            GenericShape::Cylinder | GenericShape::Cone | GenericShape::TaperedCylinder(_) => {
+                2 * a * b + 2 * a
+            }
+            // 32 patches of k × k cells, two triangles each
+            GenericShape::Teapot => 64 * a * a,
+            GenericShape::Cube => 12,
+            GenericShape::Square => 2,
+            GenericShape::Plane => 4,
+            // the faceted solids are small and fixed: a generous bound
+            _ => 256,
+        }
+    }
+}
+
 /// Tessellates `shape` at `slices` × `stacks` (clamped to 3..=4096 and
 /// 2..=4096; only the curved shapes use them, the teapot only slices).
 pub fn tessellate(shape: GenericShape, slices: u32, stacks: u32) -> Mesh {

@@ -318,3 +318,52 @@ fn meshes_are_bit_identical_to_glrefs() {
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
+
+#[test]
+fn triangle_bounds_hold_and_are_tight() {
+    for shape in ALL {
+        for (slices, stacks) in TESSELLATIONS.into_iter().chain([(100, 50), (5000, 1)]) {
+            let got = tessellate(shape, slices, stacks).triangle_count() as u64;
+            let bound = shape.triangle_bound(slices, stacks);
+            assert!(
+                got <= bound,
+                "{shape:?} at {slices} {stacks}: {got} > {bound}"
+            );
+            // only the dropped degenerate triangles (poles, apex, teapot lid) differ
+            let slack = 4 * u64::from(slices.clamp(3, 4096)) + 256;
+            assert!(
+                bound <= got + slack,
+                "{shape:?} at {slices} {stacks}: {bound} ≫ {got}"
+            );
+        }
+    }
+    // counted without tessellating: the largest teapot is 64·1024² triangles
+    assert_eq!(GenericShape::Teapot.triangle_bound(4096, 2), 64 << 20);
+}
+
+#[test]
+fn the_tessellation_key_names_what_the_shape_uses() {
+    for shape in ALL {
+        for (a, b) in [
+            ((32, 16), (32, 3)),
+            ((32, 16), (33, 16)),
+            ((12, 9), (13, 2)),
+        ] {
+            if shape.tessellation_key(a.0, a.1) == shape.tessellation_key(b.0, b.1) {
+                assert_eq!(
+                    tessellate(shape, a.0, a.1),
+                    tessellate(shape, b.0, b.1),
+                    "{shape:?}"
+                );
+            }
+        }
+    }
+    // the teapot ignores stacks
+    let t = GenericShape::Teapot;
+    assert_eq!(t.tessellation_key(32, 2), t.tessellation_key(32, 4096));
+    assert_ne!(t.tessellation_key(32, 2), t.tessellation_key(64, 2));
+    assert_eq!(
+        GenericShape::Cube.tessellation_key(3, 2),
+        GenericShape::Cube.tessellation_key(99, 99)
+    );
+}
