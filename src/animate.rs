@@ -64,11 +64,15 @@ pub struct FrameRange {
     pub last: usize,
 }
 
+/// The slowest frame rate: one frame in 100 s (a GIF frame lasts at most
+/// 655.35 s).
+pub const MIN_FPS: f64 = 0.01;
+
 fn parse_fps(text: &str) -> Result<f64, String> {
     match text.trim().parse::<f64>() {
-        Ok(f) if f.is_finite() && f > 0.0 && f <= 1000.0 => Ok(f),
+        Ok(f) if f.is_finite() && (MIN_FPS..=1000.0).contains(&f) => Ok(f),
         _ => Err(format!(
-            "expected frames per second above 0, at most 1000, found '{text}'"
+            "expected frames per second from {MIN_FPS} to 1000, found '{text}'"
         )),
     }
 }
@@ -114,13 +118,15 @@ impl Sink {
             return Ok(Sink::Gif(out.to_path_buf()));
         }
         if output::Format::from_path(out).is_none() {
-            bail!("'{text}' must be a frame pattern ending in .png or .ppm (frames/%04d.png) or a .gif");
+            return output::usage(format!("'{text}' must be a frame pattern ending in .png or .ppm (frames/%04d.png) or a .gif"));
         }
         // Check the pattern once: exactly one frame number.
         let a = frame_name(&text, 0)?;
         let b = frame_name(&text, 1)?;
         if a == b {
-            bail!("'{text}' has no frame number: write %d or %04d where it goes (frames/%04d.png)");
+            return output::usage(format!(
+                "'{text}' has no frame number: write %d or %04d where it goes (frames/%04d.png)"
+            ));
         }
         Ok(Sink::Pattern(text))
     }
@@ -148,7 +154,9 @@ pub fn frame_name(pattern: &str, frame: usize) -> Result<String> {
             chars.next();
         }
         if chars.next() != Some('d') || used || width.len() > 2 {
-            bail!("'{pattern}': a frame pattern takes one %d or %0Nd (such as frames/%04d.png)");
+            return output::usage(format!(
+                "'{pattern}': a frame pattern takes one %d or %0Nd (such as frames/%04d.png)"
+            ));
         }
         used = true;
         // As printf: %04d pads with zeros, %4d with spaces.
@@ -197,8 +205,16 @@ fn load_scene(path: Option<&Path>) -> Result<Scene> {
 
 /// Reads a camera path file.
 pub fn load_path(path: &Path) -> Result<CameraPath> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read the camera path '{}'", path.display()))?;
+    // A camera path is a few lines a key: bounded like a scene file.
+    let max = tiler_sdl::Limits::default().file_bytes;
+    let bytes = tiler_sdl::limits::read_bounded(path, max, false)
+        .map_err(|why| anyhow!("cannot read the camera path '{}': {why}", path.display()))?;
+    let text = String::from_utf8(bytes).map_err(|_| {
+        anyhow!(
+            "cannot read the camera path '{}': it is not UTF-8 text",
+            path.display()
+        )
+    })?;
     CameraPath::parse(&text).map_err(|e| match e.line {
         0 => anyhow!("{}: {}", path.display(), e.message),
         n => anyhow!("{}:{n}: {}", path.display(), e.message),
@@ -213,6 +229,8 @@ pub fn run(args: AnimateArgs) -> Result<()> {
         None => None,
     };
     let scene = load_scene(args.scene.as_deref())?;
+    let mut inputs: Vec<PathBuf> = args.scene.iter().chain(&args.path).cloned().collect();
+    inputs.extend(scene.files_read.iter().cloned());
     let threads = args.threads.unwrap_or_else(crate::cli::default_threads);
     let options = RenderOptions {
         width: args.size.width,
@@ -240,12 +258,21 @@ pub fn run(args: AnimateArgs) -> Result<()> {
         last: count - 1,
     });
     if range.last >= count {
-        bail!(
+        return output::usage(format!(
             "--frames {}..{} is outside the animation's {count} frames (0..{})",
             range.first,
             range.last,
             count - 1
-        );
+        ));
+    }
+    // No frame may be written over a file this command reads.
+    match &sink {
+        Sink::Pattern(pattern) => {
+            for k in range.first..=range.last {
+                output::check_not_input(Path::new(&frame_name(pattern, k)?), &inputs)?;
+            }
+        }
+        Sink::Gif(out) => output::check_not_input(out, &inputs)?,
     }
 
     let todo = (range.last - range.first + 1) as u64;
@@ -273,10 +300,6 @@ pub fn run(args: AnimateArgs) -> Result<()> {
             for k in range.first..=range.last {
                 let picture = render(k)?;
                 let name = PathBuf::from(frame_name(pattern, k)?);
-                if let Some(dir) = name.parent().filter(|d| !d.as_os_str().is_empty()) {
-                    std::fs::create_dir_all(dir)
-                        .with_context(|| format!("cannot create the folder '{}'", dir.display()))?;
-                }
                 output::write_picture(&name, &picture)?;
                 bar.inc(1);
             }
@@ -294,11 +317,7 @@ pub fn run(args: AnimateArgs) -> Result<()> {
                 bar.inc(1);
             }
             let bytes = gif.finish()?;
-            if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-                std::fs::create_dir_all(dir)
-                    .with_context(|| format!("cannot create the folder '{}'", dir.display()))?;
-            }
-            output::write_atomically(out, &bytes)?;
+            output::write_bytes(out, &bytes)?;
             bar.finish_and_clear();
             println!("wrote {todo} frames to {}", out.display());
         }
@@ -320,7 +339,7 @@ impl GifWriter {
     fn new(size: Size, fps: f64) -> Result<GifWriter> {
         let (width, height) = match (u16::try_from(size.width), u16::try_from(size.height)) {
             (Ok(w), Ok(h)) => (w, h),
-            _ => bail!("a GIF is at most 65535 pixels a side"),
+            _ => return output::usage("a GIF is at most 65535 pixels a side (--size)"),
         };
         let mut encoder =
             gif::Encoder::new(Vec::new(), width, height, &[]).context("cannot start the GIF")?;

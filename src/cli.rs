@@ -2,7 +2,9 @@
 //!
 //! Exit codes: 0 success, 1 a scene or render error (the message names
 //! file, line and column), 2 a usage error (clap's own code, kept for the
-//! checks made here: size, thread count, output extension).
+//! checks made here and in every command: size, thread count, output
+//! extension, an output that is an input; `output::UsageError`), 130
+//! interrupted by SIGINT or SIGTERM.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -79,7 +81,8 @@ fn parse_pixel(text: &str) -> Result<(u32, u32), String> {
 pub struct RenderArgs {
     /// The scene file (.sdl or .dat); without it, the built-in lit teapot.
     pub scene: Option<PathBuf>,
-    /// The picture to write: .png or .ppm [default: the scene's stem + .png].
+    /// The picture to write: .png or .ppm, a device or FIFO, or - for
+    /// standard output (PNG) [default: the scene's stem + .png].
     #[arg(short, long, value_name = "OUT", value_parser = parse_output)]
     pub output: Option<PathBuf>,
     /// Picture size, WIDTHxHEIGHT (1 to 16384 a side).
@@ -158,11 +161,9 @@ fn parse_frames(text: &str) -> Result<usize, String> {
 
 fn parse_output(text: &str) -> Result<PathBuf, String> {
     let path = PathBuf::from(text);
-    match output::Format::from_path(&path) {
-        Some(_) => Ok(path),
-        None => Err(format!(
-            "'{text}' must end in .png or .ppm (the extension chooses the format)"
-        )),
+    match output::check_output(&path, &[]) {
+        Ok(_) => Ok(path),
+        Err(e) => Err(e.to_string()),
     }
 }
 
@@ -188,6 +189,7 @@ impl From<anyhow::Error> for Failure {
 
 /// Parses the command line, runs the command and maps errors to exit codes.
 pub fn run() -> ExitCode {
+    output::install_signal_handler();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(err) => {
@@ -212,7 +214,11 @@ pub fn run() -> ExitCode {
         }
         Err(Failure::Other(err)) => {
             eprintln!("tiler: error: {err:#}");
-            ExitCode::from(1)
+            if err.downcast_ref::<output::UsageError>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
         }
     }
 }
@@ -260,7 +266,10 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(args.scene.as_deref()));
+    let scene_file: Vec<PathBuf> = args.scene.iter().cloned().collect();
+    output::check_output(&out, &scene_file)?;
     let scene = load_scene(args.scene.as_deref())?;
+    output::check_not_input(&out, &scene.files_read)?;
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
@@ -274,6 +283,17 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
 }
 
 fn probe(args: ProbeArgs) -> Result<(), Failure> {
+    let (x, y) = args.pixel;
+    if x >= args.size.width || y >= args.size.height {
+        let message = format!(
+            "--pixel {x},{y} is outside the {}x{} picture (X from 0 to {}, Y from 0 to {})",
+            args.size.width,
+            args.size.height,
+            args.size.width - 1,
+            args.size.height - 1
+        );
+        return Err(Failure::Other(output::UsageError(message).into()));
+    }
     let scene = load_scene(args.scene.as_deref())?;
     let options = RenderOptions {
         width: args.size.width,
@@ -283,7 +303,6 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
     let renderer = Renderer::new(&scene, options)
         .map_err(|e| anyhow!(e))
         .context("cannot prepare the scene")?;
-    let (x, y) = args.pixel;
     let report = renderer
         .probe(&renderer.scene_camera(), x, y)
         .map_err(|e| anyhow!(e))
@@ -426,6 +445,8 @@ mod tests {
         assert!(parse_output("a.PPM").is_ok());
         assert!(parse_output("a.jpg").is_err());
         assert!(parse_output("a").is_err());
+        assert!(parse_output("-").is_ok());
+        assert!(parse_output("/dev/null").is_ok());
         assert_eq!(default_output(None), PathBuf::from("teapot.png"));
         assert_eq!(
             default_output(Some(Path::new("dir/room.dat"))),

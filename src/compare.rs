@@ -30,7 +30,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, Context, Result};
 use clap::Args;
 use tiler_render::{Picture, RenderOptions, Renderer};
 
@@ -88,6 +88,10 @@ const SCENE_WIDE: &[&str] = &[
 /// Most cells in one grid.
 const MAX_CELLS: usize = 64;
 
+/// The most bytes of one grid picture (RGB): 1 GiB, e.g. 64 cells of
+/// 2048x2048. Checked before the first cell is rendered.
+pub const MAX_GRID_BYTES: u64 = 1 << 30;
+
 pub fn parse_vary(text: &str) -> Result<Vary, String> {
     let (name, values) = text.split_once('=').ok_or_else(|| {
         format!("expected STATEMENT=V1,V2,… such as shading=flat,phong, found '{text}'")
@@ -104,10 +108,59 @@ pub fn parse_vary(text: &str) -> Result<Vary, String> {
     if values.iter().any(|v| v.is_empty()) {
         return Err(format!("--vary {name}: an empty value in '{text}'"));
     }
+    for v in &values {
+        check_value(name, v)?;
+    }
     Ok(Vary {
         statement: name.to_string(),
         values,
     })
+}
+
+/// A value must be arguments (and, after them, whole statements), never
+/// SDL structure: no `{`, `}` (it would open or close a definition
+/// around the rest of the scene) nor `!` (it would comment the rest of its
+/// line out). For a statement of fixed arguments, the words of the value
+/// up to its argument count must be no keywords, and a word after them
+/// must start a statement (`shadows=buffer shadowSoftness 2`); a
+/// `STATEMENT.ARG` takes exactly one word.
+pub fn check_value(name: &str, value: &str) -> Result<(), String> {
+    if let Some(c) = value.chars().find(|c| matches!(c, '{' | '}' | '!')) {
+        return Err(format!(
+            "--vary {name}: the value '{value}' holds '{c}': a value is a statement's arguments, not SDL structure"
+        ));
+    }
+    let text = value_text(value);
+    let words: Vec<&str> = text.split_whitespace().collect();
+    let is_keyword = |w: &str| tiler_sdl::statements::lookup(w).is_some();
+    if let Some((keyword, _)) = name.split_once('.') {
+        if words.len() != 1 || is_keyword(words[0]) {
+            return Err(format!(
+                "--vary {name}: the value '{value}' must be one argument of '{keyword}'"
+            ));
+        }
+        return Ok(());
+    }
+    let Some(st) = tiler_sdl::statements::lookup(name) else {
+        return Ok(()); // a macro: its body may be any statements
+    };
+    let Some(args) = st.args else {
+        return Ok(()); // arguments of their own form (texture, parameters)
+    };
+    let n = args.len();
+    let bad = || {
+        format!(
+            "--vary {name}: the value '{value}' must be the {n} argument(s) of '{name} {}'",
+            st.usage
+        )
+    };
+    if words.len() < n || words[..n].iter().any(|w| is_keyword(w)) {
+        return Err(bad());
+    }
+    if words.len() > n && !is_keyword(words[n]) {
+        return Err(bad());
+    }
+    Ok(())
 }
 
 /// A value as SDL text: `8x4` → `8 4` (an `x` between numbers).
@@ -159,17 +212,20 @@ pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
     let word = |k: usize| &src[w[k].0..w[k].1];
     // STATEMENT.ARG: that argument of every such statement.
     if let Some((keyword, arg)) = statement.split_once('.') {
-        let st = tiler_sdl::statements::lookup(keyword)
-            .ok_or_else(|| anyhow!("--vary {statement}: '{keyword}' is not a statement"))?;
+        let st = tiler_sdl::statements::lookup(keyword).ok_or_else(|| {
+            output::UsageError(format!(
+                "--vary {statement}: '{keyword}' is not a statement"
+            ))
+        })?;
         let names: Vec<&str> = st.usage.split_whitespace().collect();
         let index = match arg.parse::<usize>() {
             Ok(n) if (1..=names.len()).contains(&n) => n,
             _ => {
                 1 + names.iter().position(|n| *n == arg).ok_or_else(|| {
-                    anyhow!(
+                    output::UsageError(format!(
                         "--vary {statement}: '{keyword} {}' has no argument '{arg}'",
                         st.usage
-                    )
+                    ))
                 })?
             }
         };
@@ -187,7 +243,9 @@ pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
             }
         }
         if !found {
-            bail!("--vary {statement}: the scene has no '{keyword}' statement");
+            return output::usage(format!(
+                "--vary {statement}: the scene has no '{keyword}' statement"
+            ));
         }
         out.push_str(&src[last..]);
         return Ok(out);
@@ -206,10 +264,10 @@ pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
         return Ok(format!("{src}\n{statement} {value}\n"));
     }
     if (0..w.len()).any(|k| word(k) == statement) {
-        bail!(
+        return output::usage(format!(
             "the scene sets '{statement}' itself: a current-state statement is varied by putting it \
              first, and the scene's own would override it (define a macro and vary that instead)"
-        );
+        ));
     }
     Ok(format!("{statement} {value} {src}"))
 }
@@ -225,7 +283,7 @@ pub fn cells(src: &str, vary: &[Vary]) -> Result<(usize, usize, Vec<Cell>)> {
     let (rows, cols): (&Vary, Option<&Vary>) = match vary {
         [a] => (a, None),
         [a, b] => (a, Some(b)),
-        _ => bail!("give one or two --vary options (rows, then columns)"),
+        _ => return output::usage("give one or two --vary options (rows, then columns)"),
     };
     let mut out = Vec::new();
     let ncols = cols.map_or(1, |c| c.values.len());
@@ -250,7 +308,7 @@ pub fn cells(src: &str, vary: &[Vary]) -> Result<(usize, usize, Vec<Cell>)> {
         (rows.values.len(), ncols)
     };
     if out.len() > MAX_CELLS {
-        bail!("{} cells: at most {MAX_CELLS}", out.len());
+        return output::usage(format!("{} cells: at most {MAX_CELLS}", out.len()));
     }
     Ok((nrows, ncols, out))
 }
@@ -269,20 +327,36 @@ pub fn caption_height(width: u32) -> u32 {
     font::GLYPH_H * s + 6 * s
 }
 
+/// The grid's size in pixels for `cells` cells of `w` × `h`, `cols` a
+/// row, or a usage error when its picture would be more than
+/// [`MAX_GRID_BYTES`] (computed in u64: nothing wraps).
+pub fn grid_size(cells: usize, cols: usize, w: u32, h: u32) -> Result<(u32, u32)> {
+    let rows = cells.div_ceil(cols.max(1)) as u64;
+    let gw = u64::from(w) * cols as u64;
+    let gh = (u64::from(h) + u64::from(caption_height(w))) * rows;
+    let bytes = gw * gh * 3;
+    if bytes > MAX_GRID_BYTES || gw > u64::from(u32::MAX) || gh > u64::from(u32::MAX) {
+        return output::usage(format!(
+            "{cells} cells of {w}x{h} make a grid of {gw}x{gh} pixels ({bytes} bytes): more than the {MAX_GRID_BYTES} bytes of a grid (a smaller --size or fewer values)"
+        ));
+    }
+    Ok((gw as u32, gh as u32))
+}
+
 /// Lays the pictures out, `cols` a row, each with its caption under it.
-pub fn grid(pictures: &[(Picture, String)], cols: usize) -> Picture {
+pub fn grid(pictures: &[(Picture, String)], cols: usize) -> Result<Picture> {
     let (w, h) = (pictures[0].0.width, pictures[0].0.height);
     let cap = caption_height(w);
     let scale = caption_scale(w);
-    let rows = pictures.len().div_ceil(cols);
-    let (gw, gh) = (w * cols as u32, (h + cap) * rows as u32);
-    let mut rgb = vec![255u8; (gw * gh * 3) as usize];
+    let (gw, gh) = grid_size(pictures.len(), cols, w, h)?;
+    let mut rgb = vec![255u8; gw as usize * gh as usize * 3];
     for (k, (p, caption)) in pictures.iter().enumerate() {
         let (cx, cy) = ((k % cols) as u32 * w, (k / cols) as u32 * (h + cap));
+        let row = w as usize * 3;
         for y in 0..h {
-            let s = (y * w * 3) as usize;
-            let d = (((cy + y) * gw + cx) * 3) as usize;
-            rgb[d..d + (w * 3) as usize].copy_from_slice(&p.rgb[s..s + (w * 3) as usize]);
+            let s = y as usize * row;
+            let d = ((cy + y) as usize * gw as usize + cx as usize) * 3;
+            rgb[d..d + row].copy_from_slice(&p.rgb[s..s + row]);
         }
         // The caption, centered, cut to the cell's width.
         let room = (w.saturating_sub(2 * scale) / (font::ADVANCE * scale)) as usize;
@@ -293,16 +367,18 @@ pub fn grid(pictures: &[(Picture, String)], cols: usize) -> Picture {
         // Clip the text to its own cell by drawing into the grid row only.
         font::draw_text(&mut rgb, gw, gh, (tx, ty), &text, scale, [0, 0, 0]);
     }
-    Picture {
+    Ok(Picture {
         width: gw,
         height: gh,
         rgb,
-    }
+    })
 }
 
 pub fn run(args: CompareArgs) -> Result<()> {
-    let src = std::fs::read(&args.scene)
-        .with_context(|| format!("cannot read {}", args.scene.display()))?;
+    output::check_output(&args.output, std::slice::from_ref(&args.scene))?;
+    let max = tiler_sdl::Limits::default().file_bytes;
+    let src = tiler_sdl::limits::read_bounded(&args.scene, max, false)
+        .map_err(|why| anyhow!("cannot read {}: {why}", args.scene.display()))?;
     let src = String::from_utf8_lossy(&src).into_owned();
     let base = args
         .scene
@@ -311,6 +387,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
         .unwrap_or_else(|| PathBuf::from("."));
     let name = args.scene.display().to_string();
     let (_, cols, cells) = cells(&src, &args.vary)?;
+    grid_size(cells.len(), cols, args.size.width, args.size.height)?;
     let threads = args.threads.unwrap_or_else(crate::cli::default_threads);
     let options = RenderOptions {
         width: args.size.width,
@@ -321,6 +398,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
     for cell in cells {
         let scene = tiler_sdl::parse_str(&cell.text, &name, &base)
             .map_err(|e| anyhow!("{}\n(with {})", e.render().trim_end(), cell.caption))?;
+        output::check_not_input(&args.output, &scene.files_read)?;
         let renderer = Renderer::new(&scene, options).map_err(|e| anyhow!(e))?;
         let picture = renderer
             .render(&renderer.scene_camera())
@@ -328,7 +406,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
             .with_context(|| format!("cannot render {}", cell.caption))?;
         pictures.push((picture, cell.caption));
     }
-    output::write_picture(&args.output, &grid(&pictures, cols))
+    output::write_picture(&args.output, &grid(&pictures, cols)?)
 }
 
 #[cfg(test)]

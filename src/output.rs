@@ -1,17 +1,155 @@
-//! Pictures to files: PNG (8-bit RGB, through the `png` crate) or binary
+//! Where pictures go, the one module `render`, `animate`, `compare` and
+//! `view` write through: PNG (8-bit RGB, through the `png` crate) or binary
 //! PPM (P6, written by hand), chosen by the file name's extension.
 //!
-//! The picture is encoded in memory, written to a temporary file in the
-//! destination's folder and renamed over the destination, so that an error
-//! never leaves a half-written picture behind (a rename within one file
-//! system is atomic).
+//! Rules (README, "The command line"):
+//! - a regular file (or a name that does not exist yet) is written to a
+//!   temporary file in the destination's folder and renamed over it (a
+//!   rename within one file system is atomic), so that an error never
+//!   leaves a half-written picture; the temporary is removed on an error
+//!   and on SIGINT or SIGTERM ([`install_signal_handler`]: exit 130);
+//! - a destination that exists and is not a regular file — a character
+//!   device such as `/dev/null`, a FIFO — is written directly, never
+//!   replaced; `-` is standard output (PNG);
+//! - the output is never a file the command read (the scene, a mesh or a
+//!   picture it names, a camera path): a usage error, exit 2;
+//! - folders are created; an extension other than `.png` / `.ppm` (for a
+//!   regular file) is a usage error.
+//!
+//! Rejected: writing in place with `O_TRUNC` (a crash leaves half a
+//! picture) and `O_TMPFILE` + `linkat` (Linux-only, and not on every
+//! file system).
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use anyhow::{bail, Context, Result};
 use tiler_render::Picture;
+
+/// A usage error (exit code 2): an option that cannot be carried out as
+/// given. Raised anywhere as `anyhow::Error`, found by `cli::run`.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// `Err(UsageError)` as an `anyhow::Error`.
+pub fn usage<T>(message: impl Into<String>) -> Result<T> {
+    Err(UsageError(message.into()).into())
+}
+
+/// Temporary files being written, removed by the signal handler.
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// On SIGINT, SIGTERM or SIGHUP: remove the temporary files being written
+/// and exit with 130 (the shell's code for an interrupted command). Called
+/// once by `cli::run`.
+pub fn install_signal_handler() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        if signals.forever().next().is_some() {
+            let pending = PENDING.lock().unwrap_or_else(|e| e.into_inner());
+            for tmp in pending.iter() {
+                let _ = fs::remove_file(tmp);
+            }
+            eprintln!("tiler: interrupted");
+            std::process::exit(130);
+        }
+    });
+}
+
+/// A test hook (docs/reliability.md): with `TILER_TEST_SLOW_WRITE` set, a
+/// write to a temporary file pauses halfway for that many milliseconds, so
+/// that a test can send a real signal while the temporary exists.
+fn test_pause() {
+    if let Some(ms) = std::env::var_os("TILER_TEST_SLOW_WRITE")
+        .and_then(|v| v.to_str().and_then(|s| s.parse::<u64>().ok()))
+    {
+        std::thread::sleep(std::time::Duration::from_millis(ms.min(60_000)));
+    }
+}
+
+/// Where bytes for `path` go.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Destination {
+    /// `-`: standard output.
+    Stdout,
+    /// An existing file that is not a regular file (a device, a FIFO):
+    /// opened for writing as it is.
+    Direct(PathBuf),
+    /// A regular file or a new name: temporary file, then rename.
+    Replace(PathBuf),
+}
+
+impl Destination {
+    pub fn of(path: &Path) -> Destination {
+        if path.as_os_str() == "-" {
+            return Destination::Stdout;
+        }
+        match fs::metadata(path) {
+            Ok(meta) if !meta.is_file() && !meta.is_dir() => Destination::Direct(path.into()),
+            _ => Destination::Replace(path.into()),
+        }
+    }
+}
+
+/// Checks an output path before any work: its format (by extension; a
+/// device, a FIFO or `-` without one is PNG), that it is not a folder and
+/// that it is none of `inputs` (the same file under any name). Usage
+/// errors.
+pub fn check_output(path: &Path, inputs: &[PathBuf]) -> Result<Format> {
+    let destination = Destination::of(path);
+    let format = match (Format::from_path(path), &destination) {
+        (Some(f), _) => f,
+        (None, Destination::Replace(_)) => {
+            return usage(format!(
+                "cannot write '{}': the output must end in .png or .ppm (the extension chooses the format)",
+                path.display()
+            ))
+        }
+        (None, _) => Format::Png,
+    };
+    check_not_input(path, inputs)?;
+    if path.is_dir() {
+        return usage(format!("cannot write '{}': it is a folder", path.display()));
+    }
+    Ok(format)
+}
+
+/// A usage error when `path` is one of `inputs` (compared as files: the
+/// same device and inode, so also through another name or a link).
+pub fn check_not_input(path: &Path, inputs: &[PathBuf]) -> Result<()> {
+    use std::os::unix::fs::MetadataExt;
+    let Ok(out) = fs::metadata(path) else {
+        return Ok(());
+    };
+    if !out.is_file() {
+        return Ok(());
+    }
+    for input in inputs {
+        if let Ok(m) = fs::metadata(input) {
+            if (m.dev(), m.ino()) == (out.dev(), out.ino()) {
+                return usage(format!(
+                    "the output '{}' is '{}', which this command reads: refusing to write over it",
+                    path.display(),
+                    input.display()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
 
 /// The picture formats `tiler` writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,35 +210,81 @@ fn check_size(picture: &Picture) -> Result<()> {
     Ok(())
 }
 
-/// Writes `picture` to `path` in the format its extension names, through a
-/// temporary file in the same folder.
+/// Writes `picture` to `path` in the format its extension names (PNG for
+/// standard output or a device without one), by [`write_bytes`].
 pub fn write_picture(path: &Path, picture: &Picture) -> Result<()> {
-    let bytes = match Format::from_path(path) {
-        Some(Format::Png) => encode_png(picture)?,
-        Some(Format::Ppm) => encode_ppm(picture)?,
-        None => bail!(
-            "cannot write '{}': the output must end in .png or .ppm",
-            path.display()
-        ),
+    let format = match (Format::from_path(path), Destination::of(path)) {
+        (Some(f), _) => f,
+        (None, Destination::Replace(_)) => {
+            return usage(format!(
+                "cannot write '{}': the output must end in .png or .ppm",
+                path.display()
+            ))
+        }
+        (None, _) => Format::Png,
     };
-    write_atomically(path, &bytes)
+    let bytes = match format {
+        Format::Png => encode_png(picture)?,
+        Format::Ppm => encode_ppm(picture)?,
+    };
+    write_bytes(path, &bytes)
 }
 
-/// Writes `bytes` to a temporary file beside `path`, then renames it to `path`.
+/// Writes `bytes` to `path` as its [`Destination`] says, creating its
+/// folder if needed.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
+    match Destination::of(path) {
+        Destination::Stdout => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(bytes)
+                .and_then(|()| out.flush())
+                .context("cannot write the picture to standard output")
+        }
+        Destination::Direct(path) => fs::OpenOptions::new()
+            .write(true)
+            .open(&path)
+            .and_then(|mut f| f.write_all(bytes))
+            .with_context(|| format!("cannot write '{}'", path.display())),
+        Destination::Replace(path) => {
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                fs::create_dir_all(dir)
+                    .with_context(|| format!("cannot create the folder '{}'", dir.display()))?;
+            }
+            write_atomically(&path, bytes)
+        }
+    }
+}
+
+/// Writes `bytes` to a temporary file beside `path`, then renames it to
+/// `path`; the temporary is removed on an error or a signal.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     let tmp = temporary_path(path);
+    PENDING
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .push(tmp.clone());
     let result = (|| -> std::io::Result<()> {
-        let mut file = fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
+        let mut file = fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(true)
+            .open(&tmp)?;
+        let half = bytes.len() / 2;
+        file.write_all(&bytes[..half])?;
+        test_pause();
+        file.write_all(&bytes[half..])?;
         file.sync_all()?;
         drop(file);
         fs::rename(&tmp, path)
     })();
-    if let Err(err) = result {
+    if result.is_err() {
         let _ = fs::remove_file(&tmp);
-        return Err(err).with_context(|| format!("cannot write '{}'", path.display()));
     }
-    Ok(())
+    PENDING
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .retain(|p| p != &tmp);
+    result.with_context(|| format!("cannot write '{}'", path.display()))
 }
 
 /// `DIR/.NAME.PID.tmp` for `DIR/NAME`.

@@ -200,7 +200,8 @@ fn errors_leave_nothing_behind() {
     let scene = scene.to_str().unwrap();
     std::fs::write(dir.join("fly.path"), FLIGHT).unwrap();
     std::fs::write(dir.join("bad.path"), "4 4 4 0 0 0 0 1 0 30\n1 2 3 oops\n").unwrap();
-    let cases: [(&[&str], &str); 4] = [
+    // (arguments, a part of the message, exit code: 2 for a usage error)
+    let cases: [(&[&str], &str, i32); 6] = [
         (
             &[
                 scene,
@@ -216,23 +217,32 @@ fn errors_leave_nothing_behind() {
                 "25..30",
             ],
             "outside",
+            2,
         ),
         (
             &[scene, "--path", "bad.path", "-o", "out/%04d.png"],
             "bad.path:2: expected",
+            1,
         ),
         (
             &[scene, "--path", "missing.path", "-o", "out/%04d.png"],
             "missing.path",
+            1,
         ),
-        (&[scene, "-o", "out/frame.png"], "frame number"),
+        (&[scene, "-o", "out/frame.png"], "frame number", 2),
+        (&[scene, "-o", "out.mp4"], "must be a frame pattern", 2),
+        (
+            &[scene, "--path", "/dev", "-o", "out/%d.png"],
+            "a directory",
+            1,
+        ),
     ];
-    for (args, message) in cases {
+    for (args, message, code) in cases {
         let mut all = vec!["animate"];
         all.extend_from_slice(args);
         let out = tiler(&dir, &all);
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{all:?}: {err}");
+        assert_eq!(out.status.code(), Some(code), "{all:?}: {err}");
         assert!(err.contains(message), "{all:?}: {err}");
         assert!(!dir.join("out").exists(), "{all:?} wrote something");
     }

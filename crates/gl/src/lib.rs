@@ -1290,6 +1290,7 @@ impl Gl {
             },
             lights: self.frame_lights.clone().unwrap_or_default(),
             shapes: self.shapes.clone(),
+            files_read: Vec::new(),
         }
     }
 

@@ -259,6 +259,9 @@ pub struct Scene {
     pub camera: CameraSpec,
     pub lights: Vec<Light>,
     pub shapes: Vec<Shape>,
+    /// The files the scene read besides its own (meshes, pictures), as
+    /// resolved: a command never writes its output over one of them.
+    pub files_read: Vec<std::path::PathBuf>,
 }
 
 impl Scene {

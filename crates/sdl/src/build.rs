@@ -1097,6 +1097,7 @@ impl Reader<'_> {
         })?;
         self.texels += u64::from(image.width) * u64::from(image.height);
         let image = Arc::new(image);
+        self.scene.files_read.push(path.clone());
         self.images.insert(path, image.clone());
         Ok(image)
     }
@@ -1129,6 +1130,7 @@ impl Reader<'_> {
                     parsed.map_err(|why| cannot(crate::limits::shorten(&why).into_owned()))?,
                 );
                 self.file_bytes += bytes.len() as u64;
+                self.scene.files_read.push(path.clone());
                 self.polys.insert(path, poly.clone());
                 poly
             }

@@ -17,9 +17,10 @@ pub struct Token {
 }
 
 impl Token {
-    /// The token's width in bytes as written (at least 1), for carets.
+    /// The token's width in characters as shown (at least 1), for carets:
+    /// a byte that is not UTF-8 shows as one U+FFFD.
     pub fn width(&self) -> u32 {
-        (self.text.len() as u32).max(1)
+        (self.text.chars().count().min(u32::MAX as usize) as u32).max(1)
     }
 }
 
