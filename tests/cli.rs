@@ -190,17 +190,22 @@ fn missing_scene_file_exits_1() {
 #[test]
 fn unwritable_output_exits_1_and_leaves_nothing() {
     let dir = scratch("unwritable");
-    // The output names a folder that does not exist.
-    let out = tiler(
-        &dir,
-        &["render", "--size", "16x16", "-o", "no/such/dir/x.png"],
-    );
+    // Missing folders are created (as `animate` and `compare` do).
+    let out = tiler(&dir, &["render", "--size", "16x16", "-o", "new/dir/x.png"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert!(dir.join("new/dir/x.png").is_file());
+    fs::remove_dir_all(dir.join("new")).unwrap();
+    // The output's folder would be under a regular file: exit 1.
+    fs::write(dir.join("file"), "").unwrap();
+    let out = tiler(&dir, &["render", "--size", "16x16", "-o", "file/x.png"]);
     assert_eq!(code(&out), 1, "{}", stderr(&out));
-    assert!(stderr(&out).contains("x.png"), "{}", stderr(&out));
-    // The output is an existing folder: the rename fails, the temporary goes.
+    assert!(stderr(&out).contains("file"), "{}", stderr(&out));
+    fs::remove_file(dir.join("file")).unwrap();
+    // The output is an existing folder: a usage error, nothing written.
     fs::create_dir(dir.join("taken.png")).unwrap();
     let out = tiler(&dir, &["render", "--size", "16x16", "-o", "taken.png"]);
-    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    assert!(stderr(&out).contains("folder"), "{}", stderr(&out));
     assert_eq!(files_in(&dir), ["taken.png"]);
 }
 
