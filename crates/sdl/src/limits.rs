@@ -39,9 +39,9 @@ impl Default for Limits {
         Limits {
             statements: 10_000_000,
             tokens: 16_000_000,
-            triangles: 40_000_000,
-            texels: 1 << 25,
-            shadow_texels: 1 << 27,
+            triangles: 1 << 25,
+            texels: 1 << 24,
+            shadow_texels: 1 << 26,
             file_bytes: 256 << 20,
         }
     }

@@ -95,7 +95,7 @@ fn triangles_are_counted_before_tessellating() {
     // spheres at its use, by the statements it would run)
     let s = format!("tessellation 64 64\n{}", doubling("sphere", 13));
     let e = error_with(&s, &Limits::default());
-    assert!(e.message.contains("budget of 40000000"), "{e}");
+    assert!(e.message.contains("budget of 33554432"), "{e}");
     assert_eq!((e.line, e.column), (2, 10), "{e}");
     let e = error_with(&doubling("sphere", 40), &Limits::default());
     assert!(e.message.contains("budget"), "{e}");
