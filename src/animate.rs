@@ -206,7 +206,7 @@ fn load_scene(path: Option<&Path>) -> Result<Scene> {
 /// Reads a camera path file.
 pub fn load_path(path: &Path) -> Result<CameraPath> {
     // A camera path is a few lines a key: bounded like a scene file.
-    let max = tiler_sdl::Limits::default().file_bytes;
+    let max = crate::cli::limits().file_bytes;
     let bytes = tiler_sdl::limits::read_bounded(path, max, false)
         .map_err(|why| anyhow!("cannot read the camera path '{}': {why}", path.display()))?;
     let text = String::from_utf8(bytes).map_err(|_| {

@@ -14,6 +14,7 @@ use anyhow::{anyhow, Context, Result};
 use clap::{Args, Parser, Subcommand};
 use tiler_render::{RenderOptions, Renderer, MAX_SIZE};
 use tiler_scene::Scene;
+use tiler_sdl::Limits;
 
 use crate::output;
 
@@ -32,6 +33,49 @@ pub const DEFAULT_SCENE_NAME: &str = "teapot";
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    #[command(flatten)]
+    pub budgets: BudgetArgs,
+}
+
+/// The scene budgets (docs/scene-format.md, "Budgets"), for every command.
+#[derive(Debug, Args)]
+pub struct BudgetArgs {
+    /// Most statements a scene executes, `use` expansions included.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().statements)]
+    pub max_statements: u64,
+    /// Most triangles in a scene (counted before tessellating).
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().triangles)]
+    pub max_triangles: u64,
+    /// Most texels of all the pictures a scene reads.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().texels)]
+    pub max_texels: u64,
+    /// Most texels of all the shadow-buffer depth maps.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().shadow_texels)]
+    pub max_shadow_texels: u64,
+    /// Most bytes of the scene file and the mesh files it reads.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().file_bytes)]
+    pub max_file_bytes: u64,
+}
+
+impl BudgetArgs {
+    pub fn limits(&self) -> Limits {
+        Limits {
+            statements: self.max_statements,
+            triangles: self.max_triangles,
+            texels: self.max_texels,
+            shadow_texels: self.max_shadow_texels,
+            file_bytes: self.max_file_bytes,
+            ..Limits::default()
+        }
+    }
+}
+
+/// The budgets of this run (the options', set once by [`run`]).
+static LIMITS: std::sync::OnceLock<Limits> = std::sync::OnceLock::new();
+
+/// The budgets every scene of this run is read within.
+pub fn limits() -> Limits {
+    LIMITS.get().copied().unwrap_or_default()
 }
 
 #[derive(Debug, Subcommand)]
@@ -198,6 +242,7 @@ pub fn run() -> ExitCode {
             return ExitCode::from(err.exit_code().clamp(0, 255) as u8);
         }
     };
+    let _ = LIMITS.set(cli.budgets.limits());
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::Bench(args) => bench(args),
@@ -228,10 +273,12 @@ pub fn run() -> ExitCode {
 /// Every command reads its scene through this.
 pub fn read_scene(path: Option<&Path>) -> Result<Scene, String> {
     let result = match path {
-        Some(path) => tiler_sdl::load_file(path),
+        Some(path) => tiler_sdl::load_file_with(path, &limits()),
         None => {
             let base = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-            tiler_sdl::parse_str(DEFAULT_SCENE, "<built-in teapot>", &base).map(|mut scene| {
+            let text = DEFAULT_SCENE.as_bytes();
+            let read = tiler_sdl::parse_bytes_with(text, "<built-in teapot>", &base, &limits());
+            read.map(|mut scene| {
                 scene.name = DEFAULT_SCENE_NAME.into();
                 scene
             })

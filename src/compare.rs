@@ -376,8 +376,8 @@ pub fn grid(pictures: &[(Picture, String)], cols: usize) -> Result<Picture> {
 
 pub fn run(args: CompareArgs) -> Result<()> {
     output::check_output(&args.output, std::slice::from_ref(&args.scene))?;
-    let max = tiler_sdl::Limits::default().file_bytes;
-    let src = tiler_sdl::limits::read_bounded(&args.scene, max, false)
+    let limits = crate::cli::limits();
+    let src = tiler_sdl::limits::read_bounded(&args.scene, limits.file_bytes, false)
         .map_err(|why| anyhow!("cannot read {}: {why}", args.scene.display()))?;
     let src = String::from_utf8_lossy(&src).into_owned();
     let base = args
@@ -396,7 +396,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
     };
     let mut pictures = Vec::with_capacity(cells.len());
     for cell in cells {
-        let scene = tiler_sdl::parse_str(&cell.text, &name, &base)
+        let scene = tiler_sdl::parse_bytes_with(cell.text.as_bytes(), &name, &base, &limits)
             .map_err(|e| anyhow!("{}\n(with {})", e.render().trim_end(), cell.caption))?;
         output::check_not_input(&args.output, &scene.files_read)?;
         let renderer = Renderer::new(&scene, options).map_err(|e| anyhow!(e))?;

@@ -334,3 +334,28 @@ fn the_shadow_budget_counts_maps_as_the_renderer_makes_them() {
     // the reader counts six maps for a spotlight wider than this
     assert_eq!(tiler_render::shadow::buffer::MAX_SPOT_CUTOFF, 80.0);
 }
+
+#[test]
+fn the_budgets_are_options() {
+    let dir = scratch("options");
+    fs::write(dir.join("s.sdl"), "light 1 2 3 1 1 1 cube\n").unwrap();
+    expect(&dir, &["render", "s.sdl", "--size", "8x8"], 0);
+    let err = expect(
+        &dir,
+        &["render", "s.sdl", "--size", "8x8", "--max-triangles", "11"],
+        1,
+    );
+    assert!(
+        err.contains("s.sdl:1:19: error: 'cube' makes 12 triangles"),
+        "{err}"
+    );
+    expect(
+        &dir,
+        &["--max-triangles", "12", "render", "s.sdl", "--size", "8x8"],
+        0,
+    );
+    let err = expect(&dir, &["render", "s.sdl", "--max-statements", "1"], 1);
+    assert!(err.contains("more than 1 statements"), "{err}");
+    let err = expect(&dir, &["render", "s.sdl", "--max-file-bytes", "10"], 1);
+    assert!(err.contains("budget of 10 bytes"), "{err}");
+}
