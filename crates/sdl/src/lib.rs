@@ -183,6 +183,27 @@ pub fn load_file_with(path: &Path, limits: &Limits) -> Result<Scene, SdlError> {
     build::read_scene(&bytes, &name, &stem, base, limits).map_err(|e| *e)
 }
 
+/// Reads the contents of a mesh file as `mesh FILE` does — OBJ when `obj`,
+/// else Hill's `.3vn` — and gives its triangle count or the error (for
+/// fuzzing and tools; a scene reads its meshes itself).
+pub fn read_mesh_text(text: &str, obj: bool) -> Result<u64, String> {
+    let poly = if obj {
+        obj::parse_obj(text)?
+    } else {
+        mesh3vn::parse_3vn(text)?
+    };
+    let triangles = poly.triangle_count();
+    let mesh = poly.to_mesh(false);
+    debug_assert_eq!(mesh.triangles.len() as u64, triangles);
+    Ok(triangles)
+}
+
+/// Decodes a picture file's bytes as `texture image FILE` does, within
+/// `max_texels` (for fuzzing and tools).
+pub fn decode_picture(bytes: &[u8], max_texels: u64) -> Result<tiler_scene::Image, String> {
+    picture::decode_picture(bytes, "picture", max_texels)
+}
+
 /// Reads a scene from text; `name` is used in messages, files are resolved
 /// against `base_dir`, then the working directory.
 #[allow(clippy::result_large_err)]

@@ -16,9 +16,26 @@ use crate::limits::describe_io_error;
 /// size is read from the header and checked before it is decoded: at most
 /// `max_texels` texels, and not empty.
 pub fn load_picture(path: &Path, name: &str, max_texels: u64) -> Result<Image, String> {
+    let reader = image::ImageReader::open(path).map_err(|e| describe_io_error(&e))?;
+    decode(reader, name, max_texels)
+}
+
+/// As [`load_picture`], from the file's bytes.
+pub fn decode_picture(bytes: &[u8], name: &str, max_texels: u64) -> Result<Image, String> {
+    decode(
+        image::ImageReader::new(std::io::Cursor::new(bytes)),
+        name,
+        max_texels,
+    )
+}
+
+fn decode<R: std::io::BufRead + std::io::Seek>(
+    reader: image::ImageReader<R>,
+    name: &str,
+    max_texels: u64,
+) -> Result<Image, String> {
     use image::ImageDecoder;
-    let mut reader = image::ImageReader::open(path)
-        .map_err(|e| describe_io_error(&e))?
+    let mut reader = reader
         .with_guessed_format()
         .map_err(|e| describe_io_error(&e))?;
     let mut limits = image::Limits::default();
