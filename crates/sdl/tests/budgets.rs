@@ -296,3 +296,14 @@ fn the_mesh_cache_keys_on_what_the_shape_uses() {
     .unwrap();
     assert!(Arc::ptr_eq(&scene.shapes[0].mesh, &scene.shapes[1].mesh));
 }
+
+#[test]
+fn a_caret_is_as_wide_as_the_word_shown() {
+    // 'cub' + a byte that is not UTF-8 + 'e': shown as five characters
+    let e =
+        tiler_sdl::parse_bytes(b"light 1 2 3 1 1 1 cub\xffe", "t.sdl", Path::new("")).unwrap_err();
+    let text = e.render();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[2], "1 | light 1 2 3 1 1 1 cub\u{fffd}e", "{text}");
+    assert_eq!(lines[3], format!("  | {}^^^^^", " ".repeat(18)), "{text}");
+}
