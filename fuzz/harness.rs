@@ -15,6 +15,7 @@ pub fn small_limits() -> Limits {
         statements: 100_000,
         tokens: 100_000,
         triangles: 200_000,
+        shapes: 10_000,
         texels: 1 << 20,
         shadow_texels: 1 << 18,
         file_bytes: 1 << 20,

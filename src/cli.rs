@@ -46,6 +46,9 @@ pub struct BudgetArgs {
     /// Most triangles in a scene (counted before tessellating).
     #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().triangles)]
     pub max_triangles: u64,
+    /// Most shapes in a scene.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().shapes)]
+    pub max_shapes: u64,
     /// Most texels of all the pictures a scene reads.
     #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().texels)]
     pub max_texels: u64,
@@ -62,6 +65,7 @@ impl BudgetArgs {
         Limits {
             statements: self.max_statements,
             triangles: self.max_triangles,
+            shapes: self.max_shapes,
             texels: self.max_texels,
             shadow_texels: self.max_shadow_texels,
             file_bytes: self.max_file_bytes,

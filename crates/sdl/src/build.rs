@@ -1185,8 +1185,21 @@ impl Reader<'_> {
         self.add_shape(a.stmt, name, mesh, shape == GenericShape::Plane, square)
     }
 
-    /// Adds a shape's triangles to the budget, or refuses the shape.
+    /// Adds a shape's triangles to the budget, or refuses the shape (also
+    /// when it is one shape more than the budget of shapes).
     fn count_triangles(&mut self, stmt: usize, triangles: u64) -> Result<()> {
+        if self.scene.shapes.len() as u64 >= self.limits.shapes {
+            let kw = self.kw(stmt).to_string();
+            return Err(self.error(
+                stmt,
+                format!(
+                    "'{kw}' is one shape more than the budget of {} shapes (raise it with --max-shapes)",
+                    self.limits.shapes
+                ),
+                format!("at most {} shapes", self.limits.shapes),
+                "one more shape",
+            ));
+        }
         let total = self.triangles.saturating_add(triangles);
         if total > self.limits.triangles {
             let kw = self.kw(stmt).to_string();

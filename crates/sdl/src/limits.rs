@@ -24,6 +24,9 @@ pub struct Limits {
     pub tokens: u64,
     /// Triangles of all the shapes, counted before tessellating.
     pub triangles: u64,
+    /// Shapes (each `use` of a shape is one more; the renderer keeps
+    /// about 9 KB of state a shape).
+    pub shapes: u64,
     /// Texels of all the distinct pictures, counted before decoding.
     pub texels: u64,
     /// Texels of the shadow-buffer depth maps: `shadowBufferSize`² per map,
@@ -40,6 +43,7 @@ impl Default for Limits {
             statements: 10_000_000,
             tokens: 16_000_000,
             triangles: 1 << 25,
+            shapes: 1 << 18,
             texels: 1 << 24,
             shadow_texels: 1 << 26,
             file_bytes: 256 << 20,

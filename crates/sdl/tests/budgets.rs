@@ -109,6 +109,21 @@ fn triangles_are_counted_before_tessellating() {
 }
 
 #[test]
+fn shapes_are_counted() {
+    let limits = Limits {
+        shapes: 3,
+        ..Limits::default()
+    };
+    assert!(read_with("cube cube cube", &limits).is_ok());
+    let e = error_with("cube cube cube cube", &limits);
+    assert_eq!((e.line, e.column), (1, 16), "{e}");
+    assert!(e.message.contains("budget of 3 shapes"), "{e}");
+    // 2^18 cubes are refused at the first cube past the default budget
+    let e = error_with(&doubling("cube", 19), &Limits::default());
+    assert!(e.message.contains("budget of 262144 shapes"), "{e}");
+}
+
+#[test]
 fn a_mesh_file_counts_its_triangles_and_its_bytes() {
     let dir = scratch("mesh");
     std::fs::write(
