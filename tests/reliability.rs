@@ -171,6 +171,8 @@ fn an_input_is_never_the_output() {
     let err = expect(&dir, &["render", "scene.png", "-o", "scene.png"], 2);
     assert!(err.contains("which this command reads"), "{err}");
     // the scene file by its default output name, in its own folder
+    let err = expect(&dir, &["render", "scene.png"], 2);
+    assert!(err.contains("which this command reads"), "{err}");
     assert_eq!(
         fs::read_to_string(dir.join("scene.png")).unwrap(),
         LIT_SPHERE
