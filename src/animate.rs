@@ -215,9 +215,12 @@ pub fn load_path(path: &Path) -> Result<CameraPath> {
             path.display()
         )
     })?;
-    CameraPath::parse(&text).map_err(|e| match e.line {
-        0 => anyhow!("{}: {}", path.display(), e.message),
-        n => anyhow!("{}:{n}: {}", path.display(), e.message),
+    CameraPath::parse(&text).map_err(|e| {
+        let message = tiler_sdl::limits::shorten(&e.message);
+        match e.line {
+            0 => anyhow!("{}: {message}", path.display()),
+            n => anyhow!("{}:{n}: {message}", path.display()),
+        }
     })
 }
 

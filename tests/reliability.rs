@@ -91,6 +91,16 @@ fn huge_tessellations_shadow_maps_and_files_are_refused_before_the_work() {
         assert!(err.contains(want), "{err}");
         assert!(err.len() < 2000, "{} bytes of message", err.len());
     }
+    // a camera path with a huge word: a short message
+    fs::write(dir.join("long.path"), "y".repeat(1_000_000)).unwrap();
+    let err = expect(
+        &dir,
+        &["animate", "--path", "long.path", "-o", "f%d.png"],
+        1,
+    );
+    assert!(err.contains("long.path:1:"), "{err}");
+    assert!(err.contains("… (1000000 characters)`"), "{err}");
+    assert!(err.len() < 2000, "{} bytes of message", err.len());
     // /dev/zero as the scene: read up to the budget, then refused
     let err = expect(&dir, &["render", "/dev/zero", "-o", "z.png"], 1);
     assert!(err.contains("a character device"), "{err}");

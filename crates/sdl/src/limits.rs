@@ -68,13 +68,13 @@ pub fn shorten(text: &str) -> Cow<'_, str> {
     let mut word = String::new();
     let flush = |word: &mut String, out: &mut String| {
         if word.chars().nth(QUOTE_CHARS).is_some() {
-            let quotes =
-                word.starts_with(['\'', '"']) as usize + word.ends_with(['\'', '"']) as usize;
+            let quotes = word.starts_with(['\'', '"', '`']) as usize
+                + word.ends_with(['\'', '"', '`']) as usize;
             let count = word.chars().count() - quotes;
             let closing = word
                 .chars()
                 .last()
-                .filter(|c| matches!(c, '\'' | '"' | ')'));
+                .filter(|c| matches!(c, '\'' | '"' | '`' | ')'));
             out.extend(word.chars().take(QUOTE_CHARS - 4));
             out.push_str(&format!("… ({count} characters)"));
             out.extend(closing);
