@@ -2,7 +2,9 @@
 //!
 //! Exit codes: 0 success, 1 a scene or render error (the message names
 //! file, line and column), 2 a usage error (clap's own code, kept for the
-//! checks made here: size, thread count, output extension).
+//! checks made here and in every command: size, thread count, output
+//! extension, an output that is an input; `output::UsageError`), 130
+//! interrupted by SIGINT or SIGTERM.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -12,6 +14,7 @@ use anyhow::{anyhow, Context, Result};
 use clap::{Args, Parser, Subcommand};
 use tiler_render::{RenderOptions, Renderer, MAX_SIZE};
 use tiler_scene::Scene;
+use tiler_sdl::Limits;
 
 use crate::output;
 
@@ -30,6 +33,53 @@ pub const DEFAULT_SCENE_NAME: &str = "teapot";
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    #[command(flatten)]
+    pub budgets: BudgetArgs,
+}
+
+/// The scene budgets (docs/scene-format.md, "Budgets"), for every command.
+#[derive(Debug, Args)]
+pub struct BudgetArgs {
+    /// Most statements a scene executes, `use` expansions included.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().statements)]
+    pub max_statements: u64,
+    /// Most triangles in a scene (counted before tessellating).
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().triangles)]
+    pub max_triangles: u64,
+    /// Most shapes in a scene.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().shapes)]
+    pub max_shapes: u64,
+    /// Most texels of all the pictures a scene reads.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().texels)]
+    pub max_texels: u64,
+    /// Most texels of all the shadow-buffer depth maps.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().shadow_texels)]
+    pub max_shadow_texels: u64,
+    /// Most bytes of the scene file and the mesh files it reads.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().file_bytes)]
+    pub max_file_bytes: u64,
+}
+
+impl BudgetArgs {
+    pub fn limits(&self) -> Limits {
+        Limits {
+            statements: self.max_statements,
+            triangles: self.max_triangles,
+            shapes: self.max_shapes,
+            texels: self.max_texels,
+            shadow_texels: self.max_shadow_texels,
+            file_bytes: self.max_file_bytes,
+            ..Limits::default()
+        }
+    }
+}
+
+/// The budgets of this run (the options', set once by [`run`]).
+static LIMITS: std::sync::OnceLock<Limits> = std::sync::OnceLock::new();
+
+/// The budgets every scene of this run is read within.
+pub fn limits() -> Limits {
+    LIMITS.get().copied().unwrap_or_default()
 }
 
 #[derive(Debug, Subcommand)]
@@ -79,7 +129,8 @@ fn parse_pixel(text: &str) -> Result<(u32, u32), String> {
 pub struct RenderArgs {
     /// The scene file (.sdl or .dat); without it, the built-in lit teapot.
     pub scene: Option<PathBuf>,
-    /// The picture to write: .png or .ppm [default: the scene's stem + .png].
+    /// The picture to write: .png or .ppm, a device or FIFO, or - for
+    /// standard output (PNG) [default: the scene's stem + .png].
     #[arg(short, long, value_name = "OUT", value_parser = parse_output)]
     pub output: Option<PathBuf>,
     /// Picture size, WIDTHxHEIGHT (1 to 16384 a side).
@@ -158,11 +209,9 @@ fn parse_frames(text: &str) -> Result<usize, String> {
 
 fn parse_output(text: &str) -> Result<PathBuf, String> {
     let path = PathBuf::from(text);
-    match output::Format::from_path(&path) {
-        Some(_) => Ok(path),
-        None => Err(format!(
-            "'{text}' must end in .png or .ppm (the extension chooses the format)"
-        )),
+    match output::check_output(&path, &[]) {
+        Ok(_) => Ok(path),
+        Err(e) => Err(e.to_string()),
     }
 }
 
@@ -188,6 +237,7 @@ impl From<anyhow::Error> for Failure {
 
 /// Parses the command line, runs the command and maps errors to exit codes.
 pub fn run() -> ExitCode {
+    output::install_signal_handler();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(err) => {
@@ -196,6 +246,7 @@ pub fn run() -> ExitCode {
             return ExitCode::from(err.exit_code().clamp(0, 255) as u8);
         }
     };
+    let _ = LIMITS.set(cli.budgets.limits());
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::Bench(args) => bench(args),
@@ -212,7 +263,11 @@ pub fn run() -> ExitCode {
         }
         Err(Failure::Other(err)) => {
             eprintln!("tiler: error: {err:#}");
-            ExitCode::from(1)
+            if err.downcast_ref::<output::UsageError>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
         }
     }
 }
@@ -222,10 +277,12 @@ pub fn run() -> ExitCode {
 /// Every command reads its scene through this.
 pub fn read_scene(path: Option<&Path>) -> Result<Scene, String> {
     let result = match path {
-        Some(path) => tiler_sdl::load_file(path),
+        Some(path) => tiler_sdl::load_file_with(path, &limits()),
         None => {
             let base = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-            tiler_sdl::parse_str(DEFAULT_SCENE, "<built-in teapot>", &base).map(|mut scene| {
+            let text = DEFAULT_SCENE.as_bytes();
+            let read = tiler_sdl::parse_bytes_with(text, "<built-in teapot>", &base, &limits());
+            read.map(|mut scene| {
                 scene.name = DEFAULT_SCENE_NAME.into();
                 scene
             })
@@ -260,7 +317,10 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(args.scene.as_deref()));
+    let scene_file: Vec<PathBuf> = args.scene.iter().cloned().collect();
+    output::check_output(&out, &scene_file)?;
     let scene = load_scene(args.scene.as_deref())?;
+    output::check_not_input(&out, &scene.files_read)?;
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
@@ -274,6 +334,17 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
 }
 
 fn probe(args: ProbeArgs) -> Result<(), Failure> {
+    let (x, y) = args.pixel;
+    if x >= args.size.width || y >= args.size.height {
+        let message = format!(
+            "--pixel {x},{y} is outside the {}x{} picture (X from 0 to {}, Y from 0 to {})",
+            args.size.width,
+            args.size.height,
+            args.size.width - 1,
+            args.size.height - 1
+        );
+        return Err(Failure::Other(output::UsageError(message).into()));
+    }
     let scene = load_scene(args.scene.as_deref())?;
     let options = RenderOptions {
         width: args.size.width,
@@ -283,7 +354,6 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
     let renderer = Renderer::new(&scene, options)
         .map_err(|e| anyhow!(e))
         .context("cannot prepare the scene")?;
-    let (x, y) = args.pixel;
     let report = renderer
         .probe(&renderer.scene_camera(), x, y)
         .map_err(|e| anyhow!(e))
@@ -426,6 +496,8 @@ mod tests {
         assert!(parse_output("a.PPM").is_ok());
         assert!(parse_output("a.jpg").is_err());
         assert!(parse_output("a").is_err());
+        assert!(parse_output("-").is_ok());
+        assert!(parse_output("/dev/null").is_ok());
         assert_eq!(default_output(None), PathBuf::from("teapot.png"));
         assert_eq!(
             default_output(Some(Path::new("dir/room.dat"))),

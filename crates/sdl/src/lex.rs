@@ -17,9 +17,10 @@ pub struct Token {
 }
 
 impl Token {
-    /// The token's width in bytes as written (at least 1), for carets.
+    /// The token's width in characters as shown (at least 1), for carets:
+    /// a byte that is not UTF-8 shows as one U+FFFD.
     pub fn width(&self) -> u32 {
-        (self.text.len() as u32).max(1)
+        (self.text.chars().count().min(u32::MAX as usize) as u32).max(1)
     }
 }
 
@@ -29,6 +30,12 @@ fn is_space(b: u8) -> bool {
 
 /// Splits `source` into tokens.
 pub fn tokenize(source: &[u8]) -> Vec<Token> {
+    tokenize_at_most(source, u64::MAX)
+}
+
+/// Splits `source` into tokens, stopping after `max` + 1 of them (so that a
+/// caller can tell that there were more than `max`).
+pub fn tokenize_at_most(source: &[u8], max: u64) -> Vec<Token> {
     let mut tokens = Vec::new();
     let (mut line, mut col) = (1u32, 1u32);
     let mut i = 0;
@@ -57,6 +64,9 @@ pub fn tokenize(source: &[u8]) -> Vec<Token> {
                     }
                     i += 1;
                 }
+            }
+            if tokens.len() as u64 > max {
+                break;
             }
             tokens.push(Token {
                 text: String::from_utf8_lossy(&source[start..i]).into_owned(),
