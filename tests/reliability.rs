@@ -10,19 +10,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+/// A fresh, empty folder for one test.
 fn scratch(name: &str) -> PathBuf {
-    let dir = common::output_dir("reliability").join(name);
-    let _ = fs::remove_dir_all(&dir);
-    fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("reliability", name)
 }
 
 fn tiler(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tiler"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("run tiler")
+    common::run_tiler(dir, args)
 }
 
 fn stderr(out: &Output) -> String {

@@ -8,6 +8,23 @@ use std::path::{Path, PathBuf};
 
 use tiler_render::Picture;
 
+/// A fresh, empty folder `target/test-output/SET/NAME` for one test.
+pub fn scratch(set: &str, name: &str) -> PathBuf {
+    let dir = output_dir(set).join(name);
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs the built `tiler` binary in `dir` with `args`.
+pub fn run_tiler(dir: &Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_tiler"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("run tiler")
+}
+
 /// The repository root (the root crate's manifest folder).
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

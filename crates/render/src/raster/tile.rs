@@ -412,6 +412,20 @@ mod tests {
     use super::*;
     use crate::raster::setup::pixel_center;
 
+    /// The edges of a random fixed-point triangle, oriented positively
+    /// (None for zero area).
+    fn oriented_edges(x: &mut [i64; 3], y: &mut [i64; 3]) -> Option<[Edge; 3]> {
+        let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+        if area == 0 {
+            return None;
+        }
+        if area < 0 {
+            x.swap(1, 2);
+            y.swap(1, 2);
+        }
+        Some(edges(x, y))
+    }
+
     #[test]
     fn stepped_spans_equal_divided_spans() {
         let mut seed = 7u64;
@@ -427,15 +441,9 @@ mod tests {
             if t % 7 == 0 {
                 y[1] = y[0]; // a horizontal edge
             }
-            let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-            if area == 0 {
+            let Some(e) = oriented_edges(&mut x, &mut y) else {
                 continue;
-            }
-            if area < 0 {
-                x.swap(1, 2);
-                y.swap(1, 2);
-            }
-            let e = edges(&x, &y);
+            };
             let y0 = rnd(50) as i32 - 10;
             let mut steps = [
                 EdgeStep::new(&e[0], pixel_center(y0 as i64)),
@@ -511,15 +519,9 @@ mod tests {
         for _ in 0..3000 {
             let mut x = [rnd(40 * 256), rnd(40 * 256), rnd(40 * 256)];
             let mut y = [rnd(40 * 256), rnd(40 * 256), rnd(40 * 256)];
-            let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-            if area == 0 {
+            let Some(e) = oriented_edges(&mut x, &mut y) else {
                 continue;
-            }
-            if area < 0 {
-                x.swap(1, 2);
-                y.swap(1, 2);
-            }
-            let e = edges(&x, &y);
+            };
             for py in 0..40 {
                 let cy = pixel_center(py);
                 let want: Vec<i32> = (0..40)
