@@ -10,9 +10,8 @@
 //!
 //! The wire versions draw the same triangles as `glPolygonMode(GL_LINE)`.
 
-use glam::{Vec2, Vec3, Vec4};
-use std::f64::consts::PI;
-use tiler_scene::shapes::{tessellate, GenericShape};
+use glam::Vec4;
+use tiler_scene::shapes::{tessellate, torus_with_radii, GenericShape};
 use tiler_scene::Mesh;
 
 use crate::{Gl, GlError};
@@ -26,35 +25,10 @@ fn scaled(mut mesh: Mesh, s: f32) -> Mesh {
     mesh
 }
 
-/// The torus of shapes.md with ring radius `outer` and tube radius `inner`.
+/// The torus of shapes.md with ring radius `outer` and tube radius `inner`
+/// (the scene crate's construction; GLUT's counts clamped as SDL's are).
 fn torus(inner: f64, outer: f64, nsides: u32, rings: u32) -> Mesh {
-    let (slices, stacks) = (rings.clamp(3, 4096), nsides.clamp(2, 4096));
-    let mut mesh = Mesh::default();
-    let row = slices + 1;
-    for j in 0..=stacks {
-        let phi = 2.0 * PI * f64::from(j) / f64::from(stacks);
-        let (sp, cp) = phi.sin_cos();
-        for i in 0..=slices {
-            let (st, ct) = (2.0 * PI * f64::from(i) / f64::from(slices)).sin_cos();
-            let r = outer + inner * cp;
-            mesh.push_vertex(
-                Vec3::new((r * ct) as f32, (r * st) as f32, (inner * sp) as f32),
-                Vec3::new((cp * ct) as f32, (cp * st) as f32, sp as f32),
-                Vec2::new(
-                    (f64::from(i) / f64::from(slices)) as f32,
-                    (f64::from(j) / f64::from(stacks)) as f32,
-                ),
-            );
-        }
-    }
-    for j in 0..stacks {
-        for i in 0..slices {
-            let a = j * row + i;
-            mesh.push_triangle(a, a + 1, a + row + 1);
-            mesh.push_triangle(a, a + row + 1, a + row);
-        }
-    }
-    mesh
+    torus_with_radii(outer, inner, rings.clamp(3, 4096), nsides.clamp(2, 4096))
 }
 
 impl Gl {

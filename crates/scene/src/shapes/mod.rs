@@ -16,6 +16,7 @@ mod polyhedra;
 mod sphere;
 mod teapot;
 mod torus;
+pub use torus::torus_with_radii;
 
 use crate::mesh::Mesh;
 use polyhedra::Solid;

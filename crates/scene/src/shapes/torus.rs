@@ -13,6 +13,13 @@ use glam::{Vec2, Vec3};
 use std::f64::consts::PI;
 
 pub(super) fn torus(slices: u32, stacks: u32) -> Mesh {
+    torus_with_radii(1.0, 0.2, slices, stacks)
+}
+
+/// The same construction with ring radius `ring` and tube radius `tube`
+/// (GLUT's `glutSolidTorus(tube, ring, stacks, slices)`); `torus` is
+/// (1, 0.2).
+pub fn torus_with_radii(ring: f64, tube: f64, slices: u32, stacks: u32) -> Mesh {
     let mut mesh = Mesh::default();
     let row = slices + 1;
     for j in 0..=stacks {
@@ -20,9 +27,9 @@ pub(super) fn torus(slices: u32, stacks: u32) -> Mesh {
         let (sp, cp) = phi.sin_cos();
         for i in 0..=slices {
             let (st, ct) = theta(i, slices).sin_cos();
-            let r = 1.0 + 0.2 * cp;
+            let r = ring + tube * cp;
             mesh.push_vertex(
-                Vec3::new((r * ct) as f32, (r * st) as f32, (0.2 * sp) as f32),
+                Vec3::new((r * ct) as f32, (r * st) as f32, (tube * sp) as f32),
                 Vec3::new((cp * ct) as f32, (cp * st) as f32, sp as f32),
                 Vec2::new(
                     (f64::from(i) / f64::from(slices)) as f32,
