@@ -109,17 +109,7 @@ impl Destination {
 /// that it is none of `inputs` (the same file under any name). Usage
 /// errors.
 pub fn check_output(path: &Path, inputs: &[PathBuf]) -> Result<Format> {
-    let destination = Destination::of(path);
-    let format = match (Format::from_path(path), &destination) {
-        (Some(f), _) => f,
-        (None, Destination::Replace(_)) => {
-            return usage(format!(
-                "cannot write '{}': the output must end in .png or .ppm (the extension chooses the format)",
-                path.display()
-            ))
-        }
-        (None, _) => Format::Png,
-    };
+    let format = format_of(path)?;
     check_not_input(path, inputs)?;
     if path.is_dir() {
         return usage(format!("cannot write '{}': it is a folder", path.display()));
@@ -210,19 +200,23 @@ fn check_size(picture: &Picture) -> Result<()> {
     Ok(())
 }
 
+/// The format `path`'s extension names; PNG for standard output or a device
+/// without one; a usage error for a regular file with neither extension.
+fn format_of(path: &Path) -> Result<Format> {
+    match (Format::from_path(path), Destination::of(path)) {
+        (Some(f), _) => Ok(f),
+        (None, Destination::Replace(_)) => usage(format!(
+            "cannot write '{}': the output must end in .png or .ppm (the extension chooses the format)",
+            path.display()
+        )),
+        (None, _) => Ok(Format::Png),
+    }
+}
+
 /// Writes `picture` to `path` in the format its extension names (PNG for
 /// standard output or a device without one), by [`write_bytes`].
 pub fn write_picture(path: &Path, picture: &Picture) -> Result<()> {
-    let format = match (Format::from_path(path), Destination::of(path)) {
-        (Some(f), _) => f,
-        (None, Destination::Replace(_)) => {
-            return usage(format!(
-                "cannot write '{}': the output must end in .png or .ppm",
-                path.display()
-            ))
-        }
-        (None, _) => Format::Png,
-    };
+    let format = format_of(path)?;
     let bytes = match format {
         Format::Png => encode_png(picture)?,
         Format::Ppm => encode_ppm(picture)?,

@@ -76,7 +76,7 @@ pub struct FrameMemory {
     screens: Vec<Vec<ScreenVertex>>,
 }
 
-/// What a draw is made of: the shape, its state, and the frame's buffers.
+/// What every draw of a frame is prepared from, besides its shape.
 struct DrawInput<'a> {
     scene: &'a Scene,
     frame: &'a FrameState,
@@ -342,7 +342,9 @@ pub fn draw_frame(
         Some(pixel) => pass.probed(pixel),
     };
     memory.chunks = chunks;
-    for d in draws {
+    // Kept in reverse, so that the next frame's `pop`s give each draw the
+    // buffer it had (the same size: no regrowth, no page faults).
+    for d in draws.into_iter().rev() {
         memory.vertices.push(d.vertices);
         memory.screens.push(d.screen);
     }

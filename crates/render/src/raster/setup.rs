@@ -143,16 +143,24 @@ pub fn snap_and_bound(corners: [(f32, f32); 3], width: u32, height: u32) -> Opti
     )
 }
 
-/// As [`snap_and_bound`] on corners already snapped.
+/// Orders fixed-point corners so that the edge functions are positive
+/// inside (swapping the last two of a clockwise triangle); false for zero
+/// area.
 #[inline]
-pub fn bound_snapped(mut x: [i64; 3], mut y: [i64; 3], width: u32, height: u32) -> Option<Snapped> {
+pub fn orient(x: &mut [i64; 3], y: &mut [i64; 3]) -> bool {
     let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-    if area == 0 {
-        return None;
-    }
     if area < 0 {
         x.swap(1, 2);
         y.swap(1, 2);
+    }
+    area != 0
+}
+
+/// As [`snap_and_bound`] on corners already snapped.
+#[inline]
+pub fn bound_snapped(mut x: [i64; 3], mut y: [i64; 3], width: u32, height: u32) -> Option<Snapped> {
+    if !orient(&mut x, &mut y) {
+        return None;
     }
     let min_x = first_pixel(x[0].min(x[1]).min(x[2])).max(0);
     let max_x = last_pixel(x[0].max(x[1]).max(x[2])).min(width as i64 - 1);

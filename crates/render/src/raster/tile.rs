@@ -415,15 +415,7 @@ mod tests {
     /// The edges of a random fixed-point triangle, oriented positively
     /// (None for zero area).
     fn oriented_edges(x: &mut [i64; 3], y: &mut [i64; 3]) -> Option<[Edge; 3]> {
-        let area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-        if area == 0 {
-            return None;
-        }
-        if area < 0 {
-            x.swap(1, 2);
-            y.swap(1, 2);
-        }
-        Some(edges(x, y))
+        crate::raster::setup::orient(x, y).then(|| edges(x, y))
     }
 
     #[test]
