@@ -12,7 +12,8 @@ use crate::framebuffer::{to_unorm8_lanes, TileBuffer};
 use crate::lanes::shade_lanes;
 use crate::lighting::{clamp_color, shade};
 use crate::raster::tile::{
-    fill_triangle, fill_triangle_batched, fill_triangle_flat, fill_triangle_lanes, BATCH,
+    fill_triangle, fill_triangle_batched, fill_triangle_flat, fill_triangle_lanes, Group,
+    LaneVaryings, BATCH,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{shade_shadowed, FrameShadows, VertexTerms};
@@ -41,6 +42,39 @@ pub struct FragmentShadow<'a> {
 
 fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
     Vec3::new(var[at], var[at + 1], var[at + 2])
+}
+
+crate::simd::dispatch! {
+    /// [`Program::Gouraud`]: the interpolated vertex colors, lane by lane,
+    /// compiled for each `simd` variant.
+    fn fill_gouraud(
+        tile: &mut TileBuffer,
+        t: &RasterTri,
+        planes: &[Plane],
+        layout: &Layout,
+    ) -> () = fill_gouraud_body;
+}
+
+#[inline(always)]
+fn fill_gouraud_body(tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane], layout: &Layout) {
+    let at = layout.color.unwrap_or(0);
+    fill_triangle_lanes(
+        tile,
+        t,
+        planes,
+        layout,
+        #[inline(always)]
+        |g: &Group, v: &LaneVaryings, out: &mut [[u8; 3]]| {
+            let r = to_unorm8_lanes(&v[at]);
+            let gr = to_unorm8_lanes(&v[at + 1]);
+            let b = to_unorm8_lanes(&v[at + 2]);
+            for (k, o) in out.iter_mut().enumerate() {
+                if g.pass & (1 << k) != 0 {
+                    *o = [r[k], gr[k], b[k]];
+                }
+            }
+        },
+    );
 }
 
 /// How an untextured draw's fragments are colored, chosen once per draw
@@ -77,19 +111,7 @@ impl FragmentState<'_> {
                 let c = [to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z)];
                 fill_triangle_flat(tile, t, c);
             }
-            Program::Gouraud => {
-                let at = self.layout.color.unwrap_or(0);
-                fill_triangle_lanes(tile, t, planes, &self.layout, |g, v, out| {
-                    let r = to_unorm8_lanes(&v[at]);
-                    let gr = to_unorm8_lanes(&v[at + 1]);
-                    let b = to_unorm8_lanes(&v[at + 2]);
-                    for (k, o) in out.iter_mut().enumerate() {
-                        if g.pass & (1 << k) != 0 {
-                            *o = [r[k], gr[k], b[k]];
-                        }
-                    }
-                });
-            }
+            Program::Gouraud => fill_gouraud(tile, t, planes, &self.layout),
             Program::PhongBatched => {
                 fill_triangle_batched(tile, t, planes, &self.layout, |prim, vars, n, _, out| {
                     self.shade_batch(prim, vars, n, out)

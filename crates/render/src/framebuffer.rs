@@ -107,10 +107,17 @@ pub fn to_unorm8(c: f32) -> u8 {
 pub fn to_unorm8_lanes(c: &[f32; LANES]) -> [u8; LANES] {
     let mut out = [0u8; LANES];
     for k in 0..LANES {
-        let x = if c[k] >= 0.0 { c[k].min(1.0) } else { 0.0 };
-        out[k] = ((x * 255.0 + 0.5).floor() + 8_388_608.0).to_bits() as u8;
+        out[k] = to_unorm8_fast(c[k]);
     }
     out
+}
+
+/// [`to_unorm8`] without a float→int conversion (see [`to_unorm8_lanes`]):
+/// the same byte, in a form loops vectorize.
+#[inline(always)]
+pub fn to_unorm8_fast(c: f32) -> u8 {
+    let x = if c >= 0.0 { c.min(1.0) } else { 0.0 };
+    ((x * 255.0 + 0.5).floor() + 8_388_608.0).to_bits() as u8
 }
 
 /// Copies the tiles (in tile order, row by row) into one RGB picture, top

@@ -120,6 +120,19 @@ pub fn force(isa: Isa) -> bool {
     true
 }
 
+/// `f` as an `i32` after clamping it to ±2³⁰ (NaN to −2³⁰) with
+/// comparisons: the plain truncating conversion (`cvttps2dq`), which loops
+/// vectorize, where `as i32` adds saturation and NaN fix-ups.
+#[inline(always)]
+pub fn to_i32_clamped(f: f32) -> i32 {
+    const LIMIT: f32 = (1 << 30) as f32;
+    let f = if f >= -LIMIT { f } else { -LIMIT };
+    let f = if f <= LIMIT { f } else { LIMIT };
+    // SAFETY: f is finite and within ±2³⁰ here, so it is representable
+    // as an i32 after truncation.
+    unsafe { f.to_int_unchecked::<i32>() }
+}
+
 /// Defines `$name` calling `$body` (an `#[inline(always)]` function with
 /// the same parameters) compiled for the variant [`isa`] names.
 macro_rules! dispatch {
@@ -153,6 +166,43 @@ macro_rules! dispatch {
 }
 
 pub(crate) use dispatch;
+
+/// [`dispatch!`] for a generic kernel returning nothing: defines
+/// `$name::<G..>` calling `$body::<G..>` (an `#[inline(always)]` function
+/// of the same module with the same generics and parameters) compiled for
+/// the variant [`isa`] names. Everything the body inlines is compiled for
+/// that variant too.
+macro_rules! dispatch_generic {
+    ($(#[$m:meta])* $vis:vis fn $name:ident<$($g:ident: $b:path),*>($($arg:ident: $ty:ty),* $(,)?) = $body:ident;) => {
+        $(#[$m])*
+        // The `unsafe` below is this module's, written once here.
+        #[allow(unsafe_code)]
+        $vis fn $name<$($g: $b),*>($($arg: $ty),*) {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2")]
+                unsafe fn avx2<$($g: $b),*>($($arg: $ty),*) {
+                    $body::<$($g),*>($($arg),*)
+                }
+                #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+                unsafe fn avx512<$($g: $b),*>($($arg: $ty),*) {
+                    $body::<$($g),*>($($arg),*)
+                }
+                match $crate::simd::isa() {
+                    // SAFETY: `isa()` names a variant only when
+                    // `supported` found its features on this CPU.
+                    $crate::simd::Isa::Avx2 => return unsafe { avx2::<$($g),*>($($arg),*) },
+                    // SAFETY: as above.
+                    $crate::simd::Isa::Avx512 => return unsafe { avx512::<$($g),*>($($arg),*) },
+                    $crate::simd::Isa::Baseline => {}
+                }
+            }
+            $body::<$($g),*>($($arg),*)
+        }
+    };
+}
+
+pub(crate) use dispatch_generic;
 
 #[cfg(test)]
 mod tests {

@@ -173,7 +173,7 @@ pub struct Group {
 /// functions), [`LANES`] pixels at a time: depth evaluated, tested
 /// (`GL_LESS`) and written; `group` is called for each group where some
 /// pixel passed. The one walk every fill shares.
-#[inline]
+#[inline(always)]
 pub fn walk_groups<F>(tile: &mut TileBuffer, tri: &RasterTri, mut group: F)
 where
     F: FnMut(&Group),
@@ -326,7 +326,10 @@ pub fn fill_triangle<F>(
 
 /// Fills `tri` into `tile` lane-wise: `shade` gets each group with its
 /// varyings and writes the colors of its passing lanes (`colors` starts at
-/// the group's first pixel).
+/// the group's first pixel). Inlined whole into its caller, which is
+/// compiled for a `simd` variant (`simd::dispatch!`): the walk, the
+/// varyings and the shading all in that variant's instructions.
+#[inline(always)]
 pub fn fill_triangle_lanes<F>(
     tile: &mut TileBuffer,
     tri: &RasterTri,
@@ -338,12 +341,131 @@ pub fn fill_triangle_lanes<F>(
 {
     let mut lanes = [[0.0f32; LANES]; MAX_VARYINGS];
     let mut colors = std::mem::take(&mut tile.color);
-    walk_groups(tile, tri, |g| {
-        interpolate_lanes(tri, planes, layout, g, &mut lanes);
-        // Up to the last passing lane.
-        let n = 32 - g.pass.leading_zeros() as usize;
-        shade(g, &lanes, &mut colors[g.i..g.i + n]);
-    });
+    walk_groups(
+        tile,
+        tri,
+        #[inline(always)]
+        |g| {
+            interpolate_lanes_body(tri, planes, layout, g, &mut lanes);
+            // Up to the last passing lane.
+            let n = 32 - g.pass.leading_zeros() as usize;
+            shade(g, &lanes, &mut colors[g.i..g.i + n]);
+        },
+    );
+    tile.color = colors;
+}
+
+/// Fragments queued for shading in bulk: up to [`QUEUE`] pixels of one
+/// triangle that passed the depth test, structure of arrays. Kernels over
+/// a queue are plain loops over its `n` entries, which the compiler
+/// vectorizes at the width of the `simd` variant it compiles them for.
+pub struct Frags {
+    pub n: usize,
+    /// Tile index of each fragment's pixel.
+    pub at: [u32; QUEUE],
+    pub px: [u32; QUEUE],
+    pub py: [u32; QUEUE],
+    /// Offsets of the pixel centers from the triangle's reference point.
+    pub fx: [f32; QUEUE],
+    pub fy: [f32; QUEUE],
+}
+
+/// Fragments per queue: a tile row and a group more.
+pub const QUEUE: usize = TILE_SIZE as usize + LANES;
+
+impl Default for Frags {
+    fn default() -> Self {
+        Frags::new()
+    }
+}
+
+impl Frags {
+    pub fn new() -> Frags {
+        Frags {
+            n: 0,
+            at: [0; QUEUE],
+            px: [0; QUEUE],
+            py: [0; QUEUE],
+            fx: [0.0; QUEUE],
+            fy: [0.0; QUEUE],
+        }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, g: &Group) {
+        for k in passing(g.pass) {
+            let n = self.n;
+            self.at[n] = (g.i + k) as u32;
+            self.px[n] = g.px + k as u32;
+            self.py[n] = g.py;
+            self.fx[n] = g.fx[k];
+            self.fy[n] = g.fy;
+            self.n = n + 1;
+        }
+    }
+
+    /// Varying `plane` at every fragment (`w`: the perspective factors, or
+    /// None for a screen-linear varying): [`Plane::at`] then the product,
+    /// as [`interpolate`].
+    #[inline(always)]
+    pub fn plane(&self, plane: &Plane, w: Option<&[f32; QUEUE]>, out: &mut [f32; QUEUE]) {
+        let n = self.n;
+        let (fx, fy) = (&self.fx[..n], &self.fy[..n]);
+        match w {
+            None => {
+                for ((o, &x), &y) in out[..n].iter_mut().zip(fx).zip(fy) {
+                    *o = plane.a + plane.dx * x + plane.dy * y;
+                }
+            }
+            Some(w) => {
+                for (((o, &x), &y), &w) in out[..n].iter_mut().zip(fx).zip(fy).zip(&w[..n]) {
+                    *o = (plane.a + plane.dx * x + plane.dy * y) * w;
+                }
+            }
+        }
+    }
+
+    /// 1/(1/w) at every fragment, as [`interpolate`].
+    #[inline(always)]
+    pub fn w(&self, tri: &RasterTri, out: &mut [f32; QUEUE]) {
+        let n = self.n;
+        let iw = tri.inv_w;
+        for ((o, &x), &y) in out[..n].iter_mut().zip(&self.fx[..n]).zip(&self.fy[..n]) {
+            *o = 1.0 / (iw.a + iw.dx * x + iw.dy * y);
+        }
+    }
+}
+
+/// Fills `tri` into `tile` through a fragment queue: the passing pixels
+/// are queued, and `shade` colors a full queue at a time (and the rest at
+/// the end), writing `colors[at]`. Inlined whole into its caller, which is
+/// compiled for a `simd` variant (`simd::dispatch_generic!`).
+#[inline(always)]
+pub fn fill_triangle_queued<F>(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    frags: &mut Frags,
+    mut shade: F,
+) where
+    F: FnMut(&Frags, &mut [[u8; 3]]),
+{
+    frags.n = 0;
+    let mut colors = std::mem::take(&mut tile.color);
+    walk_groups(
+        tile,
+        tri,
+        #[inline(always)]
+        |g| {
+            frags.push(g);
+            if frags.n > QUEUE - LANES {
+                shade(frags, &mut colors);
+                frags.n = 0;
+            }
+        },
+    );
+    if frags.n > 0 {
+        shade(frags, &mut colors);
+    }
     tile.color = colors;
 }
 

@@ -32,15 +32,18 @@ use tiler_scene::{MaterialPair, Mesh, ShadeModel, Shape, TextureFilter, TextureM
 
 use super::bump::{gradient, perturb, tangents, PLANE_TANGENTS};
 use super::envmap::{blend_weight, sphere_map};
-use super::sample::{lambda, Clamp, Linear, Mipmap, Nearest, Repeat, Sampler, Wrap};
+use super::sample::{
+    lambda, Clamp, Linear, Mipmap, Nearest, Repeat, SampleScratch, Sampler, Wrap, Q,
+};
 use super::{shade_separate, ShapeTextures, Texture};
 use crate::clip::ClipVertex;
-use crate::framebuffer::{to_unorm8, TileBuffer};
+use crate::framebuffer::{to_unorm8, to_unorm8_fast, TileBuffer};
 use crate::lanes::shade_separate_lanes;
 use crate::lighting::clamp_color;
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::tile::{
-    fill_triangle, fill_triangle_batched, fill_triangle_lanes, interpolate, BATCH, LANES,
+    fill_triangle, fill_triangle_batched, fill_triangle_queued, interpolate, Frags, BATCH, LANES,
+    QUEUE,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{shade_separate_shadowed, FrameShadows, VertexTerms};
@@ -208,6 +211,77 @@ fn dehomogenize(p: Vec4) -> Vec4 {
 #[inline]
 fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
     Vec3::new(var[at], var[at + 1], var[at + 2])
+}
+
+crate::simd::dispatch_generic! {
+    /// [`fill_queued_body`] compiled for the `simd` variant in use.
+    fn fill_queued_isa<S: Sampler>(
+        draw: &TexDraw<'_>,
+        tile: &mut TileBuffer,
+        tri: &RasterTri,
+        planes: &[Plane],
+    ) = fill_queued_body;
+}
+
+/// The queued fill of a texture without env map, bump map or shadow
+/// buffers: walk, depth and [`TexDraw::shade_queue`], all inlined into one
+/// function per `simd` variant.
+#[inline(always)]
+fn fill_queued_body<S: Sampler>(
+    draw: &TexDraw<'_>,
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    planes: &[Plane],
+) {
+    SCRATCH.with(|cell| {
+        let mut scratch = cell.borrow_mut();
+        let (frags, work) = &mut **scratch;
+        fill_triangle_queued(
+            tile,
+            tri,
+            frags,
+            #[inline(always)]
+            |f, colors| draw.shade_queue::<S>(tri, planes, f, work, colors),
+        );
+    });
+}
+
+/// The working arrays of [`TexDraw::shade_queue`], one set per thread,
+/// reused by every queue (nothing cleared: a queue reads only the entries
+/// it wrote).
+struct QueueScratch {
+    w: Q,
+    var: [Q; MAX_VARYINGS],
+    s: Q,
+    t: Q,
+    primary: [Q; 3],
+    secondary: [Q; 3],
+    color: [Q; 3],
+    lambda: Q,
+    bytes: [[u8; QUEUE]; 3],
+    sample: SampleScratch,
+}
+
+impl QueueScratch {
+    fn new() -> QueueScratch {
+        QueueScratch {
+            w: [0.0; QUEUE],
+            var: [[0.0; QUEUE]; MAX_VARYINGS],
+            s: [0.0; QUEUE],
+            t: [0.0; QUEUE],
+            primary: [[0.0; QUEUE]; 3],
+            secondary: [[0.0; QUEUE]; 3],
+            color: [[0.0; QUEUE]; 3],
+            lambda: [0.0; QUEUE],
+            bytes: [[0; QUEUE]; 3],
+            sample: SampleScratch::new(),
+        }
+    }
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Box<(Frags, QueueScratch)>> =
+        std::cell::RefCell::new(Box::new((Frags::new(), QueueScratch::new())));
 }
 
 impl<'a> TexDraw<'a> {
@@ -417,87 +491,229 @@ impl<'a> TexDraw<'a> {
         });
     }
 
-    /// Texture (or none) without env map, bump map or shadow buffers: each
-    /// group of a row's pixels as lanes — texture coordinates, per pixel the
-    /// normal, the position and the equation (`lanes::shade_separate_lanes`)
-    /// — then each passing lane textured. The same arithmetic as
-    /// [`Self::parts`] on each pixel, so the same bits.
+    /// Texture (or none) without env map, bump map or shadow buffers: the
+    /// whole triangle compiled for the `simd` variant in use, its
+    /// fragments shaded a queue at a time ([`Self::shade_queue`]).
     fn fill_lanes<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
+        fill_queued_isa::<S>(self, tile, tri, planes);
+    }
+
+    /// The colors of a queue of fragments: varyings, texture coordinates,
+    /// per pixel the normal, the position and the equation
+    /// (`lanes::shade_separate_lanes`), λ from each fragment's quad, the
+    /// texture sampled and applied — each a loop over the queue. The same
+    /// arithmetic as [`Self::parts`] on each pixel, so the same bits.
+    #[inline(always)]
+    fn shade_queue<S: Sampler>(
+        &self,
+        tri: &RasterTri,
+        planes: &[Plane],
+        f: &Frags,
+        sc: &mut QueueScratch,
+        colors: &mut [[u8; 3]],
+    ) {
+        let layout = &self.layout;
+        let n = f.n;
+        let QueueScratch {
+            w,
+            var,
+            s,
+            t,
+            primary,
+            secondary,
+            color,
+            lambda,
+            bytes,
+            sample,
+        } = sc;
+        f.w(tri, w);
+        let base = tri.planes as usize;
+        for j in 0..layout.count {
+            let linear = layout.screen_linear & (1 << j) != 0;
+            f.plane(&planes[base + j], (!linear).then_some(&*w), &mut var[j]);
+        }
+        if let Some(at) = layout.texcoord {
+            for k in 0..n {
+                let q = var[at + 2][k];
+                let ok = q != 0.0;
+                s[k] = if ok { var[at][k] / q } else { 0.0 };
+                t[k] = if ok { var[at + 1][k] / q } else { 0.0 };
+            }
+        }
+        if self.per_pixel {
+            if !self.light_queue(tri, var, n, primary, secondary) {
+                return self.shade_queue_scalar::<S>(tri, planes, f, var, colors);
+            }
+        } else {
+            let c_at = layout.color.unwrap_or(0);
+            for c in 0..3 {
+                primary[c][..n].copy_from_slice(&var[c_at + c][..n]);
+                match layout.specular {
+                    Some(at) => secondary[c][..n].copy_from_slice(&var[at + c][..n]),
+                    None => secondary[c][..n].fill(0.0),
+                }
+            }
+        }
+        match self.texture {
+            None => {
+                for c in 0..3 {
+                    for k in 0..n {
+                        color[c][k] = primary[c][k] + secondary[c][k];
+                    }
+                }
+            }
+            Some(tex) => {
+                if S::NEEDS_LOD {
+                    self.lods_queue(tex, tri, planes, f, lambda);
+                }
+                S::sample_queue(tex, n, (s, t), lambda, sample, color);
+                if self.mode == TextureMode::Modulate {
+                    for c in 0..3 {
+                        for k in 0..n {
+                            color[c][k] = color[c][k] * primary[c][k] + secondary[c][k];
+                        }
+                    }
+                }
+            }
+        }
+        // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
+        for c in 0..3 {
+            for k in 0..n {
+                bytes[c][k] = to_unorm8_fast(color[c][k]);
+            }
+        }
+        for k in 0..n {
+            colors[f.at[k] as usize] = [bytes[0][k], bytes[1][k], bytes[2][k]];
+        }
+    }
+
+    /// Per-pixel lighting of a queue, eight fragments at a time
+    /// (`lanes::shade_separate_lanes`), clamped; false (nothing done) when
+    /// some fragment's position is at infinity.
+    #[inline(always)]
+    fn light_queue(
+        &self,
+        tri: &RasterTri,
+        var: &[Q; MAX_VARYINGS],
+        n: usize,
+        primary: &mut [Q; 3],
+        secondary: &mut [Q; 3],
+    ) -> bool {
+        let layout = &self.layout;
+        let (n_at, p_at) = (layout.normal.unwrap_or(0), layout.pos_eye.unwrap_or(0));
+        if (0..n).any(|k| var[p_at + 3][k] == 0.0) {
+            return false;
+        }
         let back = tri.info.back && self.two_sided;
         let material = if back {
             &self.material.back
         } else {
             &self.material.front
         };
-        let mut quads = QuadLods::new(tile.x0);
-        let layout = self.layout;
-        let prim = tri.info;
-        fill_triangle_lanes(tile, tri, planes, &layout, |g, v, out| {
-            let mut st = [Vec2::ZERO; LANES];
-            if let Some(at) = layout.texcoord {
-                for k in 0..LANES {
-                    let q = v[at + 2][k];
-                    if q != 0.0 {
-                        st[k] = Vec2::new(v[at][k] / q, v[at + 1][k] / q);
-                    }
+        for c0 in (0..n).step_by(LANES) {
+            let at = |k: usize| (c0 + k).min(n - 1);
+            let pos: [Vec4; LANES] = std::array::from_fn(|k| {
+                let i = at(k);
+                let p = Vec4::new(
+                    var[p_at][i],
+                    var[p_at + 1][i],
+                    var[p_at + 2][i],
+                    var[p_at + 3][i],
+                );
+                dehomogenize(p)
+            });
+            let m: [Vec3; LANES] = std::array::from_fn(|k| {
+                let i = at(k);
+                let m = Vec3::new(var[n_at][i], var[n_at + 1][i], var[n_at + 2][i]);
+                let m = m.normalize_or_zero();
+                if back {
+                    -m
+                } else {
+                    m
+                }
+            });
+            let (p, s) = shade_separate_lanes(self.lighting, material, &pos, &m);
+            for k in 0..LANES.min(n - c0) {
+                let (p, s) = (clamp_color(p[k]), clamp_color(s[k]));
+                for c in 0..3 {
+                    primary[c][c0 + k] = p[c];
+                    secondary[c][c0 + k] = s[c];
                 }
             }
-            let lane3 = |at: usize, k: usize| Vec3::new(v[at][k], v[at + 1][k], v[at + 2][k]);
-            let mut m = [Vec3::ZERO; LANES];
-            let mut primary = [Vec3::ZERO; LANES];
-            let mut secondary = [Vec3::ZERO; LANES];
-            if self.per_pixel {
-                let (n_at, p_at) = (layout.normal.unwrap_or(0), layout.pos_eye.unwrap_or(0));
-                let pos: [Vec4; LANES] = std::array::from_fn(|k| {
-                    dehomogenize(Vec4::new(
-                        v[p_at][k],
-                        v[p_at + 1][k],
-                        v[p_at + 2][k],
-                        v[p_at + 3][k],
-                    ))
-                });
-                m = std::array::from_fn(|k| lane3(n_at, k).normalize_or_zero());
-                let at_infinity = (0..LANES).any(|k| g.pass & (1 << k) != 0 && pos[k].w == 0.0);
-                if at_infinity {
-                    // The scalar equation's homogeneous rules, pixel by pixel.
-                    for (k, o) in out.iter_mut().enumerate() {
-                        if g.pass & (1 << k) != 0 {
-                            let var: Varyings = std::array::from_fn(|j| v[j][k]);
-                            let (px, py) = (g.px + k as u32, g.py);
-                            let lods = self.quad_lods::<S>(&mut quads, tri, planes, px, py);
-                            *o = self.shade::<S>(&prim, &var, lods);
-                        }
-                    }
-                    return;
-                }
-                let side: [Vec3; LANES] = std::array::from_fn(|k| if back { -m[k] } else { m[k] });
-                let (p, s) = shade_separate_lanes(self.lighting, material, &pos, &side);
-                primary = p.map(clamp_color);
-                secondary = s.map(clamp_color);
+        }
+        true
+    }
+
+    /// A queue with a point at infinity: the scalar equation's homogeneous
+    /// rules, fragment by fragment.
+    #[cold]
+    fn shade_queue_scalar<S: Sampler>(
+        &self,
+        tri: &RasterTri,
+        planes: &[Plane],
+        f: &Frags,
+        var: &[[f32; QUEUE]; MAX_VARYINGS],
+        colors: &mut [[u8; 3]],
+    ) {
+        for k in 0..f.n {
+            let v: Varyings = std::array::from_fn(|j| var[j][k]);
+            let (px, py) = (f.px[k], f.py[k]);
+            let lods = if S::NEEDS_LOD {
+                self.lods::<S::W>(Quad {
+                    tri,
+                    planes,
+                    px,
+                    py,
+                })
             } else {
-                let c_at = layout.color.unwrap_or(0);
-                for k in 0..LANES {
-                    primary[k] = lane3(c_at, k);
-                    if let Some(at) = layout.specular {
-                        secondary[k] = lane3(at, k);
-                    }
-                }
-            }
-            for (k, o) in out.iter_mut().enumerate() {
-                if g.pass & (1 << k) == 0 {
-                    continue;
-                }
-                let c = Coords {
-                    st: st[k],
-                    env: Vec2::ZERO,
-                    m: m[k],
-                };
-                let (px, py) = (g.px + k as u32, g.py);
-                let lods = self.quad_lods::<S>(&mut quads, tri, planes, px, py);
-                let col = self.finish::<S>(&c, lods, primary[k], secondary[k]).color;
-                *o = [to_unorm8(col.x), to_unorm8(col.y), to_unorm8(col.z)];
-            }
-        });
+                (0.0, 0.0)
+            };
+            colors[f.at[k] as usize] = self.shade::<S>(&tri.info, &v, lods);
+        }
+    }
+
+    /// λ of each queued fragment's quad (its top-left pixel's right and
+    /// lower neighbours), as [`Self::lods`] computes it for one pixel.
+    #[inline(always)]
+    fn lods_queue(&self, tex: &Texture, tri: &RasterTri, planes: &[Plane], f: &Frags, out: &mut Q) {
+        let at = self.layout.texcoord.unwrap_or(0);
+        let p = &planes[tri.planes as usize + at..tri.planes as usize + at + 3];
+        let (p0, p1, p2) = (p[0], p[1], p[2]);
+        let linear = |j: usize| self.layout.screen_linear & (1 << (at + j)) != 0;
+        let (l0, l1, l2) = (linear(0), linear(1), linear(2));
+        let iw = tri.inv_w;
+        let (ref_x, ref_y) = (tri.ref_x, tri.ref_y);
+        let st = |fx: f32, fy: f32| {
+            let w = 1.0 / iw.at(fx, fy);
+            let v0 = if l0 { p0.at(fx, fy) } else { p0.at(fx, fy) * w };
+            let v1 = if l1 { p1.at(fx, fy) } else { p1.at(fx, fy) * w };
+            let v2 = if l2 { p2.at(fx, fy) } else { p2.at(fx, fy) * w };
+            let ok = v2 != 0.0;
+            (
+                if ok { v0 / v2 } else { 0.0 },
+                if ok { v1 / v2 } else { 0.0 },
+            )
+        };
+        let level = &tex.levels[0];
+        let (sw, sh) = (level.width as f32, level.height as f32);
+        let mut rho = [0.0f32; QUEUE];
+        for k in 0..f.n {
+            let (qx, qy) = (f.px[k] & !1, f.py[k] & !1);
+            let fx0 = qx as f32 + 0.5 - ref_x;
+            let fx1 = (qx + 1) as f32 + 0.5 - ref_x;
+            let fy0 = qy as f32 + 0.5 - ref_y;
+            let fy1 = (qy + 1) as f32 + 0.5 - ref_y;
+            let (s00, t00) = st(fx0, fy0);
+            let (s10, t10) = st(fx1, fy0);
+            let (s01, t01) = st(fx0, fy1);
+            // sample::lambda: ρ = max(|∂/∂x · size|, |∂/∂y · size|).
+            let (ux, vx) = ((s10 - s00) * sw, (t10 - t00) * sh);
+            let (uy, vy) = ((s01 - s00) * sw, (t01 - t00) * sh);
+            rho[k] = (ux * ux + vx * vx).sqrt().max((uy * uy + vy * vy).sqrt());
+        }
+        for k in 0..f.n {
+            out[k] = rho[k].log2();
+        }
     }
 
     /// λ of the quad of pixel (px, py), computed once per quad (when the

@@ -20,12 +20,20 @@ use std::marker::PhantomData;
 use glam::{Vec2, Vec3, Vec3A};
 
 use super::{Level, Texture};
+use crate::raster::tile::QUEUE;
+
+/// One value per queued fragment (`raster::tile::Frags`).
+pub type Q = [f32; QUEUE];
 
 /// A wrap mode: what a texel index outside [0, n) becomes.
 pub trait Wrap: Copy + Send + Sync + 'static {
     /// s (or t) prepared for index computation.
     fn coord(s: f32) -> f32;
     fn index(i: i32, n: i32) -> i32;
+    /// [`Wrap::index`] without a branch, for the indices a coordinate
+    /// prepared by [`Wrap::coord`] gives (for `GL_REPEAT`: i in [−1, n],
+    /// where one step of n either way is i mod n).
+    fn index_near(i: i32, n: i32) -> i32;
 }
 
 /// `GL_REPEAT`.
@@ -55,6 +63,15 @@ impl Wrap for Repeat {
             i.rem_euclid(n)
         }
     }
+    #[inline(always)]
+    fn index_near(i: i32, n: i32) -> i32 {
+        let i = if i < 0 { i + n } else { i };
+        if i >= n {
+            i - n
+        } else {
+            i
+        }
+    }
 }
 
 impl Wrap for Clamp {
@@ -68,6 +85,10 @@ impl Wrap for Clamp {
     }
     #[inline]
     fn index(i: i32, n: i32) -> i32 {
+        i.clamp(0, n - 1)
+    }
+    #[inline(always)]
+    fn index_near(i: i32, n: i32) -> i32 {
         i.clamp(0, n - 1)
     }
 }
@@ -105,6 +126,262 @@ pub fn bilinear<W: Wrap>(level: &Level, st: Vec2) -> Vec3 {
     bottom.lerp(top, b).into()
 }
 
+/// A floored texel coordinate as an index, clamped first (every index of
+/// a prepared coordinate is far inside these bounds; the clamp keeps the
+/// conversion exact whatever the variant).
+#[inline(always)]
+fn to_index(f: f32) -> i32 {
+    crate::simd::to_i32_clamped(f)
+}
+
+/// What bilinear filtering reads at each queued fragment: the texel
+/// indices of its four taps and its two weights.
+struct Taps {
+    idx: [[u32; QUEUE]; 4],
+    a: Q,
+    b: Q,
+}
+
+/// The sampling kernels' working arrays, kept by the caller across queues
+/// (so nothing is cleared per queue: only the first `n` entries are read,
+/// after they are written).
+pub struct SampleScratch {
+    taps: Taps,
+    texels: [[u32; QUEUE]; 4],
+    w: [i32; QUEUE],
+    h: [i32; QUEUE],
+    lo: [u32; QUEUE],
+    hi: [u32; QUEUE],
+    frac: Q,
+    mix: [bool; QUEUE],
+    next: [Q; 3],
+}
+
+impl SampleScratch {
+    pub fn new() -> SampleScratch {
+        SampleScratch {
+            taps: Taps {
+                idx: [[0; QUEUE]; 4],
+                a: [0.0; QUEUE],
+                b: [0.0; QUEUE],
+            },
+            texels: [[0; QUEUE]; 4],
+            w: [0; QUEUE],
+            h: [0; QUEUE],
+            lo: [0; QUEUE],
+            hi: [0; QUEUE],
+            frac: [0.0; QUEUE],
+            mix: [false; QUEUE],
+            next: [[0.0; QUEUE]; 3],
+        }
+    }
+}
+
+impl Default for SampleScratch {
+    fn default() -> Self {
+        SampleScratch::new()
+    }
+}
+
+/// The taps of [`bilinear`] at `n` fragments, fragment k on a level of
+/// `w[k]` × `h[k]` texels: one loop of arithmetic only.
+#[inline(always)]
+fn taps<W: Wrap>(n: usize, s: &Q, t: &Q, w: &[i32; QUEUE], h: &[i32; QUEUE], out: &mut Taps) {
+    for k in 0..n {
+        let (w, h) = (w[k], h[k]);
+        let u = W::coord(s[k]) * w as f32 - 0.5;
+        let v = W::coord(t[k]) * h as f32 - 0.5;
+        let (fu, fv) = (u.floor(), v.floor());
+        out.a[k] = u - fu;
+        out.b[k] = v - fv;
+        let (i0, j0) = (to_index(fu), to_index(fv));
+        let (i1, j1) = (W::index_near(i0 + 1, w), W::index_near(j0 + 1, h));
+        let (i0, j0) = (W::index_near(i0, w), W::index_near(j0, h));
+        let (r0, r1) = (
+            (j0 as u32).wrapping_mul(w as u32),
+            (j1 as u32).wrapping_mul(w as u32),
+        );
+        out.idx[0][k] = r0.wrapping_add(i0 as u32);
+        out.idx[1][k] = r0.wrapping_add(i1 as u32);
+        out.idx[2][k] = r1.wrapping_add(i0 as u32);
+        out.idx[3][k] = r1.wrapping_add(i1 as u32);
+    }
+}
+
+/// The packed texel at index `i` of `level` (always in range: the clamp
+/// only spares a bounds check).
+#[inline(always)]
+fn texel(level: &Level, i: u32) -> u32 {
+    let last = level.rgba.len() - 1;
+    u32::from_le_bytes(level.rgba[(i as usize).min(last)])
+}
+
+/// Channel `c` of a packed texel as c·(1/255), as [`fetch`].
+#[inline(always)]
+fn channel(t: u32, c: u32) -> f32 {
+    ((t >> (8 * c)) & 0xff) as f32 * (1.0 / 255.0)
+}
+
+/// [`bilinear`] at `n` fragments, fragment k on level `level(k)`; `dims`
+/// holds each fragment's level size. The same bits as [`bilinear`].
+#[inline(always)]
+fn bilinear_queue<'t, W: Wrap>(
+    n: usize,
+    s: &Q,
+    t: &Q,
+    dims: (&[i32; QUEUE], &[i32; QUEUE]),
+    level: impl Fn(usize) -> &'t Level,
+    (tp, texels): (&mut Taps, &mut [[u32; QUEUE]; 4]),
+    out: &mut [Q; 3],
+) {
+    taps::<W>(n, s, t, dims.0, dims.1, tp);
+    for k in 0..n {
+        let l = level(k);
+        for tap in 0..4 {
+            texels[tap][k] = texel(l, tp.idx[tap][k]);
+        }
+    }
+    for k in 0..n {
+        let (a, b) = (tp.a[k], tp.b[k]);
+        let (a1, b1) = (1.0 - a, 1.0 - b);
+        for c in 0..3 {
+            let ch = |tap: usize| channel(texels[tap][k], c as u32);
+            // Vec3A::lerp: x·(1 − s) + y·s.
+            let bottom = ch(0) * a1 + ch(1) * a;
+            let top = ch(2) * a1 + ch(3) * a;
+            out[c][k] = bottom * b1 + top * b;
+        }
+    }
+}
+
+/// [`nearest`] at `n` fragments: the same bits.
+#[inline(always)]
+pub fn nearest_queue<W: Wrap>(
+    level: &Level,
+    n: usize,
+    s: &Q,
+    t: &Q,
+    sc: &mut SampleScratch,
+    out: &mut [Q; 3],
+) {
+    let (w, h) = (level.width as i32, level.height as i32);
+    let [idx, texels, ..] = &mut sc.texels;
+    for k in 0..n {
+        let i = W::index_near(to_index((W::coord(s[k]) * w as f32).floor()), w);
+        let j = W::index_near(to_index((W::coord(t[k]) * h as f32).floor()), h);
+        idx[k] = (j as u32).wrapping_mul(w as u32).wrapping_add(i as u32);
+    }
+    for k in 0..n {
+        texels[k] = texel(level, idx[k]);
+    }
+    for k in 0..n {
+        for c in 0..3 {
+            out[c][k] = channel(texels[k], c as u32);
+        }
+    }
+}
+
+/// [`bilinear`] on one level at `n` fragments: the same bits.
+#[inline(always)]
+pub fn linear_queue<W: Wrap>(
+    level: &Level,
+    n: usize,
+    s: &Q,
+    t: &Q,
+    sc: &mut SampleScratch,
+    out: &mut [Q; 3],
+) {
+    sc.w[..n].fill(level.width as i32);
+    sc.h[..n].fill(level.height as i32);
+    let bufs = (&mut sc.taps, &mut sc.texels);
+    bilinear_queue::<W>(n, s, t, (&sc.w, &sc.h), |_| level, bufs, out);
+}
+
+/// [`trilinear`] at `n` fragments: each fragment's two levels sampled
+/// bilinearly and mixed by frac(λ): the same bits.
+#[inline(always)]
+pub fn trilinear_queue<W: Wrap>(
+    tex: &Texture,
+    n: usize,
+    s: &Q,
+    t: &Q,
+    lambda: &Q,
+    sc: &mut SampleScratch,
+    out: &mut [Q; 3],
+) {
+    let levels = &tex.levels;
+    let last = levels.len() - 1;
+    let SampleScratch {
+        taps,
+        texels,
+        w,
+        h,
+        lo,
+        hi,
+        frac,
+        mix,
+        next,
+    } = sc;
+    for k in 0..n {
+        let l = lambda[k];
+        (lo[k], frac[k], mix[k]) = (0, 0.0, false);
+        if l.is_nan() || l <= 0.0 {
+            continue;
+        }
+        let d = l.floor();
+        if d as usize >= last {
+            lo[k] = last as u32;
+        } else {
+            lo[k] = d as u32;
+            frac[k] = l - d;
+            mix[k] = true;
+        }
+    }
+    let dims = |lv: &[u32; QUEUE], w: &mut [i32; QUEUE], h: &mut [i32; QUEUE]| {
+        for k in 0..n {
+            let l = &levels[lv[k] as usize];
+            (w[k], h[k]) = (l.width as i32, l.height as i32);
+        }
+    };
+    dims(lo, w, h);
+    let lo = &*lo;
+    bilinear_queue::<W>(
+        n,
+        s,
+        t,
+        (w, h),
+        |k| &levels[lo[k] as usize],
+        (taps, texels),
+        out,
+    );
+    if !mix[..n].contains(&true) {
+        return;
+    }
+    for k in 0..n {
+        hi[k] = (lo[k] + mix[k] as u32).min(last as u32);
+    }
+    dims(hi, w, h);
+    let hi = &*hi;
+    bilinear_queue::<W>(
+        n,
+        s,
+        t,
+        (w, h),
+        |k| &levels[hi[k] as usize],
+        (taps, texels),
+        next,
+    );
+    for k in 0..n {
+        if mix[k] {
+            let f = frac[k];
+            for c in 0..3 {
+                // Vec3::lerp: a·(1 − f) + b·f.
+                out[c][k] = out[c][k] * (1.0 - f) + next[c][k] * f;
+            }
+        }
+    }
+}
+
 /// `GL_LINEAR_MIPMAP_LINEAR` with level of detail `lambda`.
 #[inline]
 pub fn trilinear<W: Wrap>(tex: &Texture, st: Vec2, lambda: f32) -> Vec3 {
@@ -137,6 +414,15 @@ pub trait Sampler: Copy + Send + Sync + 'static {
     /// Whether [`Sampler::sample`] reads `lambda` (derivatives are computed only then).
     const NEEDS_LOD: bool;
     fn sample(tex: &Texture, st: Vec2, lambda: f32) -> Vec3;
+    /// [`Sampler::sample`] at `n` queued fragments (the same bits).
+    fn sample_queue(
+        tex: &Texture,
+        n: usize,
+        st: (&Q, &Q),
+        lambda: &Q,
+        sc: &mut SampleScratch,
+        out: &mut [Q; 3],
+    );
 }
 
 /// `GL_NEAREST`.
@@ -156,6 +442,17 @@ impl<W: Wrap> Sampler for Nearest<W> {
     fn sample(tex: &Texture, st: Vec2, _: f32) -> Vec3 {
         nearest::<W>(&tex.levels[0], st)
     }
+    #[inline(always)]
+    fn sample_queue(
+        tex: &Texture,
+        n: usize,
+        (s, t): (&Q, &Q),
+        _: &Q,
+        sc: &mut SampleScratch,
+        out: &mut [Q; 3],
+    ) {
+        nearest_queue::<W>(&tex.levels[0], n, s, t, sc, out)
+    }
 }
 
 impl<W: Wrap> Sampler for Linear<W> {
@@ -165,6 +462,17 @@ impl<W: Wrap> Sampler for Linear<W> {
     fn sample(tex: &Texture, st: Vec2, _: f32) -> Vec3 {
         bilinear::<W>(&tex.levels[0], st)
     }
+    #[inline(always)]
+    fn sample_queue(
+        tex: &Texture,
+        n: usize,
+        (s, t): (&Q, &Q),
+        _: &Q,
+        sc: &mut SampleScratch,
+        out: &mut [Q; 3],
+    ) {
+        linear_queue::<W>(&tex.levels[0], n, s, t, sc, out)
+    }
 }
 
 impl<W: Wrap> Sampler for Mipmap<W> {
@@ -173,6 +481,17 @@ impl<W: Wrap> Sampler for Mipmap<W> {
     #[inline]
     fn sample(tex: &Texture, st: Vec2, lambda: f32) -> Vec3 {
         trilinear::<W>(tex, st, lambda)
+    }
+    #[inline(always)]
+    fn sample_queue(
+        tex: &Texture,
+        n: usize,
+        (s, t): (&Q, &Q),
+        lambda: &Q,
+        sc: &mut SampleScratch,
+        out: &mut [Q; 3],
+    ) {
+        trilinear_queue::<W>(tex, n, s, t, lambda, sc, out)
     }
 }
 
