@@ -393,6 +393,19 @@ impl Frags {
 
     #[inline(always)]
     fn push(&mut self, g: &Group) {
+        let n = self.n;
+        if g.pass == (1 << LANES) - 1 {
+            // A whole group: eight fragments in a row, stored as lanes.
+            for k in 0..LANES {
+                self.at[n + k] = (g.i + k) as u32;
+                self.px[n + k] = g.px + k as u32;
+                self.py[n + k] = g.py;
+                self.fx[n + k] = g.fx[k];
+                self.fy[n + k] = g.fy;
+            }
+            self.n = n + LANES;
+            return;
+        }
         for k in passing(g.pass) {
             let n = self.n;
             self.at[n] = (g.i + k) as u32;

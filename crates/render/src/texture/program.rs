@@ -220,6 +220,7 @@ crate::simd::dispatch_generic! {
         tile: &mut TileBuffer,
         tri: &RasterTri,
         planes: &[Plane],
+        scratch: &mut (Frags, QueueScratch),
     ) = fill_queued_body;
 }
 
@@ -232,21 +233,20 @@ fn fill_queued_body<S: Sampler>(
     tile: &mut TileBuffer,
     tri: &RasterTri,
     planes: &[Plane],
+    (frags, work): &mut (Frags, QueueScratch),
 ) {
-    SCRATCH.with(|cell| {
-        let mut scratch = cell.borrow_mut();
-        let (frags, work) = &mut **scratch;
-        fill_triangle_queued(
-            tile,
-            tri,
-            frags,
-            #[inline(always)]
-            |f, colors| draw.shade_queue::<S>(tri, planes, f, work, colors),
-        );
-    });
+    fill_triangle_queued(
+        tile,
+        tri,
+        frags,
+        #[inline(always)]
+        |f, colors| draw.shade_queue::<S>(tri, planes, f, work, colors),
+    );
 }
 
-/// The working arrays of [`TexDraw::shade_queue`], one set per thread,
+/// The working arrays of [`TexDraw::shade_queue`], one set per thread
+/// (taken outside the function compiled per variant: `LocalKey::with`'s
+/// closure would be compiled for the baseline),
 /// reused by every queue (nothing cleared: a queue reads only the entries
 /// it wrote).
 struct QueueScratch {
@@ -495,7 +495,10 @@ impl<'a> TexDraw<'a> {
     /// whole triangle compiled for the `simd` variant in use, its
     /// fragments shaded a queue at a time ([`Self::shade_queue`]).
     fn fill_lanes<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
-        fill_queued_isa::<S>(self, tile, tri, planes);
+        SCRATCH.with(|cell| {
+            let scratch = &mut **cell.borrow_mut();
+            fill_queued_isa::<S>(self, tile, tri, planes, scratch);
+        });
     }
 
     /// The colors of a queue of fragments: varyings, texture coordinates,
