@@ -8,12 +8,12 @@ use glam::{Vec3, Vec4};
 use tiler_scene::{MaterialPair, ShadeModel};
 
 use crate::framebuffer::to_unorm8;
-use crate::framebuffer::{to_unorm8_lanes, TileBuffer};
+use crate::framebuffer::{to_unorm8_fast, TileBuffer};
 use crate::lanes::shade_lanes;
 use crate::lighting::{clamp_color, shade};
 use crate::raster::tile::{
-    fill_triangle, fill_triangle_batched, fill_triangle_flat, fill_triangle_lanes, Group,
-    LaneVaryings, BATCH,
+    fill_triangle, fill_triangle_batched, fill_triangle_flat, fill_triangle_queued, Frags, BATCH,
+    QUEUE,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{shade_shadowed, FrameShadows, VertexTerms};
@@ -45,33 +45,80 @@ fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
 }
 
 crate::simd::dispatch! {
-    /// [`Program::Gouraud`]: the interpolated vertex colors, lane by lane,
-    /// compiled for each `simd` variant.
-    fn fill_gouraud(
+    /// [`Program::Gouraud`]: the interpolated vertex colors of a queue of
+    /// fragments at a time, compiled for each `simd` variant.
+    fn fill_gouraud_isa(
         tile: &mut TileBuffer,
         t: &RasterTri,
         planes: &[Plane],
         layout: &Layout,
+        scratch: &mut GouraudScratch,
     ) -> () = fill_gouraud_body;
 }
 
+/// [`Program::Gouraud`] on one triangle, with this thread's working arrays
+/// (taken here, outside the per-variant function).
+fn fill_gouraud(tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane], layout: &Layout) {
+    GOURAUD.with(|cell| fill_gouraud_isa(tile, t, planes, layout, &mut cell.borrow_mut()));
+}
+
+/// The queue and working arrays of [`fill_gouraud`], one set per thread.
+struct GouraudScratch {
+    frags: Frags,
+    w: [f32; QUEUE],
+    color: [[f32; QUEUE]; 3],
+    bytes: [[u8; QUEUE]; 3],
+}
+
+thread_local! {
+    static GOURAUD: std::cell::RefCell<Box<GouraudScratch>> =
+        std::cell::RefCell::new(Box::new(GouraudScratch {
+            frags: Frags::new(),
+            w: [0.0; QUEUE],
+            color: [[0.0; QUEUE]; 3],
+            bytes: [[0; QUEUE]; 3],
+        }));
+}
+
+/// The colors as `interpolate` gives them, converted as `to_unorm8`.
 #[inline(always)]
-fn fill_gouraud_body(tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane], layout: &Layout) {
+fn fill_gouraud_body(
+    tile: &mut TileBuffer,
+    t: &RasterTri,
+    planes: &[Plane],
+    layout: &Layout,
+    scratch: &mut GouraudScratch,
+) {
     let at = layout.color.unwrap_or(0);
-    fill_triangle_lanes(
+    let GouraudScratch {
+        frags,
+        w,
+        color,
+        bytes,
+    } = scratch;
+    fill_triangle_queued(
         tile,
         t,
-        planes,
-        layout,
+        frags,
         #[inline(always)]
-        |g: &Group, v: &LaneVaryings, out: &mut [[u8; 3]]| {
-            let r = to_unorm8_lanes(&v[at]);
-            let gr = to_unorm8_lanes(&v[at + 1]);
-            let b = to_unorm8_lanes(&v[at + 2]);
-            for (k, o) in out.iter_mut().enumerate() {
-                if g.pass & (1 << k) != 0 {
-                    *o = [r[k], gr[k], b[k]];
+        |f: &Frags, colors: &mut [[u8; 3]]| {
+            f.w(t, w);
+            for c in 0..3 {
+                let j = at + c;
+                let linear = layout.screen_linear & (1 << j) != 0;
+                f.plane(
+                    &planes[t.planes as usize + j],
+                    (!linear).then_some(&*w),
+                    &mut color[c],
+                );
+            }
+            for c in 0..3 {
+                for k in 0..f.n {
+                    bytes[c][k] = to_unorm8_fast(color[c][k]);
                 }
+            }
+            for k in 0..f.n {
+                colors[f.at[k] as usize] = [bytes[0][k], bytes[1][k], bytes[2][k]];
             }
         },
     );

@@ -3,7 +3,6 @@
 
 use rayon::prelude::*;
 
-use crate::lanes::LANES;
 use crate::raster::TILE_SIZE;
 
 /// The piece of the color and depth buffers one tile owns.
@@ -97,23 +96,12 @@ pub fn to_unorm8(c: f32) -> u8 {
     (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
-/// [`to_unorm8`] on [`LANES`] values, written so that it vectorizes: NaN and
-/// values below 0 go to 0 first (where `clamp` keeps NaN and the cast then
-/// gives 0), so x = 255c + ½ is in [0.5, 255.5] and its truncation is
-/// ⌊x⌋, read off the bits of ⌊x⌋ + 2²³ (exact: an integer below 2²³ then
-/// sits in the low mantissa bits). The same bytes as `to_unorm8` on each
-/// (tested on every class of input).
-#[inline(always)]
-pub fn to_unorm8_lanes(c: &[f32; LANES]) -> [u8; LANES] {
-    let mut out = [0u8; LANES];
-    for k in 0..LANES {
-        out[k] = to_unorm8_fast(c[k]);
-    }
-    out
-}
-
-/// [`to_unorm8`] without a float→int conversion (see [`to_unorm8_lanes`]):
-/// the same byte, in a form loops vectorize.
+/// [`to_unorm8`] in a form loops vectorize: NaN and values below 0 go to 0
+/// first (where `clamp` keeps NaN and the cast then gives 0), so
+/// x = 255c + ½ is in [0.5, 255.5] and its truncation is ⌊x⌋, read off the
+/// bits of ⌊x⌋ + 2²³ (exact: an integer below 2²³ then sits in the low
+/// mantissa bits). The same byte as `to_unorm8` (tested on every class of
+/// input).
 #[inline(always)]
 pub fn to_unorm8_fast(c: f32) -> u8 {
     let x = if c >= 0.0 { c.min(1.0) } else { 0.0 };
@@ -160,7 +148,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn unorm8_lanes_equal_to_unorm8() {
+    fn unorm8_fast_equals_to_unorm8() {
         let mut values = vec![
             f32::NAN,
             -f32::NAN,
@@ -185,13 +173,8 @@ mod tests {
             ]);
         }
         values.extend((0..300_000).map(|i| i as f32 / 100_000.0 - 1.0));
-        for chunk in values.chunks(LANES) {
-            let mut c = [0.0f32; LANES];
-            c[..chunk.len()].copy_from_slice(chunk);
-            let got = to_unorm8_lanes(&c);
-            for k in 0..LANES {
-                assert_eq!(got[k], to_unorm8(c[k]), "{}", c[k]);
-            }
+        for &c in &values {
+            assert_eq!(to_unorm8_fast(c), to_unorm8(c), "{c}");
         }
     }
 }

@@ -324,37 +324,6 @@ pub fn fill_triangle<F>(
     tile.color = colors;
 }
 
-/// Fills `tri` into `tile` lane-wise: `shade` gets each group with its
-/// varyings and writes the colors of its passing lanes (`colors` starts at
-/// the group's first pixel). Inlined whole into its caller, which is
-/// compiled for a `simd` variant (`simd::dispatch!`): the walk, the
-/// varyings and the shading all in that variant's instructions.
-#[inline(always)]
-pub fn fill_triangle_lanes<F>(
-    tile: &mut TileBuffer,
-    tri: &RasterTri,
-    planes: &[Plane],
-    layout: &Layout,
-    mut shade: F,
-) where
-    F: FnMut(&Group, &LaneVaryings, &mut [[u8; 3]]),
-{
-    let mut lanes = [[0.0f32; LANES]; MAX_VARYINGS];
-    let mut colors = std::mem::take(&mut tile.color);
-    walk_groups(
-        tile,
-        tri,
-        #[inline(always)]
-        |g| {
-            interpolate_lanes_body(tri, planes, layout, g, &mut lanes);
-            // Up to the last passing lane.
-            let n = 32 - g.pass.leading_zeros() as usize;
-            shade(g, &lanes, &mut colors[g.i..g.i + n]);
-        },
-    );
-    tile.color = colors;
-}
-
 /// Fragments queued for shading in bulk: up to [`QUEUE`] pixels of one
 /// triangle that passed the depth test, structure of arrays. Kernels over
 /// a queue are plain loops over its `n` entries, which the compiler
