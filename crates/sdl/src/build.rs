@@ -24,9 +24,8 @@ use std::sync::Arc;
 use glam::{DMat4, DVec3, Vec2, Vec3};
 use tiler_scene::shapes::{tessellate, GenericShape};
 use tiler_scene::{
-    BumpMap, CameraMove, DrawMode, Image, Light, Material, MaterialPair, Mesh, ProceduralKind,
-    ProjectionSpec, RayTraceFields, Scene, ShadeModel, Shadows, Shape, SpecularModel,
-    TextureFilter, TextureMode, TextureSource, TextureWrap, Texturing,
+    BumpMap, CameraMove, Image, Light, Material, MaterialPair, Mesh, ProceduralKind,
+    ProjectionSpec, RayTraceFields, Scene, ShadeModel, Shadows, Shape, TextureSource, Texturing,
 };
 
 use crate::lex::{parse_number, source_line, tokenize_at_most, Token};
@@ -35,7 +34,10 @@ use crate::mesh3vn::parse_3vn;
 use crate::obj::parse_obj;
 use crate::picture::load_picture;
 use crate::polymesh::PolyMesh;
-use crate::statements::{self, Arg, Op, Statement, TEXTURE_FORMS};
+use crate::statements::{
+    self, Arg, ArgRange, CameraOp, LightOp, MacroOp, MaterialOp, Op, SettingOp, ShadowOp, ShapeOp,
+    Statement, TextureForm, TextureOp, TransformOp, TEXTURE_FORMS,
+};
 use crate::{Note, SdlError};
 
 /// How deep `use` may nest.
@@ -59,6 +61,18 @@ struct Args {
     stmt: usize,
     f: Vec<f64>,
     tok: Vec<usize>,
+}
+
+impl Args {
+    /// A `T|F` argument.
+    fn flag(&self, i: usize) -> bool {
+        self.f[i] != 0.0
+    }
+
+    /// The index of a word argument's word in its list.
+    fn word(&self, i: usize) -> usize {
+        self.f[i] as usize
+    }
 }
 
 /// The current texture: Hill's `texture -1` is resolved per shape, from
@@ -405,7 +419,8 @@ impl Reader<'_> {
                 return Err(self.error(
                     t,
                     format!(
-                        "the scene executes more than {} statements (the budget; each 'use' runs its definition's statements again)",
+                        "the scene executes more than {} statements (the budget; each 'use' runs \
+                         its definition's statements again)",
                         self.limits.statements
                     ),
                     "fewer statements",
@@ -464,7 +479,7 @@ impl Reader<'_> {
             let argno = i + 1;
             let of = || format!("argument {argno} of '{} {}'", st.keyword, st.usage);
             let (value, tok) = match arg {
-                Arg::Num => self.want_number(stmt, st.usage, argno)?,
+                Arg::Num | Arg::Int(..) => self.want_number(stmt, st.usage, argno)?,
                 Arg::Bool => {
                     let what = || format!("T or F ({})", of());
                     let t = self.next_tok_lazy(stmt, what)?;
@@ -500,7 +515,7 @@ impl Reader<'_> {
                 }
                 Arg::Name => {
                     let what = || {
-                        if st.op == Op::Use {
+                        if st.op == Op::Macro(MacroOp::Use) {
                             format!("a macro name ({})", of())
                         } else {
                             format!("a file name ({})", of())
@@ -519,15 +534,55 @@ impl Reader<'_> {
             args.f.push(value);
             args.tok.push(tok);
         }
+        for (i, arg) in sig.iter().enumerate() {
+            if let Arg::Int(lo, hi) = *arg {
+                self.check_int(stmt, args.tok[i], args.f[i], i + 1, lo, hi)?;
+            }
+        }
         Ok(args)
     }
 
+    /// Runs one statement, in the function of its group.
     fn execute(&mut self, st: &Statement, a: Args) -> Result<()> {
-        let f = &a.f;
-        let s = &mut self.scene.settings;
         match st.op {
-            // camera
-            Op::Camera => {
+            Op::Camera(op) => self.camera(op, &a),
+            Op::Setting(op) => self.setting(op, &a),
+            Op::Light(op) => self.light_statement(op, &a),
+            Op::Material(op) => self.material_statement(op, &a),
+            Op::Transform(op) => self.transform(op, &a),
+            Op::Shape(op) => self.shape(op, &a),
+            Op::Macro(MacroOp::Def) => self.def(a.stmt),
+            Op::Macro(MacroOp::Use) => self.use_macro(&a),
+            Op::Texture(op) => self.texture_statement(op, &a),
+            Op::Shadow(op) => self.shadow(op, &a),
+        }
+    }
+
+    /// A number argument within its range of the statement table.
+    fn check_range(&self, a: &Args, i: usize, range: &ArgRange) -> Result<()> {
+        if range.bound.contains(a.f[i]) {
+            return Ok(());
+        }
+        let ArgRange {
+            subject,
+            noun,
+            bound,
+            note,
+        } = range;
+        let text = &self.toks[a.tok[i]].text;
+        Err(self.bad(
+            a.tok[i],
+            format!("{subject} must be {bound}{note}, got '{text}'"),
+            format!("{noun} {bound}"),
+        ))
+    }
+
+    // ---------------------------------------------------------- camera
+
+    fn camera(&mut self, op: CameraOp, a: &Args) -> Result<()> {
+        let f = &a.f;
+        match op {
+            CameraOp::Set => {
                 let (eye, look, up) = (d3(&f[0..3]), d3(&f[3..6]), d3(&f[6..9]));
                 if (eye - look).length() == 0.0 || up.cross(eye - look).length() == 0.0 {
                     return Err(self.error(
@@ -540,18 +595,15 @@ impl Reader<'_> {
                 self.scene.camera.set = Some((eye, look, up));
                 self.scene.camera.moves.clear();
             }
-            Op::CameraShape => {
-                if !(f[0] > 0.0 && f[0] < 180.0) {
-                    return Err(self.bad(
-                        a.tok[0],
-                        format!("cameraShape: viewAngle must be in (0, 180) degrees, got '{}'", self.toks[a.tok[0]].text),
-                        "a viewAngle in (0, 180)",
-                    ));
-                }
+            CameraOp::Shape => {
+                self.check_range(a, 0, &statements::VIEW_ANGLE)?;
                 if !(f[1] > 0.0 && f[2] > f[1]) {
                     return Err(self.bad(
                         a.tok[1],
-                        format!("cameraShape: need 0 < nearDist < farDist, got {} and {}", f[1], f[2]),
+                        format!(
+                            "cameraShape: need 0 < nearDist < farDist, got {} and {}",
+                            f[1], f[2]
+                        ),
                         "0 < nearDist < farDist",
                     ));
                 }
@@ -560,7 +612,7 @@ impl Reader<'_> {
                     near_far: Some((f[1], f[2])),
                 };
             }
-            Op::CameraOrtho => {
+            CameraOp::Ortho => {
                 if f[0] == f[1] || f[2] == f[3] || f[4] == f[5] {
                     return Err(self.error(
                         a.stmt,
@@ -578,43 +630,60 @@ impl Reader<'_> {
                     far: f[5],
                 };
             }
-            Op::Slide => self.scene.camera.moves.push(CameraMove::Slide(f[0], f[1], f[2])),
-            Op::Roll => self.scene.camera.moves.push(CameraMove::Roll(f[0])),
-            Op::Pitch => self.scene.camera.moves.push(CameraMove::Pitch(f[0])),
-            Op::Yaw => self.scene.camera.moves.push(CameraMove::Yaw(f[0])),
-            Op::CameraMove => {
+            CameraOp::Slide => self
+                .scene
+                .camera
+                .moves
+                .push(CameraMove::Slide(f[0], f[1], f[2])),
+            CameraOp::Roll => self.scene.camera.moves.push(CameraMove::Roll(f[0])),
+            CameraOp::Pitch => self.scene.camera.moves.push(CameraMove::Pitch(f[0])),
+            CameraOp::Yaw => self.scene.camera.moves.push(CameraMove::Yaw(f[0])),
+            CameraOp::Move => {
                 return Err(self.bad(
                     a.stmt,
-                    "'cameraMove' was replaced by the statements 'slide du dv dn', 'roll deg', 'pitch deg' and 'yaw deg'",
+                    "'cameraMove' was replaced by the statements 'slide du dv dn', 'roll deg', \
+                     'pitch deg' and 'yaw deg'",
                     "slide, roll, pitch or yaw",
                 ))
             }
-            // scene-wide state
-            Op::Background => s.background = v3(f),
-            Op::GlobalAmbient => s.global_ambient = v3(f),
-            Op::LocalViewer => s.local_viewer = f[0] != 0.0,
-            Op::TwoSided => s.two_sided = f[0] != 0.0,
-            Op::Shading => {
-                s.shade_model = [ShadeModel::Flat, ShadeModel::Gouraud, ShadeModel::Phong][f[0] as usize]
+        }
+        Ok(())
+    }
+
+    // ------------------------------------------------ scene-wide state
+
+    fn setting(&mut self, op: SettingOp, a: &Args) -> Result<()> {
+        let f = &a.f;
+        let s = &mut self.scene.settings;
+        match op {
+            SettingOp::Background => s.background = v3(f),
+            SettingOp::GlobalAmbient => s.global_ambient = v3(f),
+            SettingOp::LocalViewer => s.local_viewer = a.flag(0),
+            SettingOp::TwoSided => s.two_sided = a.flag(0),
+            SettingOp::Shading => s.shade_model = statements::SHADING.nth(a.word(0)),
+            SettingOp::SpecularModel => {
+                s.specular_model = statements::SPECULAR_MODEL.nth(a.word(0))
             }
-            Op::SpecularModel => {
-                s.specular_model = [SpecularModel::Blinn, SpecularModel::Mirror][f[0] as usize]
+            SettingOp::DrawMode => s.draw_mode = statements::DRAW_MODE.nth(a.word(0)),
+            SettingOp::CullBackFaces => s.cull_back_faces = a.flag(0),
+            SettingOp::Tessellation => (self.slices, self.stacks) = (f[0] as u32, f[1] as u32),
+            SettingOp::MaxRecursionDepth => s.max_recursion_depth = f[0] as i32,
+            SettingOp::MinReflectivity => s.min_reflectivity = f[0] as f32,
+            SettingOp::MinTransparency => s.min_transparency = f[0] as f32,
+        }
+        Ok(())
+    }
+
+    // ---------------------------------------------------------- lights
+
+    fn light_statement(&mut self, op: LightOp, a: &Args) -> Result<()> {
+        let f = &a.f;
+        match op {
+            LightOp::Point => {
+                let light = Light::point(v3(&f[0..3]), v3(&f[3..6]));
+                self.scene.lights.push(light);
             }
-            Op::DrawMode => s.draw_mode = [DrawMode::Solid, DrawMode::Wire][f[0] as usize],
-            Op::CullBackFaces => s.cull_back_faces = f[0] != 0.0,
-            Op::Tessellation => {
-                self.slices = self.check_int(a.stmt, a.tok[0], f[0], 1, 3, 4096)? as u32;
-                self.stacks = self.check_int(a.stmt, a.tok[1], f[1], 2, 2, 4096)? as u32;
-            }
-            Op::MaxRecursionDepth => {
-                let n = self.check_int(a.stmt, a.tok[0], f[0], 1, 0, i32::MAX as i64)?;
-                self.scene.settings.max_recursion_depth = n as i32;
-            }
-            Op::MinReflectivity => s.min_reflectivity = f[0] as f32,
-            Op::MinTransparency => s.min_transparency = f[0] as f32,
-            // lights
-            Op::Light => self.scene.lights.push(Light::point(v3(&f[0..3]), v3(&f[3..6]))),
-            Op::DirectionalLight => {
+            LightOp::Directional => {
                 if f[0..3].iter().all(|&x| x == 0.0) {
                     return Err(self.bad(
                         a.tok[0],
@@ -622,51 +691,17 @@ impl Reader<'_> {
                         "a nonzero direction",
                     ));
                 }
-                self.scene.lights.push(Light::directional(v3(&f[0..3]), v3(&f[3..6])));
+                let light = Light::directional(v3(&f[0..3]), v3(&f[3..6]));
+                self.scene.lights.push(light);
             }
-            Op::CameraLight => self.scene.lights.push(Light::at_camera(v3(f))),
-            Op::LightAmbient => self.light(&a)?.ambient = v3(f),
-            Op::LightDiffuse => self.light(&a)?.diffuse = v3(f),
-            Op::LightSpecular => self.light(&a)?.specular = v3(f),
-            Op::Spot => {
-                if self.light(&a)?.is_directional() {
-                    return Err(self.error(
-                        a.stmt,
-                        "spot: the most recent light is a directionalLight; spotlights must be point lights",
-                        "a preceding light or cameraLight",
-                        "a directionalLight",
-                    ));
-                }
-                let (c, e) = (f[3], f[4]);
-                if !((0.0..=90.0).contains(&c) || c == 180.0) {
-                    return Err(self.bad(
-                        a.tok[3],
-                        format!("spot: cutoff must be in [0, 90] or 180 (GL_SPOT_CUTOFF), got '{}'", self.toks[a.tok[3]].text),
-                        "a cutoff in [0, 90] or 180",
-                    ));
-                }
-                if !(0.0..=128.0).contains(&e) {
-                    return Err(self.bad(
-                        a.tok[4],
-                        format!("spot: exponent must be in [0, 128] (GL_SPOT_EXPONENT), got '{}'", self.toks[a.tok[4]].text),
-                        "an exponent in [0, 128]",
-                    ));
-                }
-                if f[0..3].iter().all(|&x| x == 0.0) {
-                    return Err(self.bad(a.tok[0], "spot: the direction is the zero vector", "a nonzero direction"));
-                }
-                let light = self.light(&a)?;
-                light.spot_direction = v3(&f[0..3]);
-                light.spot_cutoff = c as f32;
-                light.spot_exponent = e as f32;
-            }
-            Op::Attenuation => {
-                if let Some(i) = (0..3).find(|&i| f[i] < 0.0) {
-                    return Err(self.bad(
-                        a.tok[i],
-                        format!("attenuation: coefficients must be >= 0, got '{}'", self.toks[a.tok[i]].text),
-                        "a coefficient >= 0",
-                    ));
+            LightOp::AtCamera => self.scene.lights.push(Light::at_camera(v3(f))),
+            LightOp::Ambient => self.light(a)?.ambient = v3(f),
+            LightOp::Diffuse => self.light(a)?.diffuse = v3(f),
+            LightOp::Specular => self.light(a)?.specular = v3(f),
+            LightOp::Spot => self.spot(a)?,
+            LightOp::Attenuation => {
+                for i in 0..3 {
+                    self.check_range(a, i, &statements::ATTENUATION)?;
                 }
                 if f.iter().all(|&x| x == 0.0) {
                     return Err(self.error(
@@ -676,55 +711,90 @@ impl Reader<'_> {
                         "0 0 0",
                     ));
                 }
-                self.light(&a)?.attenuation = [f[0] as f32, f[1] as f32, f[2] as f32];
+                self.light(a)?.attenuation = [f[0] as f32, f[1] as f32, f[2] as f32];
             }
-            // materials
-            Op::Ambient => self.set_material(|m| m.ambient = v3(f)),
-            Op::Diffuse => self.set_material(|m| m.diffuse = v3(f)),
-            Op::Specular => self.set_material(|m| m.specular = v3(f)),
-            Op::Emissive => self.set_material(|m| m.emission = v3(f)),
-            Op::SpecularExponent => {
-                if f[0] < 0.0 {
-                    return Err(self.bad(
-                        a.tok[0],
-                        format!("specularExponent must be >= 0, got '{}'", self.toks[a.tok[0]].text),
-                        "an exponent >= 0",
-                    ));
-                }
+        }
+        Ok(())
+    }
+
+    /// `spot dx dy dz cutoff exponent`: the most recent light, a point
+    /// light, becomes a spotlight.
+    fn spot(&mut self, a: &Args) -> Result<()> {
+        let f = &a.f;
+        if self.light(a)?.is_directional() {
+            return Err(self.error(
+                a.stmt,
+                "spot: the most recent light is a directionalLight; spotlights must be point \
+                 lights",
+                "a preceding light or cameraLight",
+                "a directionalLight",
+            ));
+        }
+        self.check_range(a, 3, &statements::SPOT_CUTOFF)?;
+        self.check_range(a, 4, &statements::SPOT_EXPONENT)?;
+        if f[0..3].iter().all(|&x| x == 0.0) {
+            return Err(self.bad(
+                a.tok[0],
+                "spot: the direction is the zero vector",
+                "a nonzero direction",
+            ));
+        }
+        let light = self.light(a)?;
+        light.spot_direction = v3(&f[0..3]);
+        light.spot_cutoff = f[3] as f32;
+        light.spot_exponent = f[4] as f32;
+        Ok(())
+    }
+
+    // -------------------------------------------------------- materials
+
+    fn material_statement(&mut self, op: MaterialOp, a: &Args) -> Result<()> {
+        let f = &a.f;
+        match op {
+            MaterialOp::Ambient => self.set_material(|m| m.ambient = v3(f)),
+            MaterialOp::Diffuse => self.set_material(|m| m.diffuse = v3(f)),
+            MaterialOp::Specular => self.set_material(|m| m.specular = v3(f)),
+            MaterialOp::Emissive => self.set_material(|m| m.emission = v3(f)),
+            MaterialOp::SpecularExponent => {
+                self.check_range(a, 0, &statements::SPECULAR_EXPONENT)?;
                 self.set_material(|m| m.shininess = f[0] as f32);
             }
-            Op::MaterialFace => {
-                (self.front, self.back) = [(true, false), (false, true), (true, true)][f[0] as usize]
-            }
-            Op::DefaultMaterials => {
+            MaterialOp::Face => (self.front, self.back) = statements::MATERIAL_FACE.nth(a.word(0)),
+            MaterialOp::Defaults => {
                 self.material = MaterialPair::default();
                 self.params.clear();
                 self.ray = RayTraceFields::default();
             }
-            Op::Reflectivity => {
-                if !(0.0..=1.0).contains(&f[0]) {
-                    return Err(self.bad(
-                        a.tok[0],
-                        format!("reflectivity must be in [0, 1], got '{}'", self.toks[a.tok[0]].text),
-                        "a reflectivity in [0, 1]",
-                    ));
-                }
+            MaterialOp::Reflectivity => {
+                self.check_range(a, 0, &statements::REFLECTIVITY)?;
                 self.ray.reflectivity = f[0] as f32;
             }
-            Op::Transparency => self.ray.transparency = f[0] as f32,
-            Op::SpeedOfLight => self.ray.speed_of_light = f[0] as f32,
-            Op::SpecularFraction => self.ray.specular_fraction = f[0] as f32,
-            Op::SurfaceRoughness => self.ray.surface_roughness = f[0] as f32,
-            // transformations
-            Op::Translate => self.ct *= DMat4::from_translation(d3(f)),
-            Op::Rotate => {
+            MaterialOp::Transparency => self.ray.transparency = f[0] as f32,
+            MaterialOp::SpeedOfLight => self.ray.speed_of_light = f[0] as f32,
+            MaterialOp::SpecularFraction => self.ray.specular_fraction = f[0] as f32,
+            MaterialOp::SurfaceRoughness => self.ray.surface_roughness = f[0] as f32,
+        }
+        Ok(())
+    }
+
+    // -------------------------------------------------- transformations
+
+    fn transform(&mut self, op: TransformOp, a: &Args) -> Result<()> {
+        let f = &a.f;
+        match op {
+            TransformOp::Translate => self.ct *= DMat4::from_translation(d3(f)),
+            TransformOp::Rotate => {
                 let axis = d3(&f[1..4]);
                 if axis == DVec3::ZERO {
-                    return Err(self.bad(a.tok[1], "rotate: the axis is the zero vector", "a nonzero axis"));
+                    return Err(self.bad(
+                        a.tok[1],
+                        "rotate: the axis is the zero vector",
+                        "a nonzero axis",
+                    ));
                 }
                 self.ct *= DMat4::from_axis_angle(axis.normalize(), f[0].to_radians());
             }
-            Op::Scale => {
+            TransformOp::Scale => {
                 if let Some(i) = (0..3).find(|&i| f[i] == 0.0) {
                     return Err(self.bad(
                         a.tok[i],
@@ -734,91 +804,84 @@ impl Reader<'_> {
                 }
                 self.ct *= DMat4::from_scale(d3(f));
             }
-            Op::Push => self.stack.push(self.ct),
-            Op::Pop => match self.stack.pop() {
+            TransformOp::Push => self.stack.push(self.ct),
+            TransformOp::Pop => match self.stack.pop() {
                 Some(m) => self.ct = m,
                 None => {
                     return Err(self.error(
                         a.stmt,
-                        "pop without a matching push (the stack holds only the current transformation)",
+                        "pop without a matching push (the stack holds only the current \
+                         transformation)",
                         "a preceding push",
                         "pop",
                     ))
                 }
             },
-            Op::IdentityAffine => self.ct = DMat4::IDENTITY,
-            // shapes
-            Op::Cube => self.generic(&a, GenericShape::Cube)?,
-            Op::Sphere => self.generic(&a, GenericShape::Sphere)?,
-            Op::Cylinder => self.generic(&a, GenericShape::Cylinder)?,
-            Op::Cone => self.generic(&a, GenericShape::Cone)?,
-            Op::TaperedCylinder => {
-                if f[0] < 0.0 {
-                    return Err(self.bad(
-                        a.tok[0],
-                        format!("taperedCylinder: the top radius must be >= 0, got '{}'", self.toks[a.tok[0]].text),
-                        "a radius >= 0",
-                    ));
-                }
-                self.generic(&a, GenericShape::TaperedCylinder(f[0] as f32))?
+            TransformOp::Identity => self.ct = DMat4::IDENTITY,
+        }
+        Ok(())
+    }
+
+    // ---------------------------------------------------------- shapes
+
+    fn shape(&mut self, op: ShapeOp, a: &Args) -> Result<()> {
+        match op {
+            ShapeOp::Generic(shape) => self.generic(a, shape),
+            ShapeOp::TaperedCylinder => {
+                self.check_range(a, 0, &statements::TOP_RADIUS)?;
+                self.generic(a, GenericShape::TaperedCylinder(a.f[0] as f32))
             }
-            Op::Torus => self.generic(&a, GenericShape::Torus)?,
-            Op::Teapot => self.generic(&a, GenericShape::Teapot)?,
-            Op::Square => self.generic(&a, GenericShape::Square)?,
-            Op::Plane => self.generic(&a, GenericShape::Plane)?,
-            Op::Tetrahedron => self.generic(&a, GenericShape::Tetrahedron)?,
-            Op::Octahedron => self.generic(&a, GenericShape::Octahedron)?,
-            Op::Dodecahedron => self.generic(&a, GenericShape::Dodecahedron)?,
-            Op::Icosahedron => self.generic(&a, GenericShape::Icosahedron)?,
-            Op::Buckyball => self.generic(&a, GenericShape::Buckyball)?,
-            Op::Diamond => self.generic(&a, GenericShape::Diamond)?,
-            Op::Mesh => self.mesh(&a)?,
-            Op::Union => self.booleans.push((a.stmt, 2)),
-            Op::Intersection | Op::Difference => {
+            ShapeOp::Mesh => self.mesh(a),
+            ShapeOp::Union => {
+                self.booleans.push((a.stmt, 2));
+                Ok(())
+            }
+            ShapeOp::Intersection | ShapeOp::Difference => {
                 let kw = self.kw(a.stmt).to_string();
-                return Err(self.bad(
+                Err(self.bad(
                     a.stmt,
-                    format!("'{kw}' (constructive solid geometry) is not supported yet: only 'union' is drawn, as both objects"),
+                    format!(
+                        "'{kw}' (constructive solid geometry) is not supported yet: only 'union' \
+                         is drawn, as both objects"
+                    ),
                     "a supported statement",
-                ));
+                ))
             }
-            Op::Def => self.def(a.stmt)?,
-            Op::Use => self.use_macro(&a)?,
-            // textures
-            Op::MakePixmap => {
-                let slot = self.check_int(a.stmt, a.tok[0], f[0], 1, 1, i64::from(i32::MAX))?;
+        }
+    }
+
+    // -------------------------------------------------------- textures
+
+    fn texture_statement(&mut self, op: TextureOp, a: &Args) -> Result<()> {
+        let t = &mut self.texturing;
+        match op {
+            TextureOp::MakePixmap => {
                 let image = self.picture(a.tok[1])?;
-                self.pixmaps.insert(slot, image);
+                self.pixmaps.insert(a.f[0] as i64, image);
             }
-            Op::Texture => self.texture(a.stmt)?,
-            Op::Parameters => {
+            TextureOp::Select => self.texture(a.stmt)?,
+            TextureOp::Parameters => {
                 let usage = "k p1 ... pk";
-                let k = self.want_int(a.stmt, usage, 1, 0, 64)?;
+                let (lo, hi) = statements::PARAMETER_COUNT;
+                let k = self.want_int(a.stmt, usage, 1, lo, hi)?;
                 let mut params = Vec::with_capacity(k as usize);
                 for i in 0..k as usize {
                     params.push(self.want_number(a.stmt, usage, i + 2)?.0);
                 }
                 self.params = params;
             }
-            Op::TextureMode => {
-                self.texturing.mode = [TextureMode::Replace, TextureMode::Modulate][f[0] as usize]
-            }
-            Op::TextureFilter => {
-                self.texturing.filter =
-                    [TextureFilter::Nearest, TextureFilter::Linear, TextureFilter::Mipmap][f[0] as usize]
-            }
-            Op::TextureWrap => {
-                self.texturing.wrap = [TextureWrap::Repeat, TextureWrap::Clamp][f[0] as usize]
-            }
-            Op::PerspectiveCorrect => self.texturing.perspective_correct = f[0] != 0.0,
-            Op::EnvMap => {
+            TextureOp::Mode => t.mode = statements::TEXTURE_MODE.nth(a.word(0)),
+            TextureOp::Filter => t.filter = statements::TEXTURE_FILTER.nth(a.word(0)),
+            TextureOp::Wrap => t.wrap = statements::TEXTURE_WRAP.nth(a.word(0)),
+            TextureOp::PerspectiveCorrect => t.perspective_correct = a.flag(0),
+            TextureOp::EnvMap => {
                 self.texturing.env_map = if self.toks[a.tok[0]].text == "none" {
                     None
                 } else {
                     Some(self.picture(a.tok[0])?)
                 };
             }
-            Op::BumpMap => {
+            TextureOp::BumpMap => {
                 let t = self.next_tok(a.stmt, "a file name or none (bumpMap FILE strength)")?;
                 self.texturing.bump_map = if self.toks[t].text == "none" {
                     None
@@ -828,31 +891,29 @@ impl Reader<'_> {
                     Some(BumpMap { image, strength })
                 };
             }
-            // shadows
-            Op::Shadows => {
+        }
+        Ok(())
+    }
+
+    // --------------------------------------------------------- shadows
+
+    fn shadow(&mut self, op: ShadowOp, a: &Args) -> Result<()> {
+        let s = &mut self.scene.settings;
+        match op {
+            ShadowOp::Shadows => {
                 self.shadow_stmt = Some(a.stmt);
-                s.shadows = [Shadows::None, Shadows::Projected, Shadows::Buffer][f[0] as usize]
+                s.shadows = statements::SHADOWS.nth(a.word(0));
             }
-            Op::ShadowReceiver => self.receiver_next = true,
-            Op::ShadowBufferSize => {
-                let n = self.check_int(a.stmt, a.tok[0], f[0], 1, 16, 8192)?;
-                self.scene.settings.shadow_buffer_size = n as u32;
+            ShadowOp::Receiver => self.receiver_next = true,
+            ShadowOp::BufferSize => {
+                s.shadow_buffer_size = a.f[0] as u32;
                 self.shadow_stmt = Some(a.stmt);
             }
-            Op::ShadowBias => {
-                if f[0] < 0.0 {
-                    return Err(self.bad(
-                        a.tok[0],
-                        format!("shadowBias must be >= 0, got '{}'", self.toks[a.tok[0]].text),
-                        "a bias >= 0",
-                    ));
-                }
-                s.shadow_bias = f[0] as f32;
+            ShadowOp::Bias => {
+                self.check_range(a, 0, &statements::SHADOW_BIAS)?;
+                self.scene.settings.shadow_bias = a.f[0] as f32;
             }
-            Op::ShadowSoftness => {
-                let k = self.check_int(a.stmt, a.tok[0], f[0], 1, 0, 16)?;
-                self.scene.settings.shadow_softness = k as u32;
-            }
+            ShadowOp::Softness => s.shadow_softness = a.f[0] as u32,
         }
         Ok(())
     }
@@ -938,7 +999,10 @@ impl Reader<'_> {
             if self.toks[self.pos].text == "{" {
                 return Err(self.bad(
                     self.pos,
-                    format!("def {name}: '{{' inside its body (braces do not nest: the body ends at the first '}}')"),
+                    format!(
+                        "def {name}: '{{' inside its body (braces do not nest: the body ends \
+                         at the first '}}')"
+                    ),
                     "'}'",
                 ));
             }
@@ -981,7 +1045,10 @@ impl Reader<'_> {
         if self.uses.len() >= MAX_USE_DEPTH {
             return Err(self.bad(
                 a.stmt,
-                format!("use {name}: more than {MAX_USE_DEPTH} nested uses (a definition that uses itself?)"),
+                format!(
+                    "use {name}: more than {MAX_USE_DEPTH} nested uses (a definition that uses \
+                     itself?)"
+                ),
                 format!("at most {MAX_USE_DEPTH} nested uses"),
             ));
         }
@@ -991,8 +1058,14 @@ impl Reader<'_> {
             return Err(self.bad(
                 a.stmt,
                 format!(
-                    "use {name}: its expansion runs {} words, more than the budget of {} statements a scene executes (each 'use' runs its definition's statements again)",
-                    if words == u64::MAX { "more than 2^64".to_string() } else { words.to_string() },
+                    "use {name}: its expansion runs {} words, more than the budget of {} \
+                     statements a scene executes (each 'use' runs its definition's statements \
+                     again)",
+                    if words == u64::MAX {
+                        "more than 2^64".to_string()
+                    } else {
+                        words.to_string()
+                    },
                     self.limits.statements
                 ),
                 format!("at most {} statements", self.limits.statements),
@@ -1193,7 +1266,8 @@ impl Reader<'_> {
             return Err(self.error(
                 stmt,
                 format!(
-                    "'{kw}' is one shape more than the budget of {} shapes (raise it with --max-shapes)",
+                    "'{kw}' is one shape more than the budget of {} shapes (raise it with \
+                     --max-shapes)",
                     self.limits.shapes
                 ),
                 format!("at most {} shapes", self.limits.shapes),
@@ -1206,7 +1280,9 @@ impl Reader<'_> {
             return Err(self.error(
                 stmt,
                 format!(
-                    "'{kw}' makes {triangles} triangles, {total} in the scene so far: more than the budget of {} (lower 'tessellation', or raise the budget with --max-triangles)",
+                    "'{kw}' makes {triangles} triangles, {total} in the scene so far: more than \
+                     the budget of {} (lower 'tessellation', or raise the budget with \
+                     --max-triangles)",
                     self.limits.triangles
                 ),
                 format!("at most {} triangles", self.limits.triangles),
@@ -1232,7 +1308,9 @@ impl Reader<'_> {
             return Err(self.error(
                 at,
                 format!(
-                    "shadow buffers of {size}x{size} for {} lights make {maps} depth maps of {texels} texels in all: more than the budget of {} (lower 'shadowBufferSize' or use fewer lights)",
+                    "shadow buffers of {size}x{size} for {} lights make {maps} depth maps of \
+                     {texels} texels in all: more than the budget of {} (lower 'shadowBufferSize' \
+                     or use fewer lights)",
                     self.scene.lights.len(),
                     self.limits.shadow_texels
                 ),
@@ -1306,7 +1384,8 @@ impl Reader<'_> {
     /// `texture -1`: `parameters 7 N r1 g1 b1 r2 g2 b2`, else 8 × 8 white and black.
     fn hill_checker(&self) -> ProceduralKind {
         let p = &self.params;
-        if p.len() == 7 && is_int(p[0]) && (1.0..=4096.0).contains(&p[0]) {
+        let (lo, hi) = statements::CHECKER_SIZE;
+        if p.len() == 7 && is_int(p[0]) && (lo as f64..=hi as f64).contains(&p[0]) {
             ProceduralKind::Checker {
                 n: p[0] as u32,
                 color1: v3(&p[1..4]),
@@ -1347,7 +1426,10 @@ impl Reader<'_> {
                     None => {
                         return Err(self.bad(
                             k,
-                            format!("texture {slot}: slot {slot} holds no picture (load one with 'makePixmap {slot} FILE')"),
+                            format!(
+                                "texture {slot}: slot {slot} holds no picture (load one with \
+                                 'makePixmap {slot} FILE')"
+                            ),
                             "a slot filled by makePixmap",
                         ))
                     }
@@ -1355,22 +1437,26 @@ impl Reader<'_> {
                 _ => {
                     return Err(self.bad(
                         k,
-                        format!("texture {text}: Hill's procedural textures are -1 checkerboard, -2 fakesphere, -3 wood, -4 marble"),
+                        format!(
+                            "texture {text}: Hill's procedural textures are -1 checkerboard, \
+                             -2 fakesphere, -3 wood, -4 marble"
+                        ),
                         "-1, -2, -3 or -4",
                     ))
                 }
             };
             return Ok(());
         }
-        match TEXTURE_FORMS.iter().position(|w| *w == text) {
-            Some(0) => self.texture = TexSel::None,
-            Some(1) => {
+        match TEXTURE_FORMS.find(&text) {
+            Some(TextureForm::None) => self.texture = TexSel::None,
+            Some(TextureForm::Image) => {
                 let f = self.next_tok(stmt, "a file name (texture image FILE)")?;
                 self.texture = TexSel::Source(TextureSource::Image(self.picture(f)?));
             }
-            Some(2) => {
+            Some(TextureForm::Checker) => {
                 let usage = "checker N r1 g1 b1 r2 g2 b2";
-                let n = self.want_int(stmt, usage, 2, 1, 4096)? as u32;
+                let (lo, hi) = statements::CHECKER_SIZE;
+                let n = self.want_int(stmt, usage, 2, lo, hi)? as u32;
                 let mut c = [0.0; 6];
                 for (i, x) in c.iter_mut().enumerate() {
                     *x = self.want_number(stmt, usage, 3 + i)?.0;
@@ -1381,11 +1467,11 @@ impl Reader<'_> {
                     color2: v3(&c[3..6]),
                 }));
             }
-            Some(_) => {
+            Some(TextureForm::FakeSphere) => {
                 self.texture = TexSel::Source(TextureSource::Procedural(ProceduralKind::FakeSphere))
             }
             None => {
-                let hint = statements::nearest_word(&text, TEXTURE_FORMS)
+                let hint = statements::nearest_word(&text, &TEXTURE_FORMS.words)
                     .map(|s| format!(" (did you mean '{s}'?)"))
                     .unwrap_or_default();
                 return Err(self.bad(

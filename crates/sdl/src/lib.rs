@@ -249,7 +249,8 @@ mod tests {
         });
         assert_eq!(
             e.render(),
-            "a.sdl:3:5: error: unknown statement 'cub'\n  |\n3 | \tab cub x\n  | \t   ^^^\na.sdl:9:1: note: expanded from 'use m' here\n"
+            "a.sdl:3:5: error: unknown statement 'cub'\n  |\n3 | \tab cub x\n  | \t   ^^^\n\
+             a.sdl:9:1: note: expanded from 'use m' here\n"
         );
     }
 }

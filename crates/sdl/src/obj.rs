@@ -122,7 +122,8 @@ mod tests {
     fn all_corner_forms_and_negative_indices() {
         let m = parse_obj(
             "# c\no x\nv 0 0 0\nv 1 0 0\nv 1 1 0 1\nvt 0 0\nvt 1\nvn 0 0 1\n\
-             f 1 2 3\nf 1/1 2/2 3/1\r\nf 1//1 2//1 3//1\nf -3/-2/-1 -2/-1/-1 -1/-2/-1\nusemtl m\ns 1\n",
+             f 1 2 3\nf 1/1 2/2 3/1\r\nf 1//1 2//1 3//1\n\
+             f -3/-2/-1 -2/-1/-1 -1/-2/-1\nusemtl m\ns 1\n",
         )
         .unwrap();
         assert_eq!(m.positions.len(), 3);
@@ -177,7 +178,8 @@ mod tests {
         let e = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 1 0\nf 4/-4 3 2\n").unwrap_err();
         assert_eq!(
             e,
-            "line 6: face texture coordinate index -4 is out of range (1 texture coordinates read so far)"
+            "line 6: face texture coordinate index -4 is out of range (1 texture coordinates \
+             read so far)"
         );
         let e = parse_obj("v 0 0 0\nf 1 2 0\n").unwrap_err();
         assert!(

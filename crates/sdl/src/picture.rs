@@ -53,7 +53,8 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
     let texels = u64::from(w) * u64::from(h);
     if texels > max_texels {
         return Err(format!(
-            "the picture is {w}x{h} = {texels} texels, more than the {max_texels} left of the budget of texels of a scene's pictures"
+            "the picture is {w}x{h} = {texels} texels, more than the {max_texels} left of the \
+             budget of texels of a scene's pictures"
         ));
     }
     let picture = image::DynamicImage::from_decoder(decoder).map_err(|e| e.to_string())?;
