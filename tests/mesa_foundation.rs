@@ -66,81 +66,29 @@ fn every_scene_has_a_reference() {
 /// cannot go unseen.
 #[test]
 fn foundation_scenes_use_every_foundation_statement() {
-    const KEYWORDS: &[&str] = &[
-        "camera",
-        "cameraShape",
-        "cameraOrtho",
-        "slide",
-        "roll",
-        "pitch",
-        "yaw",
-        "background",
-        "globalAmbient",
-        "localViewer",
-        "twoSided",
-        "shading",
-        "specularModel",
-        "drawMode",
-        "cullBackFaces",
-        "tessellation",
-        "light",
-        "directionalLight",
-        "cameraLight",
-        "lightAmbient",
-        "lightDiffuse",
-        "lightSpecular",
-        "spot",
-        "attenuation",
-        "ambient",
-        "diffuse",
-        "specular",
-        "emissive",
-        "specularExponent",
-        "materialFace",
-        "defaultMaterials",
-        "def",
-        "use",
-        "push",
-        "pop",
-        "translate",
-        "rotate",
-        "scale",
-        "identityAffine",
-        "cube",
-        "sphere",
-        "cylinder",
-        "cone",
-        "taperedCylinder",
-        "torus",
-        "teapot",
-        "square",
-        "plane",
-        "tetrahedron",
-        "octahedron",
-        "dodecahedron",
-        "icosahedron",
-        "buckyball",
-        "diamond",
-        "mesh",
-    ];
+    use tiler_sdl::statements::{Arg, LightOp, Op, Part, STATEMENTS};
+    let foundation = || STATEMENTS.iter().filter(|s| s.part() == Part::Foundation);
+    let keywords: Vec<String> = foundation().map(|s| s.keyword.to_string()).collect();
     // Statement pairs: keyword and argument, e.g. `shading flat`.
-    const FORMS: &[&str] = &[
-        "shading flat",
-        "shading gouraud",
-        "shading phong",
-        "localViewer T",
-        "localViewer F",
-        "twoSided T",
-        "twoSided F",
-        "specularModel mirror",
-        "specularModel blinn",
-        "drawMode wire",
-        "drawMode solid",
-        "cullBackFaces T",
-        "materialFace back",
-        "materialFace front",
-        "materialFace both",
-    ];
+    let mut forms = Vec::new();
+    for s in foundation() {
+        let words: &[&str] = match s.args {
+            Some([Arg::Word(words)]) => words,
+            Some([Arg::Bool]) => &["T", "F"],
+            _ => &[],
+        };
+        forms.extend(words.iter().map(|w| format!("{} {w}", s.keyword)));
+    }
+    let lights: Vec<&str> = STATEMENTS
+        .iter()
+        .filter(|s| {
+            matches!(
+                s.op,
+                Op::Light(LightOp::Point | LightOp::Directional | LightOp::AtCamera)
+            )
+        })
+        .map(|s| s.keyword)
+        .collect();
     let dir = common::tests_dir().join("scenes").join("foundation");
     let mut words = Vec::new();
     let mut camera_free = false;
@@ -154,7 +102,6 @@ fn foundation_scenes_use_every_foundation_statement() {
             .flat_map(|l| l.split_whitespace().map(str::to_string).collect::<Vec<_>>())
             .collect();
         camera_free |= !tokens.iter().any(|t| t == "camera");
-        let lights = ["light", "directionalLight", "cameraLight"];
         lights_over_8 |= tokens
             .iter()
             .filter(|t| lights.contains(&t.as_str()))
@@ -168,9 +115,9 @@ fn foundation_scenes_use_every_foundation_statement() {
         }
         words.extend(tokens);
     }
-    let missing: Vec<_> = KEYWORDS
+    let missing: Vec<_> = keywords
         .iter()
-        .chain(FORMS)
+        .chain(&forms)
         .filter(|k| !words.iter().any(|w| w == *k))
         .collect();
     assert!(missing.is_empty(), "no foundation scene uses {missing:?}");

@@ -193,6 +193,46 @@ impl Statement {
     }
 }
 
+/// The part of the unit a statement belongs to; the first three are the
+/// sets of scenes compared with Mesa (`tests/scenes/<part>/`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// Camera, scene-wide state, lights, materials, the CT, shapes, macros.
+    Foundation,
+    /// Textures, `reflectivity` (the environment map's strength) included.
+    Textures,
+    Shadows,
+    /// Hill's ray-tracer fields and settings: read and kept, no effect on
+    /// the picture.
+    RayTracer,
+    /// `union`, `intersection`, `difference`.
+    Booleans,
+    /// `cameraMove`: an error that names its replacements.
+    Retired,
+}
+
+impl Statement {
+    /// The part of the unit the statement belongs to; a statement of no
+    /// other part is the foundation's.
+    pub fn part(&self) -> Part {
+        use MaterialOp as M;
+        use SettingOp as Set;
+        match self.op {
+            Op::Camera(CameraOp::Move) => Part::Retired,
+            Op::Setting(Set::MaxRecursionDepth | Set::MinReflectivity | Set::MinTransparency)
+            | Op::Material(
+                M::Transparency | M::SpeedOfLight | M::SpecularFraction | M::SurfaceRoughness,
+            ) => Part::RayTracer,
+            Op::Material(M::Reflectivity) | Op::Texture(_) => Part::Textures,
+            Op::Shape(ShapeOp::Union | ShapeOp::Intersection | ShapeOp::Difference) => {
+                Part::Booleans
+            }
+            Op::Shadow(_) => Part::Shadows,
+            _ => Part::Foundation,
+        }
+    }
+}
+
 /// The words a word argument may be, each with the value it means, in
 /// the order the usage text lists them.
 #[derive(Debug)]
