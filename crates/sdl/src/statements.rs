@@ -847,6 +847,20 @@ mod tests {
     }
 
     #[test]
+    fn parts_of_the_unit() {
+        let part = |k: &str| lookup(k).map(Statement::part);
+        assert_eq!(part("sphere"), Some(Part::Foundation));
+        assert_eq!(part("tessellation"), Some(Part::Foundation));
+        assert_eq!(part("reflectivity"), Some(Part::Textures));
+        assert_eq!(part("textureWrap"), Some(Part::Textures));
+        assert_eq!(part("shadowReceiver"), Some(Part::Shadows));
+        assert_eq!(part("transparency"), Some(Part::RayTracer));
+        assert_eq!(part("maxRecursionDepth"), Some(Part::RayTracer));
+        assert_eq!(part("union"), Some(Part::Booleans));
+        assert_eq!(part("cameraMove"), Some(Part::Retired));
+    }
+
+    #[test]
     fn bounds_as_the_errors_write_them() {
         assert_eq!(SPOT_CUTOFF.bound.to_string(), "in [0, 90] or 180");
         assert_eq!(VIEW_ANGLE.bound.to_string(), "in (0, 180)");

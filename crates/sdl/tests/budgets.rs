@@ -165,7 +165,8 @@ fn shadow_maps_are_counted_per_light() {
     )
     .is_ok());
     // a narrow spotlight has one map, a camera light none
-    let spot = "shadows buffer shadowBufferSize 8192 light 1 2 3 1 1 1 spot 0 0 -1 30 1 cameraLight 1 1 1 cube";
+    let spot = "shadows buffer shadowBufferSize 8192 light 1 2 3 1 1 1 spot 0 0 -1 30 1 \
+                cameraLight 1 1 1 cube";
     assert!(read_with(spot, &Limits::default()).is_ok());
     // the default size, eight point lights: 48 maps of 1024² is fine
     let eight = format!("shadows buffer {} cube", point.repeat(8));

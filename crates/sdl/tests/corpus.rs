@@ -29,8 +29,20 @@ enum Outcome {
 use Outcome::*;
 
 const TABLE: &[(&str, Outcome)] = &[
-    ("jared_myScene.dat", Renders { shapes: 7, triangles: 84 }),
-    ("synthetic/tokenizer-edges.sdl", Renders { shapes: 4, triangles: 5964 }),
+    (
+        "jared_myScene.dat",
+        Renders {
+            shapes: 7,
+            triangles: 84,
+        },
+    ),
+    (
+        "synthetic/tokenizer-edges.sdl",
+        Renders {
+            shapes: 4,
+            triangles: 5964,
+        },
+    ),
     (
         "bookScene.dat",
         Fails {
@@ -75,7 +87,8 @@ const TABLE: &[(&str, Outcome)] = &[
         "testscene2.dat",
         Fails {
             at: (9, 1),
-            message: "'texture': missing none, image FILE, checker N r1 g1 b1 r2 g2 b2, fakesphere, or a number n (Hill) at end of file",
+            message: "'texture': missing none, image FILE, checker N r1 g1 b1 r2 g2 b2, \
+                      fakesphere, or a number n (Hill) at end of file",
             notes: &[],
         },
     ),

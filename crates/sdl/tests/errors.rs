@@ -30,7 +30,8 @@ fn error(source: &str) -> SdlError {
     }
 }
 
-/// (source, line, column, a part of the message)
+/// (source, line, column, a part of the message); a table, one case a line.
+#[rustfmt::skip]
 const CASES: &[(&str, u32, u32, &str)] = &[
     // numbers
     ("translate 1 x 3", 1, 13, "expected a number (argument 2 of 'translate dx dy dz'), got 'x'"),
@@ -159,8 +160,10 @@ fn a_use_chain_names_every_use_innermost_first() {
     );
     assert_eq!(
         e.render(),
-        "t.sdl:1:13: error: pop without a matching push (the stack holds only the current transformation)\n  |\n1 | def inner { pop }\n  |             ^^^\n\
-         t.sdl:3:3: note: expanded from 'use inner' here\nt.sdl:6:1: note: expanded from 'use outer' here\n"
+        "t.sdl:1:13: error: pop without a matching push (the stack holds only the current \
+         transformation)\n  |\n1 | def inner { pop }\n  |             ^^^\n\
+         t.sdl:3:3: note: expanded from 'use inner' here\n\
+         t.sdl:6:1: note: expanded from 'use outer' here\n"
     );
 }
 

@@ -56,10 +56,12 @@ fn push_pop_save_only_the_ct_and_identity_affine_resets_the_top() {
 #[test]
 fn materials_faces_and_defaults() {
     let s = read(
-        "ambient .1 .2 .3 diffuse .4 .5 .6 specular .7 .8 .9 emissive 1 0 1 specularExponent 200 cube\n\
+        "ambient .1 .2 .3 diffuse .4 .5 .6 specular .7 .8 .9 emissive 1 0 1 \
+         specularExponent 200 cube\n\
          materialFace back diffuse 0 1 0 cube\n\
          materialFace front specular 0 0 1 cube\n\
-         materialFace both reflectivity .5 transparency .25 speedOfLight 2 specularFraction .5 surfaceRoughness 3 parameters 2 7 8 cube\n\
+         materialFace both reflectivity .5 transparency .25 speedOfLight 2 \
+         specularFraction .5 surfaceRoughness 3 parameters 2 7 8 cube\n\
          defaultMaterials materialFace back emissive 1 1 1 cube",
     );
     let m = &s.shapes[0].material;
@@ -286,8 +288,9 @@ fn computed_mesh_normals_follow_the_scene_wide_shading() {
     let flat = read("mesh quads.obj shading flat");
     let m = &flat.shapes[0].mesh;
     assert_eq!((m.vertex_count(), m.triangle_count()), (24, 12));
-    assert_eq!(m.normals[0], Vec3::NEG_Z); // face 1 4 3 2 is z = -1, seen from outside
-                                           // every face normal points out of the cube: the same way as its position
+    // face 1 4 3 2 is z = -1, seen from outside
+    assert_eq!(m.normals[0], Vec3::NEG_Z);
+    // every face normal points out of the cube: the same way as its position
     for t in &m.triangles {
         let n = m.normals[t[2] as usize];
         let p = m.positions[t[2] as usize].truncate();
