@@ -34,7 +34,7 @@ fn torus(inner: f64, outer: f64, nsides: u32, rings: u32) -> Mesh {
 impl Gl {
     fn glut_shape(&mut self, name: String, mesh: Mesh, wire: bool) {
         self.calls += 1;
-        if self.begun.is_some() {
+        if self.immediate.begun.is_some() {
             self.record(GlError::InvalidOperation);
             return;
         }
