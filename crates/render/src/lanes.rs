@@ -25,68 +25,67 @@ fn splat(v: f32) -> L {
     [v; LANES]
 }
 
-/// 1/|v| then v·(1/|v|) where that is finite and positive, else 0 (glam's
-/// `normalize_or_zero`).
-#[inline(always)]
-fn normalize_or_zero(x: &mut L, y: &mut L, z: &mut L) {
-    for k in 0..LANES {
-        let len = ((x[k] * x[k]) + (y[k] * y[k]) + (z[k] * z[k])).sqrt();
-        let rcp = 1.0 / len;
-        let ok = rcp.is_finite() && rcp > 0.0;
-        x[k] = if ok { x[k] * rcp } else { 0.0 };
-        y[k] = if ok { y[k] * rcp } else { 0.0 };
-        z[k] = if ok { z[k] * rcp } else { 0.0 };
-    }
-}
-
 /// `lighting::pow01` on eight lanes without branches: every lane computes
 /// the same operations as the scalar function, and selects replace its
 /// early returns (so the compiler can vectorize it).
 #[inline(always)]
+#[cfg(test)]
 fn pow01_lanes(x: &L, f: f32) -> L {
     if f == 0.0 {
         return splat(1.0);
     }
     let mut out = splat(0.0);
     for k in 0..LANES {
-        let xk = x[k].clamp(0.0, 1.0);
-        // log2, as lighting::log2 (on a safe input where xk is 0).
-        let safe = if xk == 0.0 { 1.0 } else { xk };
-        let bits = safe.to_bits();
-        let e0 = ((bits >> 23) & 0xff) as i32 - 127;
-        let m0 = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
-        let big = m0 > std::f32::consts::SQRT_2;
-        let m = if big { m0 * 0.5 } else { m0 };
-        let e = if big { e0 + 1 } else { e0 };
-        let z = (m - 1.0) / (m + 1.0);
-        let z2 = z * z;
-        let series =
-            z * (2.0 + z2 * (2.0 / 3.0 + z2 * (2.0 / 5.0 + z2 * (2.0 / 7.0 + z2 * (2.0 / 9.0)))));
-        let log = e as f32 + series * std::f32::consts::LOG2_E;
-        // exp2, as lighting::exp2.
-        let y = f * log;
-        let under = y < -126.0;
-        let ys = if under { 0.0 } else { y };
-        // floor(ys) for ys in [−126, 0] without a float→int conversion:
-        // round through 1.5·2^23, step down, read the integer off the bits.
-        const BIG: f32 = 12_582_912.0;
-        let rn = (ys + BIG) - BIG;
-        let fl = if rn > ys { rn - 1.0 } else { rn };
-        let kf = ((fl + BIG).to_bits() as i32) - 0x4b40_0000;
-        let t = ys - fl;
-        let u = t * std::f32::consts::LN_2;
-        let p = 1.0
-            + u * (1.0
-                + u * (0.5
-                    + u * (1.0 / 6.0
-                        + u * (1.0 / 24.0
-                            + u * (1.0 / 120.0 + u * (1.0 / 720.0 + u * (1.0 / 5040.0)))))));
-        let r = p * f32::from_bits(((kf + 127) as u32) << 23);
-        let r = if under { 0.0 } else { r };
-        let r = if xk == 1.0 { 1.0 } else { r };
-        out[k] = if xk == 0.0 { 0.0 } else { r };
+        out[k] = pow01_one(x[k], f);
     }
     out
+}
+
+/// `lighting::pow01` (f ≠ 0) without branches: the same operations as the
+/// scalar function, with selects in place of its early returns (so that a
+/// loop of it vectorizes).
+#[inline(always)]
+fn pow01_one(x: f32, f: f32) -> f32 {
+    let xk = x.clamp(0.0, 1.0);
+    // log2, as lighting::log2 (on a safe input where xk is 0).
+    let safe = if xk == 0.0 { 1.0 } else { xk };
+    let bits = safe.to_bits();
+    let e0 = ((bits >> 23) & 0xff) as i32 - 127;
+    let m0 = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let big = m0 > std::f32::consts::SQRT_2;
+    let m = if big { m0 * 0.5 } else { m0 };
+    let e = if big { e0 + 1 } else { e0 };
+    let z = (m - 1.0) / (m + 1.0);
+    let z2 = z * z;
+    let series =
+        z * (2.0 + z2 * (2.0 / 3.0 + z2 * (2.0 / 5.0 + z2 * (2.0 / 7.0 + z2 * (2.0 / 9.0)))));
+    let log = e as f32 + series * std::f32::consts::LOG2_E;
+    // exp2, as lighting::exp2.
+    let y = f * log;
+    let under = y < -126.0;
+    let ys = if under { 0.0 } else { y };
+    // floor(ys) for ys in [−126, 0] without a float→int conversion:
+    // round through 1.5·2^23, step down, read the integer off the bits.
+    const BIG: f32 = 12_582_912.0;
+    let rn = (ys + BIG) - BIG;
+    let fl = if rn > ys { rn - 1.0 } else { rn };
+    let kf = ((fl + BIG).to_bits() as i32) - 0x4b40_0000;
+    let t = ys - fl;
+    let u = t * std::f32::consts::LN_2;
+    let p = 1.0
+        + u * (1.0
+            + u * (0.5
+                + u * (1.0 / 6.0
+                    + u * (1.0 / 24.0
+                        + u * (1.0 / 120.0 + u * (1.0 / 720.0 + u * (1.0 / 5040.0)))))));
+    let r = p * f32::from_bits(((kf + 127) as u32) << 23);
+    let r = if under { 0.0 } else { r };
+    let r = if xk == 1.0 { 1.0 } else { r };
+    if xk == 0.0 {
+        0.0
+    } else {
+        r
+    }
 }
 
 /// The unclamped equation at eight finite eye-space points `pos` with unit
@@ -133,142 +132,293 @@ fn shade_lanes_body(
     m: &[Vec3; LANES],
     separate: bool,
 ) -> ([Vec3; LANES], [Vec3; LANES]) {
-    let base = base_color(state, material);
-    let (mut cr, mut cg, mut cb) = (splat(base.x), splat(base.y), splat(base.z));
-    let (mut sr, mut sg, mut sb) = (splat(0.0), splat(0.0), splat(0.0));
-    let (mut px, mut py, mut pz) = (splat(0.0), splat(0.0), splat(0.0));
-    let (mut mx, mut my, mut mz) = (splat(0.0), splat(0.0), splat(0.0));
+    let mut pts = SoaPoints {
+        // Opaque to the optimizer: a loop of a known eight iterations is
+        // unrolled before the vectorizer sees it, and then only partly
+        // vectorized; a loop of n iterations becomes one of eight lanes.
+        n: std::hint::black_box(LANES),
+        p: [splat(0.0); 3],
+        m: [splat(0.0); 3],
+    };
     for k in 0..LANES {
-        px[k] = pos[k].x / pos[k].w;
-        py[k] = pos[k].y / pos[k].w;
-        pz[k] = pos[k].z / pos[k].w;
-        mx[k] = m[k].x;
-        my[k] = m[k].y;
-        mz[k] = m[k].z;
+        pts.p[0][k] = pos[k].x / pos[k].w;
+        pts.p[1][k] = pos[k].y / pos[k].w;
+        pts.p[2][k] = pos[k].z / pos[k].w;
+        pts.m[0][k] = m[k].x;
+        pts.m[1][k] = m[k].y;
+        pts.m[2][k] = m[k].z;
     }
-    // The viewer direction: (0, 0, 1), or normalize(−p) for a local viewer.
-    let (mut vx, mut vy, mut vz) = (splat(0.0), splat(0.0), splat(1.0));
-    if state.local_viewer {
-        for k in 0..LANES {
-            vx[k] = -px[k];
-            vy[k] = -py[k];
-            vz[k] = -pz[k];
-        }
-        normalize_or_zero(&mut vx, &mut vy, &mut vz);
-    }
-    let f = material.shininess;
-    for light in &state.lights {
-        let ([sx, sy, sz], kk) = light_vector(light, &px, &py, &pz);
-        let mut ndotl = splat(0.0);
-        for k in 0..LANES {
-            ndotl[k] = (mx[k] * sx[k]) + (my[k] * sy[k]) + (mz[k] * sz[k]);
-        }
-        let mut cos = splat(0.0);
-        match state.specular_model {
-            SpecularModel::Blinn => {
-                let (mut hx, mut hy, mut hz) = (splat(0.0), splat(0.0), splat(0.0));
-                for k in 0..LANES {
-                    hx[k] = sx[k] + vx[k];
-                    hy[k] = sy[k] + vy[k];
-                    hz[k] = sz[k] + vz[k];
-                }
-                normalize_or_zero(&mut hx, &mut hy, &mut hz);
-                for k in 0..LANES {
-                    cos[k] = (mx[k] * hx[k]) + (my[k] * hy[k]) + (mz[k] * hz[k]);
-                }
-            }
-            SpecularModel::Mirror => {
-                for k in 0..LANES {
-                    let t = 2.0 * ndotl[k];
-                    let (rx, ry, rz) = (-sx[k] + t * mx[k], -sy[k] + t * my[k], -sz[k] + t * mz[k]);
-                    cos[k] = (rx * vx[k]) + (ry * vy[k]) + (rz * vz[k]);
-                }
-            }
-        }
-        let amb = material.ambient;
-        let dif = material.diffuse;
-        let spe = material.specular;
-        let power = pow01_lanes(&cos, f);
-        let (la, ld, ls) = (light.ambient, light.diffuse, light.specular);
-        for k in 0..LANES {
-            let lambert = ndotl[k].max(0.0);
-            let sp = if ndotl[k] > 0.0 { power[k] } else { 0.0 };
-            let (kd, ks) = (kk[k] * lambert, kk[k] * sp);
-            // Per channel: (k·ρa)·Ia + ((k·lambert)·ρd)·Id + ((k·phong^f)·ρs)·Is.
-            let ad = [
-                ((kk[k] * amb.x) * la.x) + ((kd * dif.x) * ld.x),
-                ((kk[k] * amb.y) * la.y) + ((kd * dif.y) * ld.y),
-                ((kk[k] * amb.z) * la.z) + ((kd * dif.z) * ld.z),
-            ];
-            let sp = [
-                (ks * spe.x) * ls.x,
-                (ks * spe.y) * ls.y,
-                (ks * spe.z) * ls.z,
-            ];
-            if separate {
-                cr[k] += ad[0];
-                cg[k] += ad[1];
-                cb[k] += ad[2];
-                sr[k] += sp[0];
-                sg[k] += sp[1];
-                sb[k] += sp[2];
-            } else {
-                cr[k] += ad[0] + sp[0];
-                cg[k] += ad[1] + sp[1];
-                cb[k] += ad[2] + sp[2];
-            }
-        }
-    }
+    let mut out = SoaLight::new();
+    shade_soa_body(state, material, &pts, &mut out, separate);
+    let (c, s) = (&out.primary, &out.secondary);
     (
-        std::array::from_fn(|k| Vec3::new(cr[k], cg[k], cb[k])),
-        std::array::from_fn(|k| Vec3::new(sr[k], sg[k], sb[k])),
+        std::array::from_fn(|k| Vec3::new(c[0][k], c[1][k], c[2][k])),
+        std::array::from_fn(|k| Vec3::new(s[0][k], s[1][k], s[2][k])),
     )
 }
 
-/// The unit vector s to `light` from each point, and its attenuation times
-/// its spotlight factor (`lighting::light_terms`' k), lane by lane.
+/// `n` points of the equation in structure-of-arrays form: eye-space
+/// positions (divided by w) and unit normals (the side lit).
+pub struct SoaPoints<const N: usize> {
+    pub n: usize,
+    pub p: [[f32; N]; 3],
+    pub m: [[f32; N]; 3],
+}
+
+/// What [`shade_soa_body`] computes at each point, and its working space.
+pub struct SoaLight<const N: usize> {
+    /// The whole sum (or without `separate`, emission + ambient + diffuse).
+    pub primary: [[f32; N]; 3],
+    /// With `separate`: the specular sum.
+    pub secondary: [[f32; N]; 3],
+    view: [[f32; N]; 3],
+}
+
+impl<const N: usize> SoaLight<N> {
+    pub fn new() -> SoaLight<N> {
+        SoaLight {
+            primary: [[0.0; N]; 3],
+            secondary: [[0.0; N]; 3],
+            view: [[0.0; N]; 3],
+        }
+    }
+}
+
+impl<const N: usize> Default for SoaLight<N> {
+    fn default() -> Self {
+        SoaLight::new()
+    }
+}
+
+/// The unclamped equation at `pts` — `lighting::shade`, or with
+/// `separate` `texture::shade_separate` (primary and secondary apart) —
+/// as one loop over the points per light, whose body is the scalar
+/// equation of one point without a branch (the light's kind and the
+/// specular model are fixed per loop): the compiler vectorizes it at the
+/// width of the `simd` variant it is compiled for. The same operations in
+/// the same order as the scalar code, so the same bits.
 #[inline(always)]
-fn light_vector(light: &EyeLight, px: &L, py: &L, pz: &L) -> ([L; 3], L) {
-    let (mut sx, mut sy, mut sz) = (splat(0.0), splat(0.0), splat(0.0));
-    let mut att = splat(1.0);
-    if light.position.w == 0.0 {
-        sx = splat(light.direction_unit.x);
-        sy = splat(light.direction_unit.y);
-        sz = splat(light.direction_unit.z);
+pub fn shade_soa_body<const N: usize>(
+    state: &LightingState,
+    material: &Material,
+    pts: &SoaPoints<N>,
+    out: &mut SoaLight<N>,
+    separate: bool,
+) {
+    let n = pts.n.min(N);
+    let base = base_color(state, material);
+    for (c, b) in out.primary.iter_mut().zip(base.to_array()) {
+        c[..n].fill(b);
+    }
+    for c in out.secondary.iter_mut() {
+        c[..n].fill(0.0);
+    }
+    // The viewer direction: (0, 0, 1), or normalize(−p) for a local viewer.
+    let [px, py, pz] = &pts.p;
+    let [vx, vy, vz] = &mut out.view;
+    if state.local_viewer {
+        for k in 0..n {
+            (vx[k], vy[k], vz[k]) = normalize_or_zero1(-px[k], -py[k], -pz[k]);
+        }
     } else {
-        let lp = light.position.truncate() / light.position.w;
-        let [kc, kl, kq] = light.attenuation;
-        for k in 0..LANES {
+        vx[..n].fill(0.0);
+        vy[..n].fill(0.0);
+        vz[..n].fill(1.0);
+    }
+    let blinn = state.specular_model == SpecularModel::Blinn;
+    for light in &state.lights {
+        let l = LightConsts::new(light, material);
+        let directional = light.position.w == 0.0;
+        let spot = light.spot_cos_cutoff.is_some();
+        match (separate, directional, spot, blinn) {
+            (false, false, false, false) => {
+                light_loop::<N, false, false, false, false>(&l, pts, out)
+            }
+            (false, false, false, true) => light_loop::<N, false, false, false, true>(&l, pts, out),
+            (false, false, true, false) => light_loop::<N, false, false, true, false>(&l, pts, out),
+            (false, false, true, true) => light_loop::<N, false, false, true, true>(&l, pts, out),
+            (false, true, false, false) => light_loop::<N, false, true, false, false>(&l, pts, out),
+            (false, true, false, true) => light_loop::<N, false, true, false, true>(&l, pts, out),
+            (false, true, true, false) => light_loop::<N, false, true, true, false>(&l, pts, out),
+            (false, true, true, true) => light_loop::<N, false, true, true, true>(&l, pts, out),
+            (true, false, false, false) => light_loop::<N, true, false, false, false>(&l, pts, out),
+            (true, false, false, true) => light_loop::<N, true, false, false, true>(&l, pts, out),
+            (true, false, true, false) => light_loop::<N, true, false, true, false>(&l, pts, out),
+            (true, false, true, true) => light_loop::<N, true, false, true, true>(&l, pts, out),
+            (true, true, false, false) => light_loop::<N, true, true, false, false>(&l, pts, out),
+            (true, true, false, true) => light_loop::<N, true, true, false, true>(&l, pts, out),
+            (true, true, true, false) => light_loop::<N, true, true, true, false>(&l, pts, out),
+            (true, true, true, true) => light_loop::<N, true, true, true, true>(&l, pts, out),
+        }
+    }
+}
+
+/// A light's and the material's values, read once before a loop (so that
+/// no load in the loop can alias its stores).
+struct LightConsts {
+    lp: Vec3,
+    du: Vec3,
+    att: [f32; 3],
+    cos_cutoff: f32,
+    spot_exponent: f32,
+    sd: Vec3,
+    la: Vec3,
+    ld: Vec3,
+    ls: Vec3,
+    amb: Vec3,
+    dif: Vec3,
+    spe: Vec3,
+    f: f32,
+}
+
+impl LightConsts {
+    #[inline(always)]
+    fn new(light: &EyeLight, material: &Material) -> LightConsts {
+        LightConsts {
+            lp: light.position.truncate() / light.position.w,
+            du: light.direction_unit,
+            att: light.attenuation,
+            cos_cutoff: light.spot_cos_cutoff.unwrap_or(0.0),
+            spot_exponent: light.spot_exponent,
+            sd: light.spot_direction,
+            la: light.ambient,
+            ld: light.diffuse,
+            ls: light.specular,
+            amb: material.ambient,
+            dif: material.diffuse,
+            spe: material.specular,
+            f: material.shininess,
+        }
+    }
+}
+
+/// One light's terms added at every point, its kind (`DIR` directional,
+/// `SPOT`), the specular model (`BLINN`) and `SEP` fixed.
+#[inline(always)]
+fn light_loop<
+    const N: usize,
+    const SEP: bool,
+    const DIR: bool,
+    const SPOT: bool,
+    const BLINN: bool,
+>(
+    l: &LightConsts,
+    pts: &SoaPoints<N>,
+    out: &mut SoaLight<N>,
+) {
+    let n = pts.n.min(N);
+    let LightConsts {
+        lp,
+        du,
+        att: [kc, kl, kq],
+        cos_cutoff,
+        spot_exponent,
+        sd,
+        la,
+        ld,
+        ls,
+        amb,
+        dif,
+        spe,
+        f,
+    } = *l;
+    let [px, py, pz] = &pts.p;
+    let [mx, my, mz] = &pts.m;
+    let SoaLight {
+        primary: [cr, cg, cb],
+        secondary: [sr, sg, sb],
+        view: [vx, vy, vz],
+    } = out;
+    for k in 0..n {
+        // The unit vector s to the light, and its attenuation.
+        let (sx, sy, sz, att) = if DIR {
+            (du.x, du.y, du.z, 1.0)
+        } else {
             let (dx, dy, dz) = (lp.x - px[k], lp.y - py[k], lp.z - pz[k]);
             let dist = ((dx * dx) + (dy * dy) + (dz * dz)).sqrt();
             let pos_dist = dist > 0.0;
-            sx[k] = if pos_dist { dx / dist } else { 0.0 };
-            sy[k] = if pos_dist { dy / dist } else { 0.0 };
-            sz[k] = if pos_dist { dz / dist } else { 0.0 };
-            att[k] = 1.0 / (kc + kl * dist + kq * dist * dist);
+            (
+                if pos_dist { dx / dist } else { 0.0 },
+                if pos_dist { dy / dist } else { 0.0 },
+                if pos_dist { dz / dist } else { 0.0 },
+                1.0 / (kc + kl * dist + kq * dist * dist),
+            )
+        };
+        let kk = if SPOT {
+            let c = ((-sx) * sd.x) + ((-sy) * sd.y) + ((-sz) * sd.z);
+            let power = pow01_1(c, spot_exponent);
+            att * if c < cos_cutoff { 0.0 } else { power }
+        } else {
+            att
+        };
+        let (nx, ny, nz) = (mx[k], my[k], mz[k]);
+        let ndotl = (nx * sx) + (ny * sy) + (nz * sz);
+        let cos = if BLINN {
+            let (hx, hy, hz) = normalize_or_zero1(sx + vx[k], sy + vy[k], sz + vz[k]);
+            (nx * hx) + (ny * hy) + (nz * hz)
+        } else {
+            let t = 2.0 * ndotl;
+            let (rx, ry, rz) = (-sx + t * nx, -sy + t * ny, -sz + t * nz);
+            (rx * vx[k]) + (ry * vy[k]) + (rz * vz[k])
+        };
+        let power = pow01_1(cos, f);
+        let lambert = ndotl.max(0.0);
+        let sp = if ndotl > 0.0 { power } else { 0.0 };
+        let (kd, ks) = (kk * lambert, kk * sp);
+        // Per channel: (k·ρa)·Ia + ((k·lambert)·ρd)·Id + ((k·phong^f)·ρs)·Is.
+        let ad = [
+            ((kk * amb.x) * la.x) + ((kd * dif.x) * ld.x),
+            ((kk * amb.y) * la.y) + ((kd * dif.y) * ld.y),
+            ((kk * amb.z) * la.z) + ((kd * dif.z) * ld.z),
+        ];
+        let sp = [
+            (ks * spe.x) * ls.x,
+            (ks * spe.y) * ls.y,
+            (ks * spe.z) * ls.z,
+        ];
+        if SEP {
+            cr[k] += ad[0];
+            cg[k] += ad[1];
+            cb[k] += ad[2];
+            sr[k] += sp[0];
+            sg[k] += sp[1];
+            sb[k] += sp[2];
+        } else {
+            cr[k] += ad[0] + sp[0];
+            cg[k] += ad[1] + sp[1];
+            cb[k] += ad[2] + sp[2];
         }
     }
-    let mut kk = att;
-    if let Some(cos_cutoff) = light.spot_cos_cutoff {
-        let sd = light.spot_direction;
-        let mut c = splat(0.0);
-        for k in 0..LANES {
-            c[k] = ((-sx[k]) * sd.x) + ((-sy[k]) * sd.y) + ((-sz[k]) * sd.z);
-        }
-        let power = pow01_lanes(&c, light.spot_exponent);
-        for k in 0..LANES {
-            let spot = if c[k] < cos_cutoff { 0.0 } else { power[k] };
-            kk[k] = att[k] * spot;
-        }
+}
+
+/// 1/|v| then v·(1/|v|) where that is finite and positive, else 0 (glam's
+/// `normalize_or_zero`).
+#[inline(always)]
+fn normalize_or_zero1(x: f32, y: f32, z: f32) -> (f32, f32, f32) {
+    let len = ((x * x) + (y * y) + (z * z)).sqrt();
+    let rcp = 1.0 / len;
+    let ok = rcp.is_finite() && rcp > 0.0;
+    (
+        if ok { x * rcp } else { 0.0 },
+        if ok { y * rcp } else { 0.0 },
+        if ok { z * rcp } else { 0.0 },
+    )
+}
+
+/// `lighting::pow01`, vectorizable (the same bits).
+#[inline(always)]
+fn pow01_1(x: f32, f: f32) -> f32 {
+    if f == 0.0 {
+        1.0
+    } else {
+        pow01_one(x, f)
     }
-    ([sx, sy, sz], kk)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::lighting::{pow01, shade};
-    use crate::state::EyeLight;
     use crate::texture::shade_separate;
 
     fn lights() -> Vec<EyeLight> {

@@ -38,12 +38,11 @@ use super::sample::{
 use super::{shade_separate, ShapeTextures, Texture};
 use crate::clip::ClipVertex;
 use crate::framebuffer::{to_unorm8, to_unorm8_fast, TileBuffer};
-use crate::lanes::shade_separate_lanes;
+use crate::lanes::{shade_separate_lanes, shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::clamp_color;
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::tile::{
-    fill_triangle, fill_triangle_batched, fill_triangle_queued, interpolate, Frags, BATCH, LANES,
-    QUEUE,
+    fill_triangle, fill_triangle_batched, fill_triangle_queued, interpolate, Frags, BATCH, QUEUE,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{shade_separate_shadowed, FrameShadows, VertexTerms};
@@ -260,6 +259,8 @@ struct QueueScratch {
     lambda: Q,
     bytes: [[u8; QUEUE]; 3],
     sample: SampleScratch,
+    pts: SoaPoints<QUEUE>,
+    light: SoaLight<QUEUE>,
 }
 
 impl QueueScratch {
@@ -275,6 +276,12 @@ impl QueueScratch {
             lambda: [0.0; QUEUE],
             bytes: [[0; QUEUE]; 3],
             sample: SampleScratch::new(),
+            pts: SoaPoints {
+                n: 0,
+                p: [[0.0; QUEUE]; 3],
+                m: [[0.0; QUEUE]; 3],
+            },
+            light: SoaLight::new(),
         }
     }
 }
@@ -528,6 +535,8 @@ impl<'a> TexDraw<'a> {
             lambda,
             bytes,
             sample,
+            pts,
+            light,
         } = sc;
         f.w(tri, w);
         let base = tri.planes as usize;
@@ -544,7 +553,8 @@ impl<'a> TexDraw<'a> {
             }
         }
         if self.per_pixel {
-            if !self.light_queue(tri, var, n, primary, secondary) {
+            let soa = (&mut *pts, &mut *light);
+            if !self.light_queue(tri, var, n, soa, (primary, secondary)) {
                 return self.shade_queue_scalar::<S>(tri, planes, f, var, colors);
             }
         } else {
@@ -590,21 +600,21 @@ impl<'a> TexDraw<'a> {
         }
     }
 
-    /// Per-pixel lighting of a queue, eight fragments at a time
-    /// (`lanes::shade_separate_lanes`), clamped; false (nothing done) when
-    /// some fragment's position is at infinity.
+    /// Per-pixel lighting of a queue (`lanes::shade_soa_body`, one loop
+    /// per light over the queue), clamped; false (nothing done) when some
+    /// fragment's position is at infinity.
     #[inline(always)]
     fn light_queue(
         &self,
         tri: &RasterTri,
         var: &[Q; MAX_VARYINGS],
         n: usize,
-        primary: &mut [Q; 3],
-        secondary: &mut [Q; 3],
+        (pts, light): (&mut SoaPoints<QUEUE>, &mut SoaLight<QUEUE>),
+        (primary, secondary): (&mut [Q; 3], &mut [Q; 3]),
     ) -> bool {
         let layout = &self.layout;
         let (n_at, p_at) = (layout.normal.unwrap_or(0), layout.pos_eye.unwrap_or(0));
-        if (0..n).any(|k| var[p_at + 3][k] == 0.0) {
+        if var[p_at + 3][..n].contains(&0.0) {
             return false;
         }
         let back = tri.info.back && self.two_sided;
@@ -613,35 +623,37 @@ impl<'a> TexDraw<'a> {
         } else {
             &self.material.front
         };
-        for c0 in (0..n).step_by(LANES) {
-            let at = |k: usize| (c0 + k).min(n - 1);
-            let pos: [Vec4; LANES] = std::array::from_fn(|k| {
-                let i = at(k);
-                let p = Vec4::new(
-                    var[p_at][i],
-                    var[p_at + 1][i],
-                    var[p_at + 2][i],
-                    var[p_at + 3][i],
-                );
-                dehomogenize(p)
-            });
-            let m: [Vec3; LANES] = std::array::from_fn(|k| {
-                let i = at(k);
-                let m = Vec3::new(var[n_at][i], var[n_at + 1][i], var[n_at + 2][i]);
-                let m = m.normalize_or_zero();
-                if back {
-                    -m
-                } else {
-                    m
-                }
-            });
-            let (p, s) = shade_separate_lanes(self.lighting, material, &pos, &m);
-            for k in 0..LANES.min(n - c0) {
-                let (p, s) = (clamp_color(p[k]), clamp_color(s[k]));
-                for c in 0..3 {
-                    primary[c][c0 + k] = p[c];
-                    secondary[c][c0 + k] = s[c];
-                }
+        pts.n = n;
+        for k in 0..n {
+            // dehomogenize (w ≠ 0 here), then the normal as
+            // `normalize_or_zero` and the side lit.
+            let w = var[p_at + 3][k];
+            for c in 0..3 {
+                pts.p[c][k] = var[p_at + c][k] / w;
+            }
+            let (x, y, z) = (var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
+            let len = ((x * x) + (y * y) + (z * z)).sqrt();
+            let rcp = 1.0 / len;
+            let ok = rcp.is_finite() && rcp > 0.0;
+            let m = [x, y, z].map(|v| if ok { v * rcp } else { 0.0 });
+            for c in 0..3 {
+                pts.m[c][k] = if back { -m[c] } else { m[c] };
+            }
+        }
+        shade_soa_body(self.lighting, material, pts, light, true);
+        // clamp_color: glam's max then min, as comparisons.
+        let clamp = |v: f32| {
+            let v = if v > 0.0 { v } else { 0.0 };
+            if v < 1.0 {
+                v
+            } else {
+                1.0
+            }
+        };
+        for c in 0..3 {
+            for k in 0..n {
+                primary[c][k] = clamp(light.primary[c][k]);
+                secondary[c][k] = clamp(light.secondary[c][k]);
             }
         }
         true
