@@ -9,16 +9,13 @@ use tiler_scene::{MaterialPair, ShadeModel};
 
 use crate::framebuffer::to_unorm8;
 use crate::framebuffer::{to_unorm8_fast, TileBuffer};
-use crate::lanes::shade_lanes;
+use crate::lanes::{shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::{clamp_color, shade};
-use crate::raster::tile::{
-    fill_triangle, fill_triangle_batched, fill_triangle_flat, fill_triangle_queued, Frags, BATCH,
-    QUEUE,
-};
+use crate::raster::tile::{fill_triangle, fill_triangle_flat, fill_triangle_queued, Frags, QUEUE};
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{shade_shadowed, FrameShadows, VertexTerms};
 use crate::state::LightingState;
-use crate::varyings::{Layout, Varyings};
+use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 
 /// Per-draw state of the fragment stage, fixed for the whole draw.
 pub struct FragmentState<'a> {
@@ -124,6 +121,132 @@ fn fill_gouraud_body(
     );
 }
 
+crate::simd::dispatch! {
+    /// [`Program::PhongBatched`]: the equation over a queue of fragments
+    /// at a time (`lanes::shade_soa_body`), compiled for each `simd`
+    /// variant.
+    fn fill_phong_isa(
+        state: &FragmentState<'_>,
+        tile: &mut TileBuffer,
+        t: &RasterTri,
+        planes: &[Plane],
+        scratch: &mut PhongScratch,
+    ) -> () = fill_phong_body;
+}
+
+/// [`Program::PhongBatched`] on one triangle, with this thread's working
+/// arrays.
+fn fill_phong(state: &FragmentState<'_>, tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane]) {
+    PHONG.with(|cell| fill_phong_isa(state, tile, t, planes, &mut cell.borrow_mut()));
+}
+
+/// The queue and working arrays of [`fill_phong`], one set per thread.
+struct PhongScratch {
+    frags: Frags,
+    w: [f32; QUEUE],
+    var: [[f32; QUEUE]; MAX_VARYINGS],
+    pts: SoaPoints<QUEUE>,
+    light: SoaLight<QUEUE>,
+    bytes: [[u8; QUEUE]; 3],
+}
+
+thread_local! {
+    static PHONG: std::cell::RefCell<Box<PhongScratch>> =
+        std::cell::RefCell::new(Box::new(PhongScratch {
+            frags: Frags::new(),
+            w: [0.0; QUEUE],
+            var: [[0.0; QUEUE]; MAX_VARYINGS],
+            pts: SoaPoints {
+                n: 0,
+                p: [[0.0; QUEUE]; 3],
+                m: [[0.0; QUEUE]; 3],
+            },
+            light: SoaLight::new(),
+            bytes: [[0; QUEUE]; 3],
+        }));
+}
+
+/// The equation at each fragment as [`FragmentState::shade_pixel`] gives it:
+/// the interpolated position and renormalized normal (flipped for a back
+/// face under two-sided lighting), clamped and converted.
+#[inline(always)]
+fn fill_phong_body(
+    state: &FragmentState<'_>,
+    tile: &mut TileBuffer,
+    t: &RasterTri,
+    planes: &[Plane],
+    scratch: &mut PhongScratch,
+) {
+    let layout = &state.layout;
+    let (n_at, p_at) = (layout.normal.unwrap_or(0), layout.pos_eye.unwrap_or(0));
+    let back = t.info.back && state.two_sided;
+    let material = if back {
+        &state.material.back
+    } else {
+        &state.material.front
+    };
+    let PhongScratch {
+        frags,
+        w,
+        var,
+        pts,
+        light,
+        bytes,
+    } = scratch;
+    fill_triangle_queued(
+        tile,
+        t,
+        frags,
+        #[inline(always)]
+        |f: &Frags, colors: &mut [[u8; 3]]| {
+            let n = f.lanes;
+            f.w(t, w);
+            for j in 0..layout.count {
+                let linear = layout.screen_linear & (1 << j) != 0;
+                f.plane(
+                    &planes[t.planes as usize + j],
+                    (!linear).then_some(&*w),
+                    &mut var[j],
+                );
+            }
+            if var[p_at + 3][..n].contains(&0.0) {
+                // A point at infinity: the scalar equation's homogeneous rules.
+                for k in 0..f.n {
+                    let v: Varyings = std::array::from_fn(|j| var[j][k]);
+                    colors[f.at[k] as usize] = state.shade_pixel(&t.info, &v);
+                }
+                return;
+            }
+            pts.n = n;
+            for k in 0..n {
+                let w = var[p_at + 3][k];
+                for c in 0..3 {
+                    pts.p[c][k] = var[p_at + c][k] / w;
+                }
+                // normalize_or_zero, then the side lit.
+                let (x, y, z) = (var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
+                let len = ((x * x) + (y * y) + (z * z)).sqrt();
+                let rcp = 1.0 / len;
+                let ok = rcp.is_finite() && rcp > 0.0;
+                let m = [x, y, z].map(|v| if ok { v * rcp } else { 0.0 });
+                for c in 0..3 {
+                    pts.m[c][k] = if back { -m[c] } else { m[c] };
+                }
+            }
+            shade_soa_body(state.lighting, material, pts, light, false);
+            // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
+            for c in 0..3 {
+                for k in 0..n {
+                    bytes[c][k] = to_unorm8_fast(light.primary[c][k]);
+                }
+            }
+            for k in 0..f.n {
+                colors[f.at[k] as usize] = [bytes[0][k], bytes[1][k], bytes[2][k]];
+            }
+        },
+    );
+}
+
 /// How an untextured draw's fragments are colored, chosen once per draw
 /// ([`FragmentState::program`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -132,7 +255,7 @@ pub enum Program {
     Flat,
     /// Gouraud: the interpolated vertex color, lane by lane.
     Gouraud,
-    /// Phong: the equation on [`BATCH`] fragments at a time.
+    /// Phong: the equation on a queue of fragments at a time.
     PhongBatched,
     /// Shadow buffers: the equation (or the per-light vertex terms) gated
     /// per pixel.
@@ -159,11 +282,7 @@ impl FragmentState<'_> {
                 fill_triangle_flat(tile, t, c);
             }
             Program::Gouraud => fill_gouraud(tile, t, planes, &self.layout),
-            Program::PhongBatched => {
-                fill_triangle_batched(tile, t, planes, &self.layout, |prim, vars, n, _, out| {
-                    self.shade_batch(prim, vars, n, out)
-                });
-            }
+            Program::PhongBatched => fill_phong(self, tile, t, planes),
             Program::PerPixel => fill_triangle(tile, t, planes, &self.layout, |prim, var, _, _| {
                 self.shade_pixel(prim, var)
             }),
@@ -203,50 +322,6 @@ impl FragmentState<'_> {
                     None => clamp_color(shade(self.lighting, material, pos, m)),
                 }
             }
-        }
-    }
-
-    /// The colors of the first `n` of `vars` ([`Program::PhongBatched`]: the
-    /// equation on eight lanes, `lanes::shade_lanes`): the
-    /// same bits as [`Self::shade_pixel`] on each.
-    pub fn shade_batch(
-        &self,
-        prim: &PrimInfo,
-        vars: &[Varyings; BATCH],
-        n: usize,
-        out: &mut [[u8; 3]; BATCH],
-    ) {
-        let n_at = self.layout.normal.unwrap_or(0);
-        let p_at = self.layout.pos_eye.unwrap_or(0);
-        let pos: [Vec4; BATCH] = std::array::from_fn(|k| {
-            let v = &vars[k.min(n - 1)];
-            Vec4::new(v[p_at], v[p_at + 1], v[p_at + 2], v[p_at + 3])
-        });
-        if pos.iter().any(|p| p.w == 0.0) {
-            // A point at infinity: the scalar equation's homogeneous rules.
-            for k in 0..n {
-                out[k] = self.shade_pixel(prim, &vars[k]);
-            }
-            return;
-        }
-        let back = prim.back && self.two_sided;
-        let m: [Vec3; BATCH] = std::array::from_fn(|k| {
-            let m = vec3_at(&vars[k.min(n - 1)], n_at).normalize_or_zero();
-            if back {
-                -m
-            } else {
-                m
-            }
-        });
-        let material = if back {
-            &self.material.back
-        } else {
-            &self.material.front
-        };
-        let colors = shade_lanes(self.lighting, material, &pos, &m);
-        for k in 0..n {
-            let c = clamp_color(colors[k]);
-            out[k] = [to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z)];
         }
     }
 

@@ -329,7 +329,12 @@ pub fn fill_triangle<F>(
 /// a queue are plain loops over its `n` entries, which the compiler
 /// vectorizes at the width of the `simd` variant it compiles them for.
 pub struct Frags {
+    /// Fragments queued.
     pub n: usize,
+    /// `n` rounded up to whole groups of [`LANES`] (by [`Frags::pad`]):
+    /// the kernels compute this many entries, the copies of the last
+    /// fragment after `n` only so that no loop ends in a scalar remainder.
+    pub lanes: usize,
     /// Tile index of each fragment's pixel.
     pub at: [u32; QUEUE],
     pub px: [u32; QUEUE],
@@ -352,6 +357,7 @@ impl Frags {
     pub fn new() -> Frags {
         Frags {
             n: 0,
+            lanes: 0,
             at: [0; QUEUE],
             px: [0; QUEUE],
             py: [0; QUEUE],
@@ -386,12 +392,29 @@ impl Frags {
         }
     }
 
+    /// Fills the entries up to a whole group with copies of the last
+    /// fragment and sets [`Frags::lanes`].
+    #[inline(always)]
+    fn pad(&mut self) {
+        let (n, lanes) = (self.n, self.n.div_ceil(LANES) * LANES);
+        if n > 0 {
+            for k in n..lanes {
+                self.at[k] = self.at[n - 1];
+                self.px[k] = self.px[n - 1];
+                self.py[k] = self.py[n - 1];
+                self.fx[k] = self.fx[n - 1];
+                self.fy[k] = self.fy[n - 1];
+            }
+        }
+        self.lanes = lanes;
+    }
+
     /// Varying `plane` at every fragment (`w`: the perspective factors, or
     /// None for a screen-linear varying): [`Plane::at`] then the product,
     /// as [`interpolate`].
     #[inline(always)]
     pub fn plane(&self, plane: &Plane, w: Option<&[f32; QUEUE]>, out: &mut [f32; QUEUE]) {
-        let n = self.n;
+        let n = self.lanes;
         let (fx, fy) = (&self.fx[..n], &self.fy[..n]);
         match w {
             None => {
@@ -410,7 +433,7 @@ impl Frags {
     /// 1/(1/w) at every fragment, as [`interpolate`].
     #[inline(always)]
     pub fn w(&self, tri: &RasterTri, out: &mut [f32; QUEUE]) {
-        let n = self.n;
+        let n = self.lanes;
         let iw = tri.inv_w;
         for ((o, &x), &y) in out[..n].iter_mut().zip(&self.fx[..n]).zip(&self.fy[..n]) {
             *o = 1.0 / (iw.a + iw.dx * x + iw.dy * y);
@@ -440,12 +463,14 @@ pub fn fill_triangle_queued<F>(
         |g| {
             frags.push(g);
             if frags.n > QUEUE - LANES {
+                frags.pad();
                 shade(frags, &mut colors);
                 frags.n = 0;
             }
         },
     );
     if frags.n > 0 {
+        frags.pad();
         shade(frags, &mut colors);
     }
     tile.color = colors;

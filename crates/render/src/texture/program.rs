@@ -523,7 +523,8 @@ impl<'a> TexDraw<'a> {
         colors: &mut [[u8; 3]],
     ) {
         let layout = &self.layout;
-        let n = f.n;
+        // Computed on whole groups; written for the real fragments.
+        let n = f.lanes;
         let QueueScratch {
             w,
             var,
@@ -595,7 +596,7 @@ impl<'a> TexDraw<'a> {
                 bytes[c][k] = to_unorm8_fast(color[c][k]);
             }
         }
-        for k in 0..n {
+        for k in 0..f.n {
             colors[f.at[k] as usize] = [bytes[0][k], bytes[1][k], bytes[2][k]];
         }
     }
@@ -712,7 +713,7 @@ impl<'a> TexDraw<'a> {
         let level = &tex.levels[0];
         let (sw, sh) = (level.width as f32, level.height as f32);
         let mut rho = [0.0f32; QUEUE];
-        for k in 0..f.n {
+        for k in 0..f.lanes {
             let (qx, qy) = (f.px[k] & !1, f.py[k] & !1);
             let fx0 = qx as f32 + 0.5 - ref_x;
             let fx1 = (qx + 1) as f32 + 0.5 - ref_x;
@@ -726,7 +727,7 @@ impl<'a> TexDraw<'a> {
             let (uy, vy) = ((s01 - s00) * sw, (t01 - t00) * sh);
             rho[k] = (ux * ux + vx * vx).sqrt().max((uy * uy + vy * vy).sqrt());
         }
-        for k in 0..f.n {
+        for k in 0..f.lanes {
             out[k] = rho[k].log2();
         }
     }
