@@ -33,7 +33,7 @@ use tiler_scene::{MaterialPair, Mesh, ShadeModel, Shape, TextureFilter, TextureM
 use super::bump::{gradient, perturb, tangents, PLANE_TANGENTS};
 use super::envmap::{blend_weight, sphere_map};
 use super::sample::{
-    lambda, Clamp, Linear, Mipmap, Nearest, Repeat, SampleScratch, Sampler, Wrap, Q,
+    lambda, linear_queue, Clamp, Linear, Mipmap, Nearest, Repeat, SampleScratch, Sampler, Wrap, Q,
 };
 use super::{shade_separate, ShapeTextures, Texture};
 use crate::clip::ClipVertex;
@@ -207,6 +207,12 @@ fn dehomogenize(p: Vec4) -> Vec4 {
     }
 }
 
+/// Varyings `at..at + 3` of queued fragment `k`.
+#[inline(always)]
+fn vec3_at_lane(var: &[Q; MAX_VARYINGS], at: usize, k: usize) -> Vec3 {
+    Vec3::new(var[at][k], var[at + 1][k], var[at + 2][k])
+}
+
 #[inline]
 fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
     Vec3::new(var[at], var[at + 1], var[at + 2])
@@ -261,6 +267,9 @@ struct QueueScratch {
     sample: SampleScratch,
     pts: SoaPoints<QUEUE>,
     light: SoaLight<QUEUE>,
+    m: [Q; 3],
+    env_st: [Q; 2],
+    tmp: [Q; 3],
 }
 
 impl QueueScratch {
@@ -282,6 +291,9 @@ impl QueueScratch {
                 m: [[0.0; QUEUE]; 3],
             },
             light: SoaLight::new(),
+            m: [[0.0; QUEUE]; 3],
+            env_st: [[0.0; QUEUE]; 2],
+            tmp: [[0.0; QUEUE]; 3],
         }
     }
 }
@@ -485,7 +497,8 @@ impl<'a> TexDraw<'a> {
     }
 
     fn fill_with<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
-        if self.shadow.is_none() && self.env.is_none() && self.bump.is_none() {
+        // The queue: everything but shadow buffers and an env map's λ.
+        if self.shadow.is_none() && (self.env.is_none() || !S::NEEDS_LOD) {
             return self.fill_lanes::<S>(tile, tri, planes);
         }
         if self.per_pixel && self.shadow.is_none() {
@@ -538,6 +551,9 @@ impl<'a> TexDraw<'a> {
             sample,
             pts,
             light,
+            m,
+            env_st,
+            tmp,
         } = sc;
         f.w(tri, w);
         let base = tri.planes as usize;
@@ -554,11 +570,32 @@ impl<'a> TexDraw<'a> {
             }
         }
         if self.per_pixel {
-            let soa = (&mut *pts, &mut *light);
-            if !self.light_queue(tri, var, n, soa, (primary, secondary)) {
+            let p_at = layout.pos_eye.unwrap_or(0);
+            if var[p_at + 3][..n].contains(&0.0) {
                 return self.shade_queue_scalar::<S>(tri, planes, f, var, colors);
             }
+            self.normals_queue::<S::W>(var, n, (s, t), m, (sample, tmp));
+            if self.env.is_some() {
+                for k in 0..n {
+                    let pos = Vec3::new(var[p_at][k], var[p_at + 1][k], var[p_at + 2][k]);
+                    let pos = pos / var[p_at + 3][k];
+                    let st = sphere_map(pos, Vec3::new(m[0][k], m[1][k], m[2][k]));
+                    (env_st[0][k], env_st[1][k]) = (st.x, st.y);
+                }
+            }
+            self.light_queue(
+                tri,
+                var,
+                n,
+                m,
+                (&mut *pts, &mut *light),
+                (primary, secondary),
+            );
         } else {
+            if let Some(at) = layout.env {
+                env_st[0][..n].copy_from_slice(&var[at][..n]);
+                env_st[1][..n].copy_from_slice(&var[at + 1][..n]);
+            }
             let c_at = layout.color.unwrap_or(0);
             for c in 0..3 {
                 primary[c][..n].copy_from_slice(&var[c_at + c][..n]);
@@ -590,6 +627,18 @@ impl<'a> TexDraw<'a> {
                 }
             }
         }
+        if let Some((env, k_env)) = self.env {
+            // clamp_color, then Vec3::lerp toward the env map's color.
+            S::sample_queue(env, n, (&env_st[0], &env_st[1]), lambda, sample, tmp);
+            for c in 0..3 {
+                for k in 0..n {
+                    let v = color[c][k];
+                    let v = if v > 0.0 { v } else { 0.0 };
+                    let v = if v < 1.0 { v } else { 1.0 };
+                    color[c][k] = v * (1.0 - k_env) + tmp[c][k] * k_env;
+                }
+            }
+        }
         // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
         for c in 0..3 {
             for k in 0..n {
@@ -601,23 +650,81 @@ impl<'a> TexDraw<'a> {
         }
     }
 
-    /// Per-pixel lighting of a queue (`lanes::shade_soa_body`, one loop
-    /// per light over the queue), clamped; false (nothing done) when some
-    /// fragment's position is at infinity.
+    /// The unit normals of a queue, before two-sided flipping, as
+    /// [`Self::coords`] computes them: the interpolated normal renormalized
+    /// (`normalize_or_zero`), then under a bump map perturbed by the
+    /// gradient of its gray levels (four bilinear taps a fragment, taken as
+    /// loops over the queue).
+    #[inline(always)]
+    fn normals_queue<W: Wrap>(
+        &self,
+        var: &[Q; MAX_VARYINGS],
+        n: usize,
+        (s, t): (&Q, &Q),
+        m: &mut [Q; 3],
+        (sample, tmp): (&mut SampleScratch, &mut [Q; 3]),
+    ) {
+        let n_at = self.layout.normal.unwrap_or(0);
+        for k in 0..n {
+            let (x, y, z) = (var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
+            let len = ((x * x) + (y * y) + (z * z)).sqrt();
+            let rcp = 1.0 / len;
+            let ok = rcp.is_finite() && rcp > 0.0;
+            m[0][k] = if ok { x * rcp } else { 0.0 };
+            m[1][k] = if ok { y * rcp } else { 0.0 };
+            m[2][k] = if ok { z * rcp } else { 0.0 };
+        }
+        let (Some((bump, strength)), Some(at)) = (self.bump, self.layout.tangents) else {
+            return;
+        };
+        // bump::gradient: the gray level at st ± (1/w, 0) and st ± (0, 1/h).
+        let level = &bump.levels[0];
+        let (w, h) = (level.width as f32, level.height as f32);
+        let (du, dv) = (1.0 / w, 1.0 / h);
+        let mut gray = |ds: f32, dt: f32, out: &mut Q| {
+            let (mut ss, mut ts) = ([0.0; QUEUE], [0.0; QUEUE]);
+            for k in 0..n {
+                ss[k] = s[k] + ds;
+                ts[k] = t[k] + dt;
+            }
+            linear_queue::<W>(level, n, &ss, &ts, sample, tmp);
+            for k in 0..n {
+                out[k] = (tmp[0][k] + tmp[1][k] + tmp[2][k]) / 3.0;
+            }
+        };
+        let (mut g0, mut g1) = ([0.0; QUEUE], [0.0; QUEUE]);
+        gray(du, 0.0, &mut g0);
+        gray(-du, -0.0, &mut g1);
+        let mut tu = [0.0f32; QUEUE];
+        for k in 0..n {
+            tu[k] = strength * (g0[k] - g1[k]) * 0.5 * w;
+        }
+        gray(0.0, dv, &mut g0);
+        gray(-0.0, -dv, &mut g1);
+        for k in 0..n {
+            let tv = strength * (g0[k] - g1[k]) * 0.5 * h;
+            let mk = Vec3::new(m[0][k], m[1][k], m[2][k]);
+            let pu = vec3_at_lane(var, at, k);
+            let pv = vec3_at_lane(var, at + 3, k);
+            let p = perturb(mk, pu, pv, tu[k], tv);
+            (m[0][k], m[1][k], m[2][k]) = (p.x, p.y, p.z);
+        }
+    }
+
+    /// Per-pixel lighting of a queue with unit normals `m`
+    /// (`lanes::shade_soa_body`, one loop per light over the queue),
+    /// clamped. No position may be at infinity.
     #[inline(always)]
     fn light_queue(
         &self,
         tri: &RasterTri,
         var: &[Q; MAX_VARYINGS],
         n: usize,
+        m: &[Q; 3],
         (pts, light): (&mut SoaPoints<QUEUE>, &mut SoaLight<QUEUE>),
         (primary, secondary): (&mut [Q; 3], &mut [Q; 3]),
-    ) -> bool {
-        let layout = &self.layout;
-        let (n_at, p_at) = (layout.normal.unwrap_or(0), layout.pos_eye.unwrap_or(0));
-        if var[p_at + 3][..n].contains(&0.0) {
-            return false;
-        }
+    ) {
+        let p_at = self.layout.pos_eye.unwrap_or(0);
         let back = tri.info.back && self.two_sided;
         let material = if back {
             &self.material.back
@@ -626,19 +733,11 @@ impl<'a> TexDraw<'a> {
         };
         pts.n = n;
         for k in 0..n {
-            // dehomogenize (w ≠ 0 here), then the normal as
-            // `normalize_or_zero` and the side lit.
+            // dehomogenize (w ≠ 0 here), and the side lit.
             let w = var[p_at + 3][k];
             for c in 0..3 {
                 pts.p[c][k] = var[p_at + c][k] / w;
-            }
-            let (x, y, z) = (var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
-            let len = ((x * x) + (y * y) + (z * z)).sqrt();
-            let rcp = 1.0 / len;
-            let ok = rcp.is_finite() && rcp > 0.0;
-            let m = [x, y, z].map(|v| if ok { v * rcp } else { 0.0 });
-            for c in 0..3 {
-                pts.m[c][k] = if back { -m[c] } else { m[c] };
+                pts.m[c][k] = if back { -m[c][k] } else { m[c][k] };
             }
         }
         shade_soa_body(self.lighting, material, pts, light, true);
@@ -657,7 +756,6 @@ impl<'a> TexDraw<'a> {
                 secondary[c][k] = clamp(light.secondary[c][k]);
             }
         }
-        true
     }
 
     /// A queue with a point at infinity: the scalar equation's homogeneous
