@@ -5,8 +5,9 @@ mod animate;
 mod cli;
 mod compare;
 mod font;
-// Without the window feature, `tiler view` only reports that it is missing:
-// the viewer and its keys are then compiled for their tests alone.
+// Without the window feature (`--no-default-features`, a server build),
+// `tiler view` only reports that it is missing: the viewer and its keys are
+// then compiled for their tests alone.
 #[cfg_attr(not(feature = "window"), allow(dead_code))]
 mod keys;
 mod output;

@@ -385,9 +385,30 @@ pub fn run(args: ViewArgs) -> Result<()> {
     {
         let _ = args;
         anyhow::bail!(
-            "this tiler was built without its window: build it with `cargo build --release --features window`"
+            "this tiler was built without its window (--no-default-features): \
+             install it with `cargo install --locked --path .` for `tiler view`"
         )
     }
+}
+
+/// Why `tiler view` cannot open a window here, from the display variables
+/// (`DISPLAY`, `WAYLAND_DISPLAY`), in one line; `None` when an X display is
+/// named. The window speaks X11 only (winit's X11 backend, the X libraries
+/// loaded at run time), so a Wayland session needs XWayland.
+pub fn missing_display(display: Option<&str>, wayland: Option<&str>) -> Option<String> {
+    let set = |v: Option<&str>| v.is_some_and(|v| !v.is_empty());
+    if set(display) {
+        return None;
+    }
+    Some(if set(wayland) {
+        "no X display: DISPLAY is not set in this Wayland session \
+         (tiler view needs X11 or XWayland)"
+            .to_string()
+    } else {
+        "no display: DISPLAY is not set (tiler view needs X11 or XWayland; \
+         without a screen, `tiler render` and `tiler animate` write pictures)"
+            .to_string()
+    })
 }
 
 #[cfg(feature = "window")]
@@ -629,8 +650,19 @@ mod shell {
             threads,
         };
         let folder = std::env::current_dir().unwrap_or_else(|_| ".".into());
+        let display = std::env::var("DISPLAY").ok();
+        let wayland = std::env::var("WAYLAND_DISPLAY").ok();
+        if let Some(why) = super::missing_display(display.as_deref(), wayland.as_deref()) {
+            return Err(anyhow!(why));
+        }
         let viewer = Viewer::new(args.scene, options, folder)?;
-        let event_loop = EventLoop::new().map_err(|e| anyhow!("cannot open the display: {e}"))?;
+        // winit's own message names its source file: say it in one line.
+        let event_loop = EventLoop::new().map_err(|_| {
+            anyhow!(
+                "cannot open the X display '{}' (tiler view needs X11 or XWayland)",
+                display.unwrap_or_default()
+            )
+        })?;
         eprintln!(
             "tiler view: {} - press H for the keys, Esc to quit",
             viewer.name()
@@ -768,6 +800,22 @@ mod tests {
         assert_eq!(v.camera().eye, tiler_scene::DVec3::new(0.0, 0.0, 9.0));
         assert!(v.needs_render());
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_missing_display_is_one_line() {
+        assert_eq!(missing_display(Some(":0"), None), None);
+        assert_eq!(missing_display(Some(":1"), Some("wayland-0")), None);
+        for (d, w) in [(None, None), (Some(""), None), (None, Some("wayland-0"))] {
+            let why = missing_display(d, w).unwrap();
+            assert!(
+                !why.contains('\n') && why.contains("X11 or XWayland"),
+                "{why}"
+            );
+        }
+        assert!(missing_display(None, Some("wayland-0"))
+            .unwrap()
+            .contains("Wayland session"));
     }
 
     #[test]

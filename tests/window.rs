@@ -6,7 +6,11 @@
 //!
 //! Needs `Xvfb`, `xdotool`, `xdpyinfo` and ImageMagick's `import`
 //! (`apt-get install -y --no-install-recommends xvfb xdotool imagemagick
-//! x11-utils`); run with `cargo test --features window --test window`.
+//! x11-utils`); run with `cargo test --release --test window`. Where they
+//! are missing the flight is skipped with a message, unless
+//! `TILER_WINDOW_TEST=required` (`.ci/run` sets it), which fails instead.
+//! Without a display at all, `tiler view` says so in one line (tested
+//! everywhere).
 #![cfg(feature = "window")]
 
 use std::io::{BufRead, BufReader, Read};
@@ -203,8 +207,64 @@ const SCENE: &str = "camera 4 4 4  0 0 0  0 1 0\ncameraShape 30 0.5 50\n\
 background 1 1 1\ndrawMode wire\nglobalAmbient 0 0 0\n\
 ambient 0 0 0\ndiffuse 0 0 0\nteapot\n";
 
+/// Whether the programs the flight needs are installed; when they are not
+/// and `TILER_WINDOW_TEST=required`, a failure.
+fn tools_present() -> bool {
+    let missing: Vec<&str> = ["Xvfb", "xdotool", "xdpyinfo", "import"]
+        .into_iter()
+        .filter(|tool| {
+            !std::env::var_os("PATH")
+                .is_some_and(|path| std::env::split_paths(&path).any(|d| d.join(tool).is_file()))
+        })
+        .collect();
+    if missing.is_empty() {
+        return true;
+    }
+    let required = std::env::var("TILER_WINDOW_TEST").is_ok_and(|v| v == "required");
+    assert!(
+        !required,
+        "TILER_WINDOW_TEST=required, but {missing:?} are not installed"
+    );
+    eprintln!(
+        "window test SKIPPED: {missing:?} not installed \
+         (apt-get install xvfb xdotool x11-utils imagemagick)"
+    );
+    false
+}
+
+#[test]
+fn no_display_is_one_line() {
+    let out = Command::new(TILER)
+        .args(["view", "--size", "32x24"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("no display") && err.contains("X11 or XWayland"),
+        "{err}"
+    );
+    // A display that is named but does not answer: one line too.
+    let out = Command::new(TILER)
+        .args(["view", "--size", "32x24"])
+        .env("DISPLAY", ":9999")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("cannot open the X display ':9999'"), "{err}");
+}
+
 #[test]
 fn flying_the_teapot_in_a_window() {
+    if !tools_present() {
+        return;
+    }
     let dir = std::env::temp_dir().join(format!("tiler-window-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
