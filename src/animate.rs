@@ -200,7 +200,7 @@ impl Flight {
 }
 
 fn load_scene(path: Option<&Path>) -> Result<Scene> {
-    crate::cli::read_scene(path).map_err(|e| anyhow!("{e}"))
+    crate::cli::read_scene(path).map_err(anyhow::Error::new)
 }
 
 /// Reads a camera path file.
@@ -279,9 +279,14 @@ pub fn run(args: AnimateArgs) -> Result<()> {
     }
 
     let todo = (range.last - range.first + 1) as u64;
+    let start = std::time::Instant::now();
     let bar = indicatif::ProgressBar::with_draw_target(
         Some(todo),
-        indicatif::ProgressDrawTarget::stderr(),
+        if crate::cli::quiet() {
+            indicatif::ProgressDrawTarget::hidden()
+        } else {
+            indicatif::ProgressDrawTarget::stderr()
+        },
     );
     if let Ok(style) = indicatif::ProgressStyle::with_template(
         "{bar:40} {pos}/{len} frames, {elapsed} elapsed, ETA {eta}",
@@ -307,11 +312,14 @@ pub fn run(args: AnimateArgs) -> Result<()> {
                 bar.inc(1);
             }
             bar.finish_and_clear();
-            println!(
-                "wrote {todo} frames: {} to {}",
+            crate::cli::report(&format!(
+                "wrote {todo} frames: {} to {} ({}x{}, {})",
                 frame_name(pattern, range.first)?,
-                frame_name(pattern, range.last)?
-            );
+                frame_name(pattern, range.last)?,
+                args.size.width,
+                args.size.height,
+                crate::cli::duration_text(start.elapsed())
+            ));
         }
         Sink::Gif(out) => {
             let mut gif = GifWriter::new(args.size, args.fps)?;
@@ -322,7 +330,13 @@ pub fn run(args: AnimateArgs) -> Result<()> {
             let bytes = gif.finish()?;
             output::write_bytes(out, &bytes)?;
             bar.finish_and_clear();
-            println!("wrote {todo} frames to {}", out.display());
+            crate::cli::report(&format!(
+                "wrote {todo} frames to {} ({}x{}, {})",
+                out.display(),
+                args.size.width,
+                args.size.height,
+                crate::cli::duration_text(start.elapsed())
+            ));
         }
     }
     Ok(())

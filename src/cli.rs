@@ -17,6 +17,7 @@ use tiler_scene::Scene;
 use tiler_sdl::Limits;
 
 use crate::output;
+use crate::scene_input::{self, Extra, SceneError};
 
 /// The built-in scene `tiler render` draws when given no file.
 pub const DEFAULT_SCENE: &str = include_str!("default_scene.sdl");
@@ -35,6 +36,38 @@ pub struct Cli {
     pub command: Command,
     #[command(flatten)]
     pub budgets: BudgetArgs,
+    /// Print nothing on success (errors are still printed).
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+}
+
+/// The statements a command adds to its scene: `--set` and `--camera`
+/// (`scene_input`).
+#[derive(Debug, Args)]
+pub struct SceneEdits {
+    /// A statement added at the end of the scene, such as "shading flat"
+    /// (scene-wide ones win over the scene's own); repeatable.
+    #[arg(long = "set", value_name = "STATEMENT", value_parser = scene_input::parse_statement)]
+    pub set: Vec<String>,
+    /// Look from elsewhere: "ex ey ez lx ly lz ux uy uz", the eye, the point
+    /// looked at and up (a `camera` statement added at the end).
+    #[arg(long, value_name = "EYE LOOK UP", value_parser = scene_input::parse_camera)]
+    pub camera: Option<String>,
+}
+
+impl SceneEdits {
+    /// The added statements, `--set`s first, then `--camera`.
+    pub fn extras(&self) -> Vec<Extra> {
+        let sets = self.set.iter().map(|text| Extra {
+            option: "--set",
+            text: text.clone(),
+        });
+        let camera = self.camera.iter().map(|text| Extra {
+            option: "--camera",
+            text: text.clone(),
+        });
+        sets.chain(camera).collect()
+    }
 }
 
 /// The scene budgets (docs/scene-format.md, "Budgets"), for every command.
@@ -82,6 +115,43 @@ pub fn limits() -> Limits {
     LIMITS.get().copied().unwrap_or_default()
 }
 
+/// `--quiet`, set once by [`run`].
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether `--quiet` was given.
+pub fn quiet() -> bool {
+    QUIET.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// Prints a command's one line of success (`wrote teapot.png (640x480,
+/// 12.3 ms)`) on standard error, unless `--quiet`: standard output carries
+/// only what a command makes (a picture for `-o -`, probe's report, bench's
+/// JSON).
+pub fn report(line: &str) {
+    if !quiet() {
+        eprintln!("{line}");
+    }
+}
+
+/// `12.3 ms` under a second, `4.56 s` above.
+pub fn duration_text(d: Duration) -> String {
+    let ms = d.as_secs_f64() * 1e3;
+    if ms < 1000.0 {
+        format!("{ms:.1} ms")
+    } else {
+        format!("{:.2} s", ms / 1e3)
+    }
+}
+
+/// How a written picture is named in the success line.
+pub fn destination_text(path: &Path, format: output::Format) -> String {
+    if path.as_os_str() == "-" {
+        format!("{} to standard output", format.name())
+    } else {
+        path.display().to_string()
+    }
+}
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Render a scene to a PNG or PPM picture.
@@ -100,8 +170,11 @@ pub enum Command {
 
 #[derive(Debug, Args)]
 pub struct ProbeArgs {
-    /// The scene file (.sdl or .dat); without it, the built-in lit teapot.
+    /// The scene file (.sdl or .dat), - for standard input; without it, the
+    /// built-in lit teapot.
     pub scene: Option<PathBuf>,
+    #[command(flatten)]
+    pub edits: SceneEdits,
     /// The pixel, X,Y from the top-left corner of the picture.
     #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
     pub pixel: (u32, u32),
@@ -127,12 +200,19 @@ fn parse_pixel(text: &str) -> Result<(u32, u32), String> {
 
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// The scene file (.sdl or .dat); without it, the built-in lit teapot.
+    /// The scene file (.sdl or .dat), - for standard input; without it, the
+    /// built-in lit teapot.
     pub scene: Option<PathBuf>,
     /// The picture to write: .png or .ppm, a device or FIFO, or - for
-    /// standard output (PNG) [default: the scene's stem + .png].
-    #[arg(short, long, value_name = "OUT", value_parser = parse_output)]
+    /// standard output [default: the scene's stem + .png].
+    #[arg(short, long, value_name = "OUT")]
     pub output: Option<PathBuf>,
+    /// The format where OUT has no extension (-, a device): png or ppm
+    /// [default: png]; for a file it must agree with the extension.
+    #[arg(long, value_name = "png|ppm", value_parser = parse_format)]
+    pub format: Option<output::Format>,
+    #[command(flatten)]
+    pub edits: SceneEdits,
     /// Picture size, WIDTHxHEIGHT (1 to 16384 a side).
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: Size,
@@ -207,11 +287,12 @@ fn parse_frames(text: &str) -> Result<usize, String> {
     }
 }
 
-fn parse_output(text: &str) -> Result<PathBuf, String> {
-    let path = PathBuf::from(text);
-    match output::check_output(&path, &[]) {
-        Ok(_) => Ok(path),
-        Err(e) => Err(e.to_string()),
+/// `--format png|ppm` (every command that writes one picture).
+pub fn parse_format(text: &str) -> Result<output::Format, String> {
+    match text.trim().to_ascii_lowercase().as_str() {
+        "png" => Ok(output::Format::Png),
+        "ppm" => Ok(output::Format::Ppm),
+        _ => Err(format!("expected png or ppm, found '{text}'")),
     }
 }
 
@@ -222,10 +303,10 @@ pub fn default_threads() -> usize {
         .unwrap_or(1)
 }
 
-/// An error to report with exit code 1.
+/// An error to report with exit code 1 (or 2 for a usage error).
 enum Failure {
-    /// A scene file's error, already formatted with its place.
-    Scene(String),
+    /// A scene's error, already formatted with its place.
+    Scene(SceneError),
     Other(anyhow::Error),
 }
 
@@ -247,6 +328,7 @@ pub fn run() -> ExitCode {
         }
     };
     let _ = LIMITS.set(cli.budgets.limits());
+    QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::Bench(args) => bench(args),
@@ -255,55 +337,56 @@ pub fn run() -> ExitCode {
         Command::Compare(args) => crate::compare::run(args).map_err(Failure::from),
         Command::Probe(args) => probe(args),
     };
+    let code = |usage: bool| ExitCode::from(if usage { 2 } else { 1 });
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(Failure::Scene(msg)) => {
-            eprintln!("{msg}");
-            ExitCode::from(1)
+        Err(Failure::Scene(err)) => {
+            eprintln!("{}", err.message);
+            code(err.usage)
         }
         Err(Failure::Other(err)) => {
-            eprintln!("tiler: error: {err:#}");
-            if err.downcast_ref::<output::UsageError>().is_some() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::from(1)
+            // A scene's error passed up by another command is printed as
+            // it is: it names its own place.
+            if let (Some(scene), 1) = (err.downcast_ref::<SceneError>(), err.chain().count()) {
+                eprintln!("{}", scene.message);
+                return code(scene.usage);
             }
+            eprintln!("tiler: error: {err:#}");
+            code(err.downcast_ref::<output::UsageError>().is_some())
         }
     }
 }
 
-/// Reads a scene file, or the built-in teapot for `None`; an error comes
-/// back as the user sees it (rustc-style, with the source line and caret).
-/// Every command reads its scene through this.
-pub fn read_scene(path: Option<&Path>) -> Result<Scene, String> {
-    let result = match path {
-        Some(path) => tiler_sdl::load_file_with(path, &limits()),
-        None => {
-            let base = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-            let text = DEFAULT_SCENE.as_bytes();
-            let read = tiler_sdl::parse_bytes_with(text, "<built-in teapot>", &base, &limits());
-            read.map(|mut scene| {
-                scene.name = DEFAULT_SCENE_NAME.into();
-                scene
-            })
+/// Reads a scene file (`-`: standard input), or the built-in teapot for
+/// `None`, with the statements `extras` adds; an error comes back as the
+/// user sees it (rustc-style, with the source line and caret). Every
+/// command reads its scene through this.
+pub fn read_scene_with(path: Option<&Path>, extras: &[Extra]) -> Result<Scene, SceneError> {
+    let read = scene_input::read(path, (DEFAULT_SCENE, "<built-in teapot>"), extras);
+    read.map(|mut scene| {
+        if path.is_none() {
+            scene.name = DEFAULT_SCENE_NAME.into();
         }
-    };
-    result.map_err(|err| format_sdl_error(&err))
+        scene
+    })
 }
 
-fn load_scene(path: Option<&Path>) -> Result<Scene, Failure> {
-    read_scene(path).map_err(Failure::Scene)
+/// [`read_scene_with`] without added statements.
+pub fn read_scene(path: Option<&Path>) -> Result<Scene, SceneError> {
+    read_scene_with(path, &[])
 }
 
-/// An SDL error as the user sees it: rustc-style, with the source line,
-/// a caret and the `use` chain.
-fn format_sdl_error(err: &tiler_sdl::SdlError) -> String {
-    err.render().trim_end().to_string()
+fn load_scene(path: Option<&Path>, edits: &SceneEdits) -> Result<Scene, Failure> {
+    read_scene_with(path, &edits.extras()).map_err(Failure::Scene)
 }
 
 /// The picture's default name: the scene file's stem + `.png`, in the
-/// working directory (`teapot.png` for the built-in scene).
+/// working directory (`teapot.png` for the built-in scene, `stdin.png` for
+/// a scene read from standard input).
 pub fn default_output(scene: Option<&Path>) -> PathBuf {
+    if scene.is_some_and(scene_input::is_stdin) {
+        return PathBuf::from("stdin.png");
+    }
     let stem = scene
         .and_then(|p| p.file_stem())
         .map(|s| s.to_string_lossy().into_owned())
@@ -318,18 +401,27 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
         .clone()
         .unwrap_or_else(|| default_output(args.scene.as_deref()));
     let scene_file: Vec<PathBuf> = args.scene.iter().cloned().collect();
-    output::check_output(&out, &scene_file)?;
-    let scene = load_scene(args.scene.as_deref())?;
+    let format = output::check_output(&out, &scene_file, args.format)?;
+    let scene = load_scene(args.scene.as_deref(), &args.edits)?;
     output::check_not_input(&out, &scene.files_read)?;
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
         threads: args.threads.unwrap_or_else(default_threads),
     };
+    let start = Instant::now();
     let picture = tiler_render::render(&scene, options)
         .map_err(|e| anyhow!(e))
         .context("cannot render the scene")?;
-    output::write_picture(&out, &picture)?;
+    let took = start.elapsed();
+    output::write_picture_as(&out, &picture, format)?;
+    report(&format!(
+        "wrote {} ({}x{}, {})",
+        destination_text(&out, format),
+        picture.width,
+        picture.height,
+        duration_text(took)
+    ));
     Ok(())
 }
 
@@ -345,7 +437,7 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
         );
         return Err(Failure::Other(output::UsageError(message).into()));
     }
-    let scene = load_scene(args.scene.as_deref())?;
+    let scene = load_scene(args.scene.as_deref(), &args.edits)?;
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
@@ -367,7 +459,7 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
 }
 
 fn bench(args: BenchArgs) -> Result<(), Failure> {
-    let scene = load_scene(Some(&args.scene))?;
+    let scene = read_scene(Some(&args.scene)).map_err(Failure::Scene)?;
     let threads = args.threads.unwrap_or_else(default_threads);
     let options = RenderOptions {
         width: args.size.width,
@@ -492,13 +584,15 @@ mod tests {
 
     #[test]
     fn output_names() {
-        assert!(parse_output("a.png").is_ok());
-        assert!(parse_output("a.PPM").is_ok());
-        assert!(parse_output("a.jpg").is_err());
-        assert!(parse_output("a").is_err());
-        assert!(parse_output("-").is_ok());
-        assert!(parse_output("/dev/null").is_ok());
+        assert_eq!(parse_format("PPM"), Ok(output::Format::Ppm));
+        assert!(parse_format("jpg").is_err());
         assert_eq!(default_output(None), PathBuf::from("teapot.png"));
+        assert_eq!(
+            default_output(Some(Path::new("-"))),
+            PathBuf::from("stdin.png")
+        );
+        assert_eq!(duration_text(Duration::from_micros(12_345)), "12.3 ms");
+        assert_eq!(duration_text(Duration::from_millis(4_560)), "4.56 s");
         assert_eq!(
             default_output(Some(Path::new("dir/room.dat"))),
             PathBuf::from("room.png")

@@ -26,9 +26,18 @@
 //! The grid is `cols·w` wide and `rows·(h + caption)` high: each cell's
 //! picture with a white caption band under it, the text in black with
 //! the built-in 5×7 font (`font`), at scale 2 when the cell is at least
-//! 320 pixels wide, else 1.
+//! 320 pixels wide, else 1. A caption wider than its cell is wrapped at
+//! its spaces (within a word where one word is too wide), on up to
+//! [`MAX_CAPTION_LINES`] lines, the last one ending in `...` when even
+//! they are too few; the band is as high as the most lines of any caption
+//! (one line: the band of a caption that fits).
+//!
+//! Errors name what the user wrote: a `--vary` whose statement is neither a
+//! statement nor a macro of the scene is refused before any work, and a
+//! value the scene reader rejects is reported as `--vary STATEMENT=VALUE:
+//! why` (both usage errors, exit 2), not at a line of the edited text.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{anyhow, Context, Result};
 use clap::Args;
@@ -40,14 +49,18 @@ use crate::output;
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
-    /// The scene file (.sdl or .dat).
+    /// The scene file (.sdl or .dat), - for standard input.
     pub scene: PathBuf,
     /// STATEMENT=V1,V2,…: one cell per value (two --vary: rows × columns).
     #[arg(long = "vary", value_name = "STATEMENT=V1,V2,…", required = true, value_parser = parse_vary)]
     pub vary: Vec<Vary>,
-    /// The grid picture to write (.png or .ppm).
+    /// The grid picture to write (.png or .ppm, a device, - for standard
+    /// output).
     #[arg(short, long, value_name = "OUT", default_value = "compare.png")]
     pub output: PathBuf,
+    /// The format where OUT has no extension (-, a device): png or ppm.
+    #[arg(long, value_name = "png|ppm", value_parser = crate::cli::parse_format)]
+    pub format: Option<output::Format>,
     /// Size of each cell's picture, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", default_value = "320x240", value_parser = parse_size)]
     pub size: Size,
@@ -87,6 +100,9 @@ const SCENE_WIDE: &[&str] = &[
 
 /// Most cells in one grid.
 const MAX_CELLS: usize = 64;
+
+/// Most lines of one caption.
+pub const MAX_CAPTION_LINES: usize = 3;
 
 /// The most bytes of one grid picture (RGB): 1 GiB, e.g. 64 cells of
 /// 2048x2048. Checked before the first cell is rendered.
@@ -322,18 +338,74 @@ pub fn caption_scale(width: u32) -> u32 {
     }
 }
 
-pub fn caption_height(width: u32) -> u32 {
+/// The caption band's height for a cell width and a number of lines.
+pub fn caption_height(width: u32, lines: usize) -> u32 {
     let s = caption_scale(width);
-    font::GLYPH_H * s + 6 * s
+    let lines = lines.clamp(1, MAX_CAPTION_LINES) as u32;
+    font::GLYPH_H * s * lines + LINE_GAP * s * (lines - 1) + 6 * s
+}
+
+/// Font pixels between two lines of a caption.
+const LINE_GAP: u32 = 3;
+
+/// The characters of a caption line in a cell `width` pixels wide.
+fn caption_room(width: u32) -> usize {
+    let scale = caption_scale(width);
+    ((width.saturating_sub(2 * scale) / (font::ADVANCE * scale)) as usize).max(1)
+}
+
+/// `caption` in lines of at most `room` characters: broken at spaces, a
+/// word longer than a line split, at most [`MAX_CAPTION_LINES`] lines (the
+/// last then ends in `...`).
+pub fn wrap_caption(caption: &str, room: usize) -> Vec<String> {
+    let room = room.max(1);
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in caption.split(' ').filter(|w| !w.is_empty()) {
+        let mut word: Vec<char> = word.chars().collect();
+        let used = line.chars().count();
+        if used > 0 && used + 1 + word.len() <= room {
+            line.push(' ');
+            line.extend(&word);
+            continue;
+        }
+        if used > 0 {
+            lines.push(std::mem::take(&mut line));
+        }
+        while word.len() > room {
+            lines.push(word.drain(..room).collect());
+        }
+        line = word.into_iter().collect();
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    if lines.len() > MAX_CAPTION_LINES {
+        lines.truncate(MAX_CAPTION_LINES);
+        let last = &mut lines[MAX_CAPTION_LINES - 1];
+        let keep = room.saturating_sub(3);
+        *last = last.chars().take(keep).collect::<String>() + &"..."[..3.min(room)];
+    }
+    lines
+}
+
+/// The most lines any of `captions` takes in cells `width` pixels wide.
+pub fn caption_lines<'a>(captions: impl IntoIterator<Item = &'a str>, width: u32) -> usize {
+    let room = caption_room(width);
+    captions
+        .into_iter()
+        .map(|c| wrap_caption(c, room).len())
+        .max()
+        .unwrap_or(1)
 }
 
 /// The grid's size in pixels for `cells` cells of `w` × `h`, `cols` a
-/// row, or a usage error when its picture would be more than
-/// [`MAX_GRID_BYTES`] (computed in u64: nothing wraps).
-pub fn grid_size(cells: usize, cols: usize, w: u32, h: u32) -> Result<(u32, u32)> {
+/// row, captions of `lines` lines, or a usage error when its picture would
+/// be more than [`MAX_GRID_BYTES`] (computed in u64: nothing wraps).
+pub fn grid_size(cells: usize, cols: usize, w: u32, h: u32, lines: usize) -> Result<(u32, u32)> {
     let rows = cells.div_ceil(cols.max(1)) as u64;
     let gw = u64::from(w) * cols as u64;
-    let gh = (u64::from(h) + u64::from(caption_height(w))) * rows;
+    let gh = (u64::from(h) + u64::from(caption_height(w, lines))) * rows;
     let bytes = gw * gh * 3;
     if bytes > MAX_GRID_BYTES || gw > u64::from(u32::MAX) || gh > u64::from(u32::MAX) {
         return output::usage(format!(
@@ -346,9 +418,11 @@ pub fn grid_size(cells: usize, cols: usize, w: u32, h: u32) -> Result<(u32, u32)
 /// Lays the pictures out, `cols` a row, each with its caption under it.
 pub fn grid(pictures: &[(Picture, String)], cols: usize) -> Result<Picture> {
     let (w, h) = (pictures[0].0.width, pictures[0].0.height);
-    let cap = caption_height(w);
+    let lines = caption_lines(pictures.iter().map(|(_, c)| c.as_str()), w);
+    let cap = caption_height(w, lines);
     let scale = caption_scale(w);
-    let (gw, gh) = grid_size(pictures.len(), cols, w, h)?;
+    let room = caption_room(w);
+    let (gw, gh) = grid_size(pictures.len(), cols, w, h, lines)?;
     let mut rgb = vec![255u8; gw as usize * gh as usize * 3];
     for (k, (p, caption)) in pictures.iter().enumerate() {
         let (cx, cy) = ((k % cols) as u32 * w, (k / cols) as u32 * (h + cap));
@@ -358,14 +432,13 @@ pub fn grid(pictures: &[(Picture, String)], cols: usize) -> Result<Picture> {
             let d = ((cy + y) as usize * gw as usize + cx as usize) * 3;
             rgb[d..d + row].copy_from_slice(&p.rgb[s..s + row]);
         }
-        // The caption, centered, cut to the cell's width.
-        let room = (w.saturating_sub(2 * scale) / (font::ADVANCE * scale)) as usize;
-        let text: String = caption.chars().take(room.max(1)).collect();
-        let tw = font::text_width(&text, scale);
-        let tx = cx + w.saturating_sub(tw) / 2;
-        let ty = cy + h + 3 * scale;
-        // Clip the text to its own cell by drawing into the grid row only.
-        font::draw_text(&mut rgb, gw, gh, (tx, ty), &text, scale, [0, 0, 0]);
+        // The caption, each line centered in the cell's width.
+        for (i, text) in wrap_caption(caption, room).iter().enumerate() {
+            let tw = font::text_width(text, scale);
+            let tx = cx + w.saturating_sub(tw) / 2;
+            let ty = cy + h + 3 * scale + i as u32 * (font::GLYPH_H + LINE_GAP) * scale;
+            font::draw_text(&mut rgb, gw, gh, (tx, ty), text, scale, [0, 0, 0]);
+        }
     }
     Ok(Picture {
         width: gw,
@@ -374,30 +447,102 @@ pub fn grid(pictures: &[(Picture, String)], cols: usize) -> Result<Picture> {
     })
 }
 
+/// A usage error when `--vary NAME=…` names neither a statement (nor
+/// `STATEMENT.ARG`) nor a macro `src` defines, with the nearest statement.
+pub fn check_name(src: &str, vary: &Vary) -> Result<()> {
+    let name = vary.statement.as_str();
+    let keyword = name.split_once('.').map_or(name, |(k, _)| k);
+    if tiler_sdl::statements::lookup(keyword).is_some() {
+        return Ok(());
+    }
+    let w = words(src);
+    let word = |k: usize| &src[w[k].0..w[k].1];
+    if !name.contains('.') && (1..w.len()).any(|k| word(k - 1) == "def" && word(k) == name) {
+        return Ok(());
+    }
+    let hint = tiler_sdl::statements::nearest_statement(keyword)
+        .map(|n| format!(" (did you mean '{n}'?)"))
+        .unwrap_or_default();
+    let what = if name.contains('.') {
+        "is not a statement"
+    } else {
+        "is neither a statement nor a macro the scene defines"
+    };
+    output::usage(format!(
+        "--vary {name}={}: '{keyword}' {what}{hint}",
+        vary.values.join(",")
+    ))
+}
+
+/// Why a cell's scene did not read, named by what the user wrote: the
+/// scene itself when it does not read unedited, else the `--vary` value
+/// that breaks it alone (or both values together).
+fn explain_failure(
+    src: &str,
+    read: &dyn Fn(&str) -> std::result::Result<(), Box<tiler_sdl::SdlError>>,
+    vary: &[Vary],
+    cell: &[&str],
+    err: &tiler_sdl::SdlError,
+) -> anyhow::Error {
+    if let Err(base) = read(src) {
+        return anyhow::Error::new(crate::scene_input::SceneError {
+            message: base.render().trim_end().to_string(),
+            usage: false,
+        });
+    }
+    let named = |k: usize| format!("--vary {}={}", vary[k].statement, cell[k]);
+    let alone = |k: usize| {
+        edit_scene(src, &vary[k].statement, cell[k])
+            .ok()
+            .and_then(|text| read(&text).err())
+    };
+    let (who, why) = match (0..vary.len()).find_map(|k| alone(k).map(|e| (k, e))) {
+        Some((k, e)) => (named(k), e),
+        None => (
+            (0..vary.len())
+                .map(named)
+                .collect::<Vec<_>>()
+                .join(" with "),
+            Box::new(err.clone()),
+        ),
+    };
+    output::UsageError(format!("{who}: {}", why.message)).into()
+}
+
 pub fn run(args: CompareArgs) -> Result<()> {
-    output::check_output(&args.output, std::slice::from_ref(&args.scene))?;
+    let format =
+        output::check_output(&args.output, std::slice::from_ref(&args.scene), args.format)?;
     let limits = crate::cli::limits();
-    let src = tiler_sdl::limits::read_bounded(&args.scene, limits.file_bytes, false)
-        .map_err(|why| anyhow!("cannot read {}: {why}", args.scene.display()))?;
-    let src = String::from_utf8_lossy(&src).into_owned();
-    let base = args
-        .scene
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("."));
-    let name = args.scene.display().to_string();
+    let source = crate::scene_input::read_source(&args.scene)?;
+    let src = String::from_utf8_lossy(&source.bytes).into_owned();
+    let (base, name) = (source.base, source.name);
+    for vary in &args.vary {
+        check_name(&src, vary)?;
+    }
     let (_, cols, cells) = cells(&src, &args.vary)?;
-    grid_size(cells.len(), cols, args.size.width, args.size.height)?;
+    let lines = caption_lines(cells.iter().map(|c| c.caption.as_str()), args.size.width);
+    grid_size(cells.len(), cols, args.size.width, args.size.height, lines)?;
     let threads = args.threads.unwrap_or_else(crate::cli::default_threads);
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
         threads,
     };
+    let read = |text: &str| {
+        tiler_sdl::parse_bytes_with(text.as_bytes(), &name, &base, &limits)
+            .map(|_| ())
+            .map_err(Box::new)
+    };
+    let start = std::time::Instant::now();
     let mut pictures = Vec::with_capacity(cells.len());
-    for cell in cells {
-        let scene = tiler_sdl::parse_bytes_with(cell.text.as_bytes(), &name, &base, &limits)
-            .map_err(|e| anyhow!("{}\n(with {})", e.render().trim_end(), cell.caption))?;
+    for (k, cell) in cells.into_iter().enumerate() {
+        let scene = match tiler_sdl::parse_bytes_with(cell.text.as_bytes(), &name, &base, &limits) {
+            Ok(scene) => scene,
+            Err(err) => {
+                let values = cell_values(&args.vary, k);
+                return Err(explain_failure(&src, &read, &args.vary, &values, &err));
+            }
+        };
         output::check_not_input(&args.output, &scene.files_read)?;
         let renderer = Renderer::new(&scene, options).map_err(|e| anyhow!(e))?;
         let picture = renderer
@@ -406,7 +551,31 @@ pub fn run(args: CompareArgs) -> Result<()> {
             .with_context(|| format!("cannot render {}", cell.caption))?;
         pictures.push((picture, cell.caption));
     }
-    output::write_picture(&args.output, &grid(&pictures, cols)?)
+    let count = pictures.len();
+    let grid = grid(&pictures, cols)?;
+    output::write_picture_as(&args.output, &grid, format)?;
+    crate::cli::report(&format!(
+        "wrote {} ({count} cells of {}x{}, {}x{}, {})",
+        crate::cli::destination_text(&args.output, format),
+        args.size.width,
+        args.size.height,
+        grid.width,
+        grid.height,
+        crate::cli::duration_text(start.elapsed())
+    ));
+    Ok(())
+}
+
+/// The values cell `k` takes, one per `--vary` (rows first).
+fn cell_values(vary: &[Vary], k: usize) -> Vec<&str> {
+    match vary {
+        [a] => vec![a.values[k].as_str()],
+        [a, b] => {
+            let n = b.values.len();
+            vec![a.values[k / n].as_str(), b.values[k % n].as_str()]
+        }
+        _ => Vec::new(),
+    }
 }
 
 #[cfg(test)]
@@ -455,6 +624,26 @@ mod tests {
         assert!(parse_vary("shading").is_err());
         assert!(parse_vary("shading=flat,,phong").is_err());
         assert!(parse_vary("=flat").is_err());
+    }
+
+    #[test]
+    fn captions_wrap() {
+        assert_eq!(wrap_caption("shading=flat", 29), ["shading=flat"]);
+        assert_eq!(
+            wrap_caption("shading=flat tessellation=16x8", 29),
+            ["shading=flat", "tessellation=16x8"]
+        );
+        assert_eq!(wrap_caption("abcdefgh", 3), ["abc", "def", "gh"]);
+        assert_eq!(wrap_caption("abcdefghijklm", 3), ["abc", "def", "..."]);
+        assert_eq!(wrap_caption("a b c d e f g h", 3), ["a b", "c d", "..."]);
+        assert_eq!(
+            wrap_caption("shadows=buffer x", 8),
+            ["shadows=", "buffer x"]
+        );
+        assert_eq!(caption_lines(["a", "b c"], 240), 1);
+        assert_eq!(caption_height(240, 1), 13);
+        assert_eq!(caption_height(240, 2), 23);
+        assert_eq!(caption_height(320, 1), 26);
     }
 
     #[test]

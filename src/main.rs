@@ -11,6 +11,7 @@ mod font;
 #[cfg_attr(not(feature = "window"), allow(dead_code))]
 mod keys;
 mod output;
+mod scene_input;
 #[cfg_attr(not(feature = "window"), allow(dead_code))]
 mod window;
 

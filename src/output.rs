@@ -1,6 +1,7 @@
 //! Where pictures go, the one module `render`, `animate`, `compare` and
 //! `view` write through: PNG (8-bit RGB, through the `png` crate) or binary
-//! PPM (P6, written by hand), chosen by the file name's extension.
+//! PPM (P6, written by hand), chosen by the file name's extension (or by
+//! `--format` where there is none: `-`, a device, a FIFO).
 //!
 //! Rules (README, "The command line"):
 //! - a regular file (or a name that does not exist yet) is written to a
@@ -10,7 +11,7 @@
 //!   and on SIGINT or SIGTERM ([`install_signal_handler`]: exit 130);
 //! - a destination that exists and is not a regular file — a character
 //!   device such as `/dev/null`, a FIFO — is written directly, never
-//!   replaced; `-` is standard output (PNG);
+//!   replaced; `-` is standard output (PNG, or `--format ppm`);
 //! - the output is never a file the command read (the scene, a mesh or a
 //!   picture it names, a camera path): a usage error, exit 2;
 //! - folders are created; an extension other than `.png` / `.ppm` (for a
@@ -104,12 +105,13 @@ impl Destination {
     }
 }
 
-/// Checks an output path before any work: its format (by extension; a
-/// device, a FIFO or `-` without one is PNG), that it is not a folder and
-/// that it is none of `inputs` (the same file under any name). Usage
-/// errors.
-pub fn check_output(path: &Path, inputs: &[PathBuf]) -> Result<Format> {
-    let format = format_of(path)?;
+/// Checks an output path before any work: its format (by extension, or
+/// `forced` by `--format` where there is none: a device, a FIFO or `-`,
+/// PNG without it; `forced` must agree with an extension), that it is not
+/// a folder and that it is none of `inputs` (the same file under any
+/// name). Usage errors.
+pub fn check_output(path: &Path, inputs: &[PathBuf], forced: Option<Format>) -> Result<Format> {
+    let format = format_for(path, forced)?;
     check_not_input(path, inputs)?;
     if path.is_dir() {
         return usage(format!("cannot write '{}': it is a folder", path.display()));
@@ -149,6 +151,14 @@ pub enum Format {
 }
 
 impl Format {
+    /// `PNG`, `PPM`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Png => "PNG",
+            Format::Ppm => "PPM",
+        }
+    }
+
     /// The format named by a path's extension (`.png` or `.ppm`, any case).
     pub fn from_path(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
@@ -203,20 +213,36 @@ fn check_size(picture: &Picture) -> Result<()> {
 /// The format `path`'s extension names; PNG for standard output or a device
 /// without one; a usage error for a regular file with neither extension.
 fn format_of(path: &Path) -> Result<Format> {
-    match (Format::from_path(path), Destination::of(path)) {
-        (Some(f), _) => Ok(f),
-        (None, Destination::Replace(_)) => usage(format!(
+    format_for(path, None)
+}
+
+/// [`format_of`] with `--format`: `forced` where the path has no
+/// extension, else it must be the extension's.
+fn format_for(path: &Path, forced: Option<Format>) -> Result<Format> {
+    match (Format::from_path(path), Destination::of(path), forced) {
+        (Some(f), _, Some(g)) if f != g => usage(format!(
+            "--format {} but '{}' names {}: leave --format out or change the name",
+            g.name().to_ascii_lowercase(),
+            path.display(),
+            f.name()
+        )),
+        (Some(f), _, _) => Ok(f),
+        (None, Destination::Replace(_), _) => usage(format!(
             "cannot write '{}': the output must end in .png or .ppm (the extension chooses the format)",
             path.display()
         )),
-        (None, _) => Ok(Format::Png),
+        (None, _, forced) => Ok(forced.unwrap_or(Format::Png)),
     }
 }
 
 /// Writes `picture` to `path` in the format its extension names (PNG for
 /// standard output or a device without one), by [`write_bytes`].
 pub fn write_picture(path: &Path, picture: &Picture) -> Result<()> {
-    let format = format_of(path)?;
+    write_picture_as(path, picture, format_of(path)?)
+}
+
+/// Writes `picture` to `path` as `format` (checked by [`check_output`]).
+pub fn write_picture_as(path: &Path, picture: &Picture, format: Format) -> Result<()> {
     let bytes = match format {
         Format::Png => encode_png(picture)?,
         Format::Ppm => encode_ppm(picture)?,
@@ -312,6 +338,17 @@ mod tests {
         assert_eq!(Format::from_path(Path::new("b/a.PPM")), Some(Format::Ppm));
         assert_eq!(Format::from_path(Path::new("a.jpg")), None);
         assert_eq!(Format::from_path(Path::new("png")), None);
+    }
+
+    #[test]
+    fn format_option() {
+        let png = Some(Format::Png);
+        let ppm = Some(Format::Ppm);
+        assert_eq!(format_for(Path::new("-"), ppm).unwrap(), Format::Ppm);
+        assert_eq!(format_for(Path::new("-"), None).unwrap(), Format::Png);
+        assert_eq!(format_for(Path::new("a.ppm"), ppm).unwrap(), Format::Ppm);
+        assert!(format_for(Path::new("a.png"), ppm).is_err());
+        assert!(format_for(Path::new("a"), png).is_err());
     }
 
     #[test]

@@ -78,7 +78,7 @@ pub struct Viewer {
 }
 
 fn load(path: Option<&Path>) -> Result<Scene, String> {
-    crate::cli::read_scene(path)
+    crate::cli::read_scene(path).map_err(|e| e.message)
 }
 
 fn prepare(scene: Scene, options: RenderOptions) -> Result<Prepared, String> {
@@ -106,7 +106,7 @@ impl Viewer {
         folder: PathBuf,
     ) -> Result<Viewer> {
         let mtime = modified(scene_file.as_deref());
-        let scene = load(scene_file.as_deref()).map_err(|e| anyhow!(e))?;
+        let scene = crate::cli::read_scene(scene_file.as_deref()).map_err(anyhow::Error::new)?;
         let name = scene_file
             .as_deref()
             .and_then(Path::file_stem)

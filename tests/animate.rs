@@ -184,7 +184,7 @@ fn without_a_path_the_camera_orbits() {
             "80x60",
         ],
     ));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("wrote 8 frames"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("wrote 8 frames"));
     let want: Vec<String> = (0..8).map(|k| format!("{k}.png")).collect();
     assert_eq!(names(&dir), want);
     let a = decode_png(&dir.join("0.png"));

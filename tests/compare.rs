@@ -1,8 +1,10 @@
 //! `tiler compare`: the grid's size is cols·w × rows·(h + caption), each
 //! cell equals a separate `tiler render` of the scene with the statement
-//! set, and every cell has its caption. And the unit's figures in
-//! docs/unit-figures/ are in step with the code (one is re-rendered here
-//! with the command docs/unit.md shows beside it and compared byte for byte).
+//! set, and every cell has its caption (wrapped where it is wider than the
+//! cell). Errors name the `--vary` the user wrote. And the unit's figures in
+//! docs/unit-figures/ are in step with the code (every one is re-rendered
+//! here with the command docs/unit.md shows beside it and compared byte for
+//! byte).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -85,8 +87,10 @@ fn grid_is_the_separate_renders_with_captions() {
         "2",
     ]);
     let g = read_png(&grid);
-    // Captions at scale 1 (cells narrower than 320): 7 + 6 pixels.
-    let cap = 13;
+    // Captions at scale 1 (cells narrower than 320), on two lines: the
+    // longest, "shading=flat tessellation=16x8", is 30 characters and 29
+    // fit in 180 pixels: 2 x 7 + 3 between the lines + 6 pixels.
+    let cap = 23;
     assert_eq!((g.width, g.height), (3 * w, 2 * (h + cap)));
     let mut captions = Vec::new();
     for (r, shading) in ["flat", "phong"].iter().enumerate() {
@@ -149,11 +153,52 @@ fn bad_vary_is_an_error() {
     let out = run("tessellation=4x4,8x8");
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("sets 'tessellation' itself"));
-    // A bad value is the SDL reader's error, naming the cell.
+    // A bad value is the SDL reader's error, naming the --vary and the
+    // value, not a line of the edited text (a usage error).
     let out = run("shading=flat,shiny");
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("shading=shiny"));
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--vary shading=shiny: "), "{err}");
+    assert!(!err.contains("s.sdl:"), "{err}");
     assert!(!dir.join("x.png").exists(), "no picture on error");
+    // A statement name that is neither a statement nor a macro: refused
+    // before any work, with the nearest statement.
+    let out = run("shadng=flat,phong");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--vary shadng=flat,phong"), "{err}");
+    assert!(err.contains("did you mean 'shading'?"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    // Two --vary: the one whose value breaks the scene is named.
+    let out = Command::new(TILER)
+        .args(["compare", scene.to_str().unwrap()])
+        .args([
+            "--vary",
+            "shading=flat,phong",
+            "--vary",
+            "drawMode=wire,solidd",
+        ])
+        .args(["-o", dir.join("x.png").to_str().unwrap(), "--size", "8x8"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--vary drawMode=solidd: "), "{err}");
+    // The scene's own error is the scene's, with its place (exit 1).
+    let broken = dir.join("broken.sdl");
+    std::fs::write(&broken, "sphere\ncube 1\n").unwrap();
+    let out = Command::new(TILER)
+        .args([
+            "compare",
+            broken.to_str().unwrap(),
+            "--vary",
+            "shading=flat",
+        ])
+        .args(["-o", dir.join("x.png").to_str().unwrap(), "--size", "8x8"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("broken.sdl:2:"), "{err}");
     let out = run("shading");
     assert!(!out.status.success());
     std::fs::remove_dir_all(&dir).ok();
