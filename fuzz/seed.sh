@@ -1,11 +1,11 @@
 #!/bin/sh
 # Fills fuzz/corpus/TARGET/ with the seeds of each target: the repository's
-# scenes, ../shared/sdl-corpus/, the meshes, pictures and camera paths.
+# scenes, tests/sdl-corpus/, the meshes, pictures and camera paths.
 set -e
 cd "$(dirname "$0")"
 root=..
 mkdir -p corpus/sdl corpus/render corpus/obj corpus/mesh3vn corpus/picture corpus/camera_path
-find "$root/tests/scenes" "$root/examples" "$root/../shared/sdl-corpus" \( -name '*.sdl' -o -name '*.dat' \) 2>/dev/null |
+find "$root/tests/scenes" "$root/examples" "$root/tests/sdl-corpus" \( -name '*.sdl' -o -name '*.dat' \) 2>/dev/null |
     while read -r f; do
         n=$(echo "$f" | sed 's|^\.\./||; s|/|_|g')
         cp "$f" "corpus/sdl/$n"

@@ -1,5 +1,7 @@
-//! Every file of the shared SDL corpus (`../shared/sdl-corpus`, real scene
-//! files from Hill's book and students, plus synthetic edge cases) either
+//! Every file of the SDL corpus (`tests/sdl-corpus/`, a copy of the team's
+//! shared `../shared/sdl-corpus` kept in the repository so that a clone
+//! tests alone: real scene files from Hill's book and students, plus
+//! synthetic edge cases, with their sources in its SOURCES.md) either
 //! renders at 160x120 or fails with the error glref's README lists for it
 //! ("The corpus"): the same place (line:column) and the same message.
 //! A file added to the corpus without an entry here fails the test.
@@ -46,7 +48,48 @@ fn expectation(name: &str) -> Option<Expect> {
 }
 
 fn corpus_dir() -> PathBuf {
-    common::shared_dir().join("sdl-corpus")
+    common::tests_dir().join("sdl-corpus")
+}
+
+/// Where `../shared/sdl-corpus` is beside the repository, the copy in
+/// `tests/sdl-corpus/` holds the same files, byte for byte.
+#[test]
+fn the_copy_is_the_shared_corpus() {
+    let shared = common::shared_dir().join("sdl-corpus");
+    if !shared.is_dir() {
+        eprintln!("no {}: the copy is not compared", shared.display());
+        return;
+    }
+    fn walk(dir: &Path, base: &Path, out: &mut Vec<PathBuf>) {
+        for entry in std::fs::read_dir(dir).unwrap().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                walk(&path, base, out);
+            } else {
+                out.push(path.strip_prefix(base).unwrap().to_path_buf());
+            }
+        }
+    }
+    let (mut theirs, mut ours) = (Vec::new(), Vec::new());
+    walk(&shared, &shared, &mut theirs);
+    walk(&corpus_dir(), &corpus_dir(), &mut ours);
+    ours.retain(|p| p != Path::new("README.md"));
+    theirs.sort();
+    ours.sort();
+    assert_eq!(
+        ours,
+        theirs,
+        "tests/sdl-corpus/ lists other files than {}",
+        shared.display()
+    );
+    for name in &ours {
+        assert!(
+            std::fs::read(corpus_dir().join(name)).unwrap()
+                == std::fs::read(shared.join(name)).unwrap(),
+            "tests/sdl-corpus/{} differs from the shared corpus: copy it again",
+            name.display()
+        );
+    }
 }
 
 /// The scene files of the corpus: `*.dat` and `*.sdl` at its top and in

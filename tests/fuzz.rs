@@ -1,6 +1,6 @@
 //! A bounded mutation loop over the fuzz targets of `fuzz/harness.rs`, on
 //! the stable toolchain, so that CI fuzzes a little on every run: each
-//! target's seeds (the repository's scenes, `../shared/sdl-corpus/`, the
+//! target's seeds (the repository's scenes, `tests/sdl-corpus/`, the
 //! meshes, pictures and camera paths) are mutated — bytes flipped, words of
 //! SDL inserted, ranges deleted, duplicated and spliced between seeds — with
 //! a fixed random sequence, for `TILER_FUZZ_SECONDS` a target (default: a
@@ -195,7 +195,7 @@ fn mutated_inputs_never_panic() {
     let mut sdl = Vec::new();
     files(&scenes, &[".sdl", ".dat"], &mut sdl);
     files(
-        &common::shared_dir().join("sdl-corpus"),
+        &common::tests_dir().join("sdl-corpus"),
         &[".sdl", ".dat"],
         &mut sdl,
     );

@@ -35,7 +35,8 @@ pub fn tests_dir() -> PathBuf {
     root().join("tests")
 }
 
-/// The shared folder beside the repository (`../shared`): the SDL corpus.
+/// The shared folder beside the repository (`../shared`), where the SDL
+/// corpus copied into `tests/sdl-corpus/` comes from (optional).
 pub fn shared_dir() -> PathBuf {
     root().join("..").join("shared")
 }
