@@ -209,6 +209,19 @@ fn set_and_camera_change_the_scene_without_editing_it() {
         std::fs::read(dir.join("set.png")).unwrap(),
         std::fs::read(dir.join("e.png")).unwrap()
     );
+    // A camera may start with a minus sign.
+    let out = tiler(
+        &dir,
+        &[
+            "render",
+            "s.sdl",
+            "--camera",
+            "-3 1 5 0 0 0 0 1 0",
+            "-o",
+            "m.png",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     // probe takes them too.
     let out = tiler(
         &dir,
