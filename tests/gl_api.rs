@@ -313,3 +313,150 @@ fn unlit_geometry_is_its_color() {
     assert_eq!(pic.pixel(0, 0), [0, 0, 255]);
     assert_eq!(pic.pixel(15, 15), [0, 0, 255]);
 }
+
+/// A lit sphere seen through the projection `project` sets.
+fn lit_sphere(project: impl Fn(&mut Gl)) -> (Picture, Gl) {
+    let mut gl = Gl::new(W, H);
+    gl.clear(COLOR_BUFFER_BIT | DEPTH_BUFFER_BIT);
+    gl.enable(Cap::DepthTest);
+    gl.matrix_mode(MatrixMode::Projection);
+    gl.load_identity();
+    project(&mut gl);
+    gl.matrix_mode(MatrixMode::Modelview);
+    gl.load_identity();
+    gl.look_at(3.0, 2.0, 4.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+    gl.light_fv(LIGHT0, LightParam::Position, &[3.0, 4.0, 5.0, 1.0]);
+    gl.enable(Cap::Lighting);
+    gl.enable(Cap::Light(LIGHT0));
+    gl.solid_sphere(1.0, 24, 12);
+    let picture = gl.finish();
+    (picture, gl)
+}
+
+#[test]
+fn a_centered_frustum_is_the_perspective_of_the_same_matrix() {
+    let (n, f, t) = (0.5, 20.0, 0.2);
+    let aspect = W as f64 / H as f64;
+    let (frustum, mut gl) = lit_sphere(|gl| gl.frustum(-t * aspect, t * aspect, -t, t, n, f));
+    assert_eq!(gl.get_error(), None);
+    let fovy = 2.0 * (t / n).atan().to_degrees();
+    let (persp, _) = lit_sphere(|gl| gl.perspective(fovy, aspect, n, f));
+    assert!(colors(&frustum) > 10, "the sphere is drawn");
+    assert_same(&frustum, &persp);
+    // The matrix is glFrustum's (OpenGL's definition), to rounding.
+    let m = gl.camera().clip_from_eye();
+    let (r, l, b) = (t * aspect, -t * aspect, -t);
+    assert!((m.x_axis.x - 2.0 * n / (r - l)).abs() < 1e-12);
+    assert!((m.y_axis.y - 2.0 * n / (t - b)).abs() < 1e-12);
+    assert!((m.z_axis.z + (f + n) / (f - n)).abs() < 1e-12);
+    assert!((m.w_axis.z + 2.0 * f * n / (f - n)).abs() < 1e-12);
+    // Bad frusta are GL_INVALID_VALUE, an off-center one a warning.
+    let mut gl = Gl::new(8, 8);
+    gl.matrix_mode(MatrixMode::Projection);
+    gl.frustum(-1.0, 1.0, -1.0, 1.0, 0.0, 10.0);
+    assert_eq!(gl.get_error(), Some(GlError::InvalidValue));
+    gl.frustum(1.0, 1.0, -1.0, 1.0, 1.0, 10.0);
+    assert_eq!(gl.get_error(), Some(GlError::InvalidValue));
+    let (_, gl) = lit_sphere(|gl| gl.frustum(-0.1, 0.3, -0.2, 0.2, 0.5, 20.0));
+    assert!(
+        !gl.warnings().is_empty(),
+        "an off-center frustum is reported"
+    );
+}
+
+#[test]
+fn texture_objects_keep_their_own_pictures_and_parameters() {
+    let quad = |gl: &mut Gl| {
+        gl.clear(COLOR_BUFFER_BIT | DEPTH_BUFFER_BIT);
+        gl.matrix_mode(MatrixMode::Projection);
+        gl.load_identity();
+        gl.ortho(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0);
+        gl.matrix_mode(MatrixMode::Modelview);
+        gl.load_identity();
+        gl.enable(Cap::Texture2D);
+        gl.tex_env(TexEnvMode::Replace);
+        gl.begin(Primitive::Quads);
+        for (s, t) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+            gl.tex_coord2f(s, t);
+            gl.vertex2f(2.0 * s - 1.0, 2.0 * t - 1.0);
+        }
+        gl.end();
+        gl.finish()
+    };
+    let mut gl = Gl::new(16, 16);
+    let names = gl.gen_textures(2);
+    assert_eq!(names.len(), 2);
+    assert!(names.iter().all(|&n| n != 0 && !gl.is_texture(n)));
+    let (red, blue) = (names[0], names[1]);
+    gl.bind_texture(red);
+    gl.tex_image_2d(0, 1, 1, PixelFormat::Rgb, &[255, 0, 0]);
+    gl.tex_parameter(TexParam::MinFilter, TexValue::Nearest);
+    gl.bind_texture(blue);
+    gl.tex_image_2d(0, 1, 1, PixelFormat::Rgb, &[0, 0, 255]);
+    // blue keeps the initial mipmap filter: incomplete, so not applied
+    gl.bind_texture(red);
+    assert!(gl.is_texture(red) && gl.is_texture(blue));
+    let p = quad(&mut gl);
+    assert_eq!(p.pixel(8, 8), [255, 0, 0]);
+    gl.bind_texture(blue);
+    let p = quad(&mut gl);
+    assert_ne!(
+        p.pixel(8, 8),
+        [0, 0, 255],
+        "blue's own filter is a mipmap one"
+    );
+    gl.tex_parameter(TexParam::MinFilter, TexValue::Linear);
+    assert_eq!(quad(&mut gl).pixel(8, 8), [0, 0, 255]);
+    gl.bind_texture(red);
+    assert_eq!(
+        quad(&mut gl).pixel(8, 8),
+        [255, 0, 0],
+        "red kept its picture"
+    );
+    // New names skip the ones in use; a deleted bound texture leaves 0 bound.
+    let more = gl.gen_textures(1);
+    assert!(!names.contains(&more[0]));
+    gl.delete_textures(&[red]);
+    assert!(!gl.is_texture(red));
+    assert_ne!(
+        quad(&mut gl).pixel(8, 8),
+        [255, 0, 0],
+        "the default texture has no picture"
+    );
+    assert_eq!(gl.get_error(), None);
+    gl.gen_textures(usize::MAX);
+    assert_eq!(gl.get_error(), Some(GlError::InvalidValue));
+}
+
+#[test]
+fn color_material_makes_gl_color_the_material() {
+    let draw = |tracking: bool| {
+        let mut gl = Gl::new(W, H);
+        start(&mut gl, [3.0, 2.0, 4.0], [0.0; 3]);
+        gl.light_fv(LIGHT0, LightParam::Position, &[3.0, 4.0, 5.0, 1.0]);
+        gl.enable(Cap::Lighting);
+        gl.enable(Cap::Light(LIGHT0));
+        if tracking {
+            gl.color_material(Face::FrontAndBack, MaterialParam::Diffuse);
+            gl.enable(Cap::ColorMaterial);
+            gl.color3f(0.9, 0.3, 0.1);
+        } else {
+            gl.material_fv(
+                Face::FrontAndBack,
+                MaterialParam::Diffuse,
+                &[0.9, 0.3, 0.1, 1.0],
+            );
+        }
+        gl.solid_sphere(1.0, 24, 12);
+        let p = gl.finish();
+        assert_eq!(gl.get_error(), None);
+        p
+    };
+    let tracked = draw(true);
+    assert_same(&tracked, &draw(false));
+    assert!(colors(&tracked) > 10);
+    let mut gl = Gl::new(8, 8);
+    gl.color_material(Face::Front, MaterialParam::Shininess);
+    assert_eq!(gl.get_error(), Some(GlError::InvalidEnum));
+    assert!(!gl.is_enabled(Cap::ColorMaterial));
+}

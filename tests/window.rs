@@ -449,3 +449,109 @@ fn flying_the_teapot_in_a_window() {
     drop(started);
     let _ = std::fs::remove_dir_all(PathBuf::from(&dir));
 }
+
+/// `examples/gl_fly_teapot` (built beside the tests by `cargo test`, not
+/// by `cargo test --test window` alone), flown in its GLUT window
+/// (`tiler_gl::glut`): each key is the unit's `myKeyboard`, the window
+/// shows `myDisplay`'s picture, Escape quits.
+#[test]
+fn the_gl_example_flies_in_a_glut_window() {
+    if !tools_present() {
+        return;
+    }
+    let exe = std::env::current_exe().unwrap();
+    let example = exe
+        .parent()
+        .and_then(Path::parent)
+        .map(|d| d.join("examples/gl_fly_teapot"))
+        .filter(|p| p.is_file());
+    let Some(example) = example else {
+        let required = std::env::var("TILER_WINDOW_TEST").is_ok_and(|v| v == "required");
+        assert!(
+            !required,
+            "examples/gl_fly_teapot is not built (cargo test builds it)"
+        );
+        eprintln!("GLUT window test SKIPPED: examples/gl_fly_teapot is not built (cargo test --release builds it)");
+        return;
+    };
+    let mut started = Started(Vec::new());
+    let display = start_xvfb(&mut started);
+    let mut child = Command::new(&example)
+        .env("DISPLAY", &display)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("cannot start the example");
+    let stdout = lines_of(child.stdout.take().unwrap());
+    let stderr = lines_of(child.stderr.take().unwrap());
+    started.0.push(child);
+    let mut view = View {
+        display,
+        window: String::new(),
+        stdout,
+        stderr,
+    };
+    let found = view.xdotool(&["search", "--sync", "--name", "fly a teapot"]);
+    view.window = found.lines().next().unwrap().to_string();
+    let window = view.window.clone();
+    view.xdotool(&["windowfocus", "--sync", &window]);
+    // The unit's camera (4, 4, 4) looking at the origin; F slides it by
+    // +0.2 n, the unit's sign, Ctrl-F back.
+    let s = 1.0 / 3f64.sqrt();
+    let eye = |line: &str| -> ([f64; 3], [f64; 3]) {
+        let x: Vec<f64> = line
+            .split_whitespace()
+            .filter_map(|w| w.parse().ok())
+            .collect();
+        assert_eq!(x.len(), 6, "{line}");
+        ([x[0], x[1], x[2]], [x[3], x[4], x[5]])
+    };
+    let mut last = ([0.0; 3], [0.0; 3]);
+    for _ in 0..3 {
+        view.key("f");
+        last = eye(&view.expect_out("eye "));
+    }
+    assert!(
+        close(last.0, add([4.0; 3], 0.6, [s, s, s]), 1e-5),
+        "{last:?}"
+    );
+    view.key("ctrl+f");
+    let back = eye(&view.expect_out("eye "));
+    assert!(
+        close(back.0, add([4.0; 3], 0.4, [s, s, s]), 1e-5),
+        "{back:?}"
+    );
+    view.key("y");
+    let turned = eye(&view.expect_out("eye "));
+    assert!(!close(turned.1, [s, s, s], 1e-3), "Y yaws: {turned:?}");
+    // The window shows the wire teapot: black lines on white.
+    std::thread::sleep(Duration::from_millis(300));
+    let shot = Command::new("import")
+        .args(["-display", &view.display, "-window", &window, "rgb:-"])
+        .output()
+        .expect("cannot run import (apt-get install imagemagick)");
+    assert!(shot.status.success());
+    let px = &shot.stdout;
+    let white = px.chunks(3).filter(|p| p == &[255, 255, 255]).count();
+    let dark = px.chunks(3).filter(|p| p.iter().all(|&c| c < 100)).count();
+    assert!(
+        white > px.len() / 6 && dark > 100,
+        "white {white}, dark {dark}"
+    );
+    view.key("Escape");
+    let child = &mut started.0[1];
+    let deadline = Instant::now() + Duration::from_secs(10);
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "the example did not quit on Escape"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    assert!(status.success());
+    let _ = view.stderr.try_recv();
+}

@@ -165,6 +165,9 @@ pub enum Cap {
     Texture2D,
     /// `GL_NORMALIZE` (the renderer always renormalizes normals).
     Normalize,
+    /// `GL_COLOR_MATERIAL`: `glColor` sets the material's components that
+    /// `glColorMaterial` names.
+    ColorMaterial,
 }
 
 /// `glPolygonMode`'s mode.

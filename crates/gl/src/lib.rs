@@ -42,7 +42,17 @@
 //! a `glTranslate` in `GL_PROJECTION` mode) cannot be drawn: the last
 //! representable one is used. GLUT's wire shapes draw every triangle edge
 //! (the renderer's wire mode) rather than GLUT's patch or face outlines.
-//! Normals are always renormalized (`GL_NORMALIZE`).
+//! Normals are always renormalized (`GL_NORMALIZE`). `glFrustum` with
+//! l = −r and b = −t is `gluPerspective` (fovy = 2·atan(t/n), aspect = r/t);
+//! an off-center frustum cannot be drawn (as any other projection that is
+//! not a perspective or an ortho). Under `GL_COLOR_MATERIAL` a primitive
+//! takes the material current at its `glEnd`, so colors that change from
+//! vertex to vertex give the last one (a warning says so).
+//!
+//! Texture objects (`glGenTextures`, `glBindTexture`, `glDeleteTextures`,
+//! GL 1.1) each keep their picture, mipmaps, filters and wrap modes; the
+//! texture environment (`glTexEnv`) belongs to the unit, not to an object,
+//! as in GL. Name 0 is the default texture, bound at the start.
 //!
 //! GL errors never panic: they are recorded, and [`Gl::get_error`] returns
 //! the first one since it was last called, as `glGetError` does; the call
@@ -50,7 +60,9 @@
 
 pub mod assemble;
 pub mod enums;
-mod glut;
+#[cfg(feature = "window")]
+pub mod glut;
+mod glut_shapes;
 
 pub use enums::*;
 
@@ -68,6 +80,10 @@ use tiler_scene::{
 /// and texture stacks' (GL's minimum, 2).
 const MODELVIEW_DEPTH: usize = 32;
 const PROJECTION_DEPTH: usize = 2;
+
+/// Most texture names one `glGenTextures` gives (a bound on the memory a
+/// call can ask for; GL itself has none).
+const MAX_TEXTURE_NAMES: usize = 1 << 16;
 
 /// The projection matrix, remembered as the `Projection` it is when it is
 /// one (the renderer takes a `Projection`, not a matrix).
@@ -175,7 +191,7 @@ struct FrameSettings {
     projection: ProjState,
 }
 
-/// The texture object (there is one, as in OpenGL 1.0).
+/// The bound texture object's state (and `env`, the texture unit's).
 #[derive(Clone, Debug)]
 struct TextureState {
     image: Option<Arc<Image>>,
@@ -186,6 +202,22 @@ struct TextureState {
     wrap_s: TexValue,
     wrap_t: TexValue,
     env: TexEnvMode,
+}
+
+impl TextureState {
+    /// A new texture object's state: no picture, GL's initial filters
+    /// and wrap modes; `env` is the unit's, carried along.
+    fn default_object(env: TexEnvMode) -> TextureState {
+        TextureState {
+            image: None,
+            mipmapped: false,
+            min_filter: TexValue::NearestMipmapLinear,
+            mag_filter: TexValue::Linear,
+            wrap_s: TexValue::Repeat,
+            wrap_t: TexValue::Repeat,
+            env,
+        }
+    }
 }
 
 /// The GL context of one window: the state machine and the frame being drawn.
@@ -213,6 +245,14 @@ pub struct Gl {
     polygon_mode: PolygonMode,
     texture_2d: bool,
     texture: TextureState,
+    /// The texture objects not bound now, by name (the bound one is
+    /// `texture`); names generated and not yet bound map to `None`.
+    texture_objects: std::collections::BTreeMap<u32, Option<TextureState>>,
+    bound_texture: u32,
+    color_material: bool,
+    color_material_face: Face,
+    color_material_mode: MaterialParam,
+    color_material_varies: bool,
     clear_color: Vec3,
     begun: Option<(Primitive, Vec<Vertex>)>,
     error: Option<GlError>,
@@ -258,15 +298,13 @@ impl Gl {
             cull_mode: Face::Back,
             polygon_mode: PolygonMode::Fill,
             texture_2d: false,
-            texture: TextureState {
-                image: None,
-                mipmapped: false,
-                min_filter: TexValue::NearestMipmapLinear,
-                mag_filter: TexValue::Linear,
-                wrap_s: TexValue::Repeat,
-                wrap_t: TexValue::Repeat,
-                env: TexEnvMode::Modulate,
-            },
+            texture: TextureState::default_object(TexEnvMode::Modulate),
+            texture_objects: std::collections::BTreeMap::new(),
+            bound_texture: 0,
+            color_material: false,
+            color_material_face: Face::FrontAndBack,
+            color_material_mode: MaterialParam::AmbientAndDiffuse,
+            color_material_varies: false,
             clear_color: Vec3::ZERO,
             begun: None,
             error: None,
@@ -519,6 +557,44 @@ impl Gl {
         self.mult(projection_matrix(&p), Some(p));
     }
 
+    /// `glFrustum(left, right, bottom, top, near, far)`. A centered one
+    /// (left = −right, bottom = −top) is the `gluPerspective` of the same
+    /// matrix; an off-center one is kept as a matrix the renderer cannot
+    /// draw through (a warning at the draw).
+    pub fn frustum(&mut self, left: f64, right: f64, bottom: f64, top: f64, near: f64, far: f64) {
+        let finite = [left, right, bottom, top, near, far]
+            .iter()
+            .all(|x| x.is_finite());
+        if !finite || near <= 0.0 || far <= 0.0 || left == right || bottom == top || near == far {
+            self.calls += 1;
+            self.record(GlError::InvalidValue);
+            return;
+        }
+        if left == -right && bottom == -top && right > 0.0 && top > 0.0 && far > near {
+            let p = Projection::Perspective {
+                view_angle: 2.0 * (top / near).atan().to_degrees(),
+                aspect: right / top,
+                near,
+                far,
+            };
+            self.mult(projection_matrix(&p), Some(p));
+            return;
+        }
+        let (w, h, d) = (right - left, top - bottom, far - near);
+        let m = DMat4::from_cols(
+            DVec4::new(2.0 * near / w, 0.0, 0.0, 0.0),
+            DVec4::new(0.0, 2.0 * near / h, 0.0, 0.0),
+            DVec4::new(
+                (right + left) / w,
+                (top + bottom) / h,
+                -(far + near) / d,
+                -1.0,
+            ),
+            DVec4::new(0.0, 0.0, -2.0 * far * near / d, 0.0),
+        );
+        self.mult(m, None);
+    }
+
     /// `glOrtho`.
     pub fn ortho(&mut self, left: f64, right: f64, bottom: f64, top: f64, near: f64, far: f64) {
         if left == right || bottom == top || near == far {
@@ -584,6 +660,12 @@ impl Gl {
             Cap::CullFace => self.cull_face = on,
             Cap::Texture2D => self.texture_2d = on,
             Cap::Normalize => {}
+            Cap::ColorMaterial => {
+                self.color_material = on;
+                if on {
+                    self.apply_color_material();
+                }
+            }
         }
     }
 
@@ -596,6 +678,51 @@ impl Gl {
             Cap::CullFace => self.cull_face,
             Cap::Texture2D => self.texture_2d,
             Cap::Normalize => true,
+            Cap::ColorMaterial => self.color_material,
+        }
+    }
+
+    /// `glColorMaterial(face, mode)`: which material components follow
+    /// `glColor` while `GL_COLOR_MATERIAL` is enabled (`GL_AMBIENT`,
+    /// `GL_DIFFUSE`, `GL_SPECULAR`, `GL_EMISSION` or
+    /// `GL_AMBIENT_AND_DIFFUSE`, the initial one, of `GL_FRONT_AND_BACK`).
+    pub fn color_material(&mut self, face: Face, mode: MaterialParam) {
+        if self.in_begin() {
+            return;
+        }
+        if mode == MaterialParam::Shininess {
+            self.record(GlError::InvalidEnum);
+            return;
+        }
+        self.color_material_face = face;
+        self.color_material_mode = mode;
+        if self.color_material {
+            self.apply_color_material();
+        }
+    }
+
+    /// Under `GL_COLOR_MATERIAL`, the current color into the material.
+    fn apply_color_material(&mut self) {
+        let c = self.color;
+        let mode = self.color_material_mode;
+        let set = |m: &mut Material| match mode {
+            MaterialParam::Ambient => m.ambient = c,
+            MaterialParam::Diffuse => m.diffuse = c,
+            MaterialParam::Specular => m.specular = c,
+            MaterialParam::Emission => m.emission = c,
+            MaterialParam::AmbientAndDiffuse => {
+                m.ambient = c;
+                m.diffuse = c;
+            }
+            MaterialParam::Shininess => {}
+        };
+        match self.color_material_face {
+            Face::Front => set(&mut self.material.front),
+            Face::Back => set(&mut self.material.back),
+            Face::FrontAndBack => {
+                set(&mut self.material.front);
+                set(&mut self.material.back);
+            }
         }
     }
 
@@ -648,9 +775,21 @@ impl Gl {
         }
     }
 
-    /// `glColor3f`: the color of unlit geometry.
+    /// `glColor3f`: the color of unlit geometry, and under
+    /// `GL_COLOR_MATERIAL` the material's components `glColorMaterial` names.
     pub fn color3f(&mut self, r: f32, g: f32, b: f32) {
-        self.color = Vec3::new(r, g, b);
+        let color = Vec3::new(r, g, b);
+        if self.color_material {
+            if let Some((_, vertices)) = &self.begun {
+                if !vertices.is_empty() && color != self.color {
+                    self.color_material_varies = true;
+                }
+            }
+        }
+        self.color = color;
+        if self.color_material {
+            self.apply_color_material();
+        }
     }
 
     /// `glNormal3f`: the current normal.
@@ -897,6 +1036,70 @@ impl Gl {
         }
     }
 
+    /// `glGenTextures(n)`: `n` names no texture object uses (they become
+    /// objects when first bound).
+    pub fn gen_textures(&mut self, n: usize) -> Vec<u32> {
+        if self.in_begin() {
+            return Vec::new();
+        }
+        if n > MAX_TEXTURE_NAMES {
+            self.record(GlError::InvalidValue);
+            return Vec::new();
+        }
+        let mut names = Vec::with_capacity(n);
+        let mut next = 1u32;
+        while names.len() < n {
+            if next != self.bound_texture && !self.texture_objects.contains_key(&next) {
+                self.texture_objects.insert(next, None);
+                names.push(next);
+            }
+            next += 1;
+        }
+        names
+    }
+
+    /// `glBindTexture(GL_TEXTURE_2D, name)`: makes `name` the texture that
+    /// `glTexImage2D`, `glTexParameter` and drawing use, creating it on its
+    /// first bind (0: the default texture).
+    pub fn bind_texture(&mut self, name: u32) {
+        if self.in_begin() || name == self.bound_texture {
+            return;
+        }
+        let env = self.texture.env;
+        let fresh = TextureState::default_object(env);
+        let next = self
+            .texture_objects
+            .remove(&name)
+            .flatten()
+            .unwrap_or(fresh);
+        let old = std::mem::replace(&mut self.texture, next);
+        self.texture_objects.insert(self.bound_texture, Some(old));
+        self.bound_texture = name;
+        self.texture.env = env;
+    }
+
+    /// `glDeleteTextures`: the objects go (a bound one leaves the default
+    /// texture bound); 0 and unused names are ignored.
+    pub fn delete_textures(&mut self, names: &[u32]) {
+        if self.in_begin() {
+            return;
+        }
+        for &name in names.iter().filter(|&&n| n != 0) {
+            if name == self.bound_texture {
+                self.bind_texture(0);
+            }
+            self.texture_objects.remove(&name);
+        }
+    }
+
+    /// `glIsTexture`: whether `name` is a texture object (bound once, not
+    /// deleted).
+    pub fn is_texture(&self, name: u32) -> bool {
+        name != 0
+            && (name == self.bound_texture
+                || self.texture_objects.get(&name).is_some_and(Option::is_some))
+    }
+
     /// `glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, mode)`.
     pub fn tex_env(&mut self, mode: TexEnvMode) {
         if !self.in_begin() {
@@ -954,6 +1157,9 @@ impl Gl {
             self.record(GlError::InvalidOperation);
             return;
         };
+        if std::mem::take(&mut self.color_material_varies) {
+            self.warn("glColor changed between the vertices of a primitive under GL_COLOR_MATERIAL: the primitive takes the material at its glEnd");
+        }
         let name = format!("glBegin({})", prim.gl_name());
         match prim {
             Primitive::Points => {
