@@ -86,8 +86,10 @@ fn test_pause() {
 pub enum Destination {
     /// `-`: standard output.
     Stdout,
-    /// An existing file that is not a regular file (a device, a FIFO):
-    /// opened for writing as it is.
+    /// An existing file that is not a regular file (a device, a FIFO), or
+    /// any existing file named under `/dev/` or `/proc/` (`/dev/stdout`
+    /// redirected to a file is a link to it: renaming over the name would
+    /// replace the link): opened for writing as it is.
     Direct(PathBuf),
     /// A regular file or a new name: temporary file, then rename.
     Replace(PathBuf),
@@ -98,8 +100,11 @@ impl Destination {
         if path.as_os_str() == "-" {
             return Destination::Stdout;
         }
+        let system = path.starts_with("/dev") || path.starts_with("/proc");
         match fs::metadata(path) {
-            Ok(meta) if !meta.is_file() && !meta.is_dir() => Destination::Direct(path.into()),
+            Ok(meta) if !meta.is_dir() && (!meta.is_file() || system) => {
+                Destination::Direct(path.into())
+            }
             _ => Destination::Replace(path.into()),
         }
     }

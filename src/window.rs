@@ -38,7 +38,7 @@ pub struct ViewArgs {
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: Size,
     /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::cli::parse_threads)]
     pub threads: Option<usize>,
 }
 
@@ -112,6 +112,7 @@ impl Viewer {
             .and_then(Path::file_stem)
             .map(|s| s.to_string_lossy().into_owned())
             .filter(|s| !s.is_empty())
+            .map(|s| if s == "-" { "stdin".into() } else { s })
             .unwrap_or_else(|| crate::cli::DEFAULT_SCENE_NAME.into());
         let prepared = prepare(scene, options)
             .map_err(|e| anyhow!(e))

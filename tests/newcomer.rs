@@ -91,6 +91,32 @@ fn a_picture_to_standard_output_in_either_format() {
     assert!(!dir.join("t.png").exists());
     let out = tiler(&dir, &["render", "--format", "gif"]);
     assert_eq!(out.status.code(), Some(2));
+    // /dev/stdout redirected to a file is written through, in any format.
+    let file = dir.join("through.ppm");
+    let link = |p: &str| std::fs::symlink_metadata(p).is_ok_and(|m| m.file_type().is_symlink());
+    let was_link = link("/dev/stdout");
+    let out = Command::new(TILER)
+        .current_dir(&dir)
+        .args([
+            "render",
+            "-o",
+            "/dev/stdout",
+            "--format",
+            "ppm",
+            "--size",
+            "20x10",
+        ])
+        .stdout(std::fs::File::create(&file).unwrap())
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(std::fs::read(&file).unwrap(), ppm.stdout);
+    assert_eq!(
+        link("/dev/stdout"),
+        was_link,
+        "/dev/stdout is left as it was"
+    );
     // compare writes to standard output too.
     std::fs::write(dir.join("s.sdl"), "sphere\n").unwrap();
     let out = tiler(

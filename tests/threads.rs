@@ -14,7 +14,14 @@ fn render(scene: Option<&Path>, size: &str, threads: usize, out: &Path) -> Vec<u
         cmd.arg(scene);
     }
     let status = cmd
-        .args(["--size", size, "--threads", &threads.to_string(), "-o"])
+        .args([
+            "--quiet",
+            "--size",
+            size,
+            "--threads",
+            &threads.to_string(),
+            "-o",
+        ])
         .arg(out)
         .status()
         .expect("run tiler");

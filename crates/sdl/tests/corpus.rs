@@ -1,4 +1,5 @@
-//! Every scene of `shared/sdl-corpus/` gives exactly what glref gives
+//! Every scene of the SDL corpus (`shared/sdl-corpus/`, copied into the
+//! repository as `tests/sdl-corpus/`) gives exactly what glref gives
 //! (shared/glref/README.md, "The corpus"): the ones that render parse with
 //! glref's triangle count, the others fail at glref's line and column with
 //! its message. Also our own scenes in `tests/scenes/`, whose triangle
@@ -9,7 +10,7 @@ use std::path::{Path, PathBuf};
 use tiler_sdl::{load_file, SdlError};
 
 fn corpus() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/sdl-corpus")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/sdl-corpus")
 }
 
 fn scenes() -> PathBuf {
@@ -129,8 +130,8 @@ fn check(path: &Path, outcome: &Outcome) {
 fn scene_files(dir: &Path) -> Vec<String> {
     let mut out = Vec::new();
     for sub in ["", "synthetic"] {
-        for entry in
-            std::fs::read_dir(dir.join(sub)).expect("the corpus is at ../shared/sdl-corpus")
+        for entry in std::fs::read_dir(dir.join(sub))
+            .expect("the corpus is at tests/sdl-corpus (the repository's copy)")
         {
             let p = entry.unwrap().path();
             let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
