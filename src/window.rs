@@ -38,7 +38,7 @@ pub struct ViewArgs {
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: Size,
     /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::cli::parse_threads)]
     pub threads: Option<usize>,
 }
 
@@ -78,7 +78,7 @@ pub struct Viewer {
 }
 
 fn load(path: Option<&Path>) -> Result<Scene, String> {
-    crate::cli::read_scene(path)
+    crate::cli::read_scene(path).map_err(|e| e.message)
 }
 
 fn prepare(scene: Scene, options: RenderOptions) -> Result<Prepared, String> {
@@ -106,12 +106,13 @@ impl Viewer {
         folder: PathBuf,
     ) -> Result<Viewer> {
         let mtime = modified(scene_file.as_deref());
-        let scene = load(scene_file.as_deref()).map_err(|e| anyhow!(e))?;
+        let scene = crate::cli::read_scene(scene_file.as_deref()).map_err(anyhow::Error::new)?;
         let name = scene_file
             .as_deref()
             .and_then(Path::file_stem)
             .map(|s| s.to_string_lossy().into_owned())
             .filter(|s| !s.is_empty())
+            .map(|s| if s == "-" { "stdin".into() } else { s })
             .unwrap_or_else(|| crate::cli::DEFAULT_SCENE_NAME.into());
         let prepared = prepare(scene, options)
             .map_err(|e| anyhow!(e))
@@ -385,9 +386,30 @@ pub fn run(args: ViewArgs) -> Result<()> {
     {
         let _ = args;
         anyhow::bail!(
-            "this tiler was built without its window: build it with `cargo build --release --features window`"
+            "this tiler was built without its window (--no-default-features): \
+             install it with `cargo install --locked --path .` for `tiler view`"
         )
     }
+}
+
+/// Why `tiler view` cannot open a window here, from the display variables
+/// (`DISPLAY`, `WAYLAND_DISPLAY`), in one line; `None` when an X display is
+/// named. The window speaks X11 only (winit's X11 backend, the X libraries
+/// loaded at run time), so a Wayland session needs XWayland.
+pub fn missing_display(display: Option<&str>, wayland: Option<&str>) -> Option<String> {
+    let set = |v: Option<&str>| v.is_some_and(|v| !v.is_empty());
+    if set(display) {
+        return None;
+    }
+    Some(if set(wayland) {
+        "no X display: DISPLAY is not set in this Wayland session \
+         (tiler view needs X11 or XWayland)"
+            .to_string()
+    } else {
+        "no display: DISPLAY is not set (tiler view needs X11 or XWayland; \
+         without a screen, `tiler render` and `tiler animate` write pictures)"
+            .to_string()
+    })
 }
 
 #[cfg(feature = "window")]
@@ -629,8 +651,19 @@ mod shell {
             threads,
         };
         let folder = std::env::current_dir().unwrap_or_else(|_| ".".into());
+        let display = std::env::var("DISPLAY").ok();
+        let wayland = std::env::var("WAYLAND_DISPLAY").ok();
+        if let Some(why) = super::missing_display(display.as_deref(), wayland.as_deref()) {
+            return Err(anyhow!(why));
+        }
         let viewer = Viewer::new(args.scene, options, folder)?;
-        let event_loop = EventLoop::new().map_err(|e| anyhow!("cannot open the display: {e}"))?;
+        // winit's own message names its source file: say it in one line.
+        let event_loop = EventLoop::new().map_err(|_| {
+            anyhow!(
+                "cannot open the X display '{}' (tiler view needs X11 or XWayland)",
+                display.unwrap_or_default()
+            )
+        })?;
         eprintln!(
             "tiler view: {} - press H for the keys, Esc to quit",
             viewer.name()
@@ -768,6 +801,22 @@ mod tests {
         assert_eq!(v.camera().eye, tiler_scene::DVec3::new(0.0, 0.0, 9.0));
         assert!(v.needs_render());
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_missing_display_is_one_line() {
+        assert_eq!(missing_display(Some(":0"), None), None);
+        assert_eq!(missing_display(Some(":1"), Some("wayland-0")), None);
+        for (d, w) in [(None, None), (Some(""), None), (None, Some("wayland-0"))] {
+            let why = missing_display(d, w).unwrap();
+            assert!(
+                !why.contains('\n') && why.contains("X11 or XWayland"),
+                "{why}"
+            );
+        }
+        assert!(missing_display(None, Some("wayland-0"))
+            .unwrap()
+            .contains("Wayland session"));
     }
 
     #[test]

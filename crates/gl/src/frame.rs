@@ -57,6 +57,12 @@ impl FrameState {
 }
 
 impl Gl {
+    /// The window's size in pixels (`glutGet(GLUT_WINDOW_WIDTH)`,
+    /// `glutGet(GLUT_WINDOW_HEIGHT)`).
+    pub fn window_size(&self) -> (u32, u32) {
+        self.frame.window
+    }
+
     /// `glViewport`. Only the last viewport of a frame is used.
     pub fn viewport(&mut self, x: i32, y: i32, width: i32, height: i32) {
         if self.in_begin() {

@@ -1,5 +1,7 @@
-//! GLUT's solid and wire shapes, made from `tiler_scene::shapes` where they
-//! match (the same tessellation SDL's generic shapes use):
+//! GLUT: its window and callbacks ([`Glut`], feature `window`, in the
+//! default build; `window.rs`), and its solid and wire shapes, made from
+//! `tiler_scene::shapes` where they match (the same tessellation SDL's
+//! generic shapes use):
 //!
 //! | GLUT | mesh |
 //! |---|---|
@@ -9,6 +11,11 @@
 //! | `glutSolidTeapot(size)` | SDL `teapot` (which is `glutSolidTeapot(1.0)`) with GLUT's 7 cells per patch side (10 for the wire teapot, as GLUT 3.7), positions × size |
 //!
 //! The wire versions draw the same triangles as `glPolygonMode(GL_LINE)`.
+
+#[cfg(feature = "window")]
+mod window;
+#[cfg(feature = "window")]
+pub use window::*;
 
 use glam::Vec4;
 use tiler_scene::shapes::{tessellate, torus_with_radii, GenericShape};

@@ -39,9 +39,19 @@ impl Immediate {
 }
 
 impl Gl {
-    /// `glColor3f`: the color of unlit geometry.
+    /// `glColor3f`: the color of unlit geometry, and under
+    /// `GL_COLOR_MATERIAL` the material's components `glColorMaterial` names.
     pub fn color3f(&mut self, r: f32, g: f32, b: f32) {
-        self.immediate.color = Vec3::new(r, g, b);
+        let color = Vec3::new(r, g, b);
+        if self.light.color_material {
+            if let Some((_, vertices)) = &self.immediate.begun {
+                if !vertices.is_empty() && color != self.immediate.color {
+                    self.light.color_material_varies = true;
+                }
+            }
+            self.light.apply_color_material(color);
+        }
+        self.immediate.color = color;
     }
 
     /// `glNormal3f`: the current normal.
@@ -102,6 +112,12 @@ impl Gl {
             self.record(GlError::InvalidOperation);
             return;
         };
+        if std::mem::take(&mut self.light.color_material_varies) {
+            self.warn(
+                "glColor changed between the vertices of a primitive under GL_COLOR_MATERIAL: \
+                 the primitive takes the material at its glEnd",
+            );
+        }
         let name = format!("glBegin({})", prim.gl_name());
         match prim {
             Primitive::Points => {

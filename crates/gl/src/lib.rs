@@ -42,7 +42,18 @@
 //! a `glTranslate` in `GL_PROJECTION` mode) cannot be drawn: the last
 //! representable one is used. GLUT's wire shapes draw every triangle edge
 //! (the renderer's wire mode) rather than GLUT's patch or face outlines.
-//! Normals are always renormalized (`GL_NORMALIZE`).
+//! Normals are always renormalized (`GL_NORMALIZE`). `glFrustum` with
+//! l = −r and b = −t is `gluPerspective` (fovy = 2·atan(t/n), aspect = r/t);
+//! an off-center frustum cannot be drawn (as any other projection that is
+//! not a perspective or an ortho). Under `GL_COLOR_MATERIAL` a primitive
+//! takes the material current at its `glEnd`, so colors that change from
+//! vertex to vertex give the last one (a warning says so).
+//!
+//! Texture objects (`glGenTextures`, `glBindTexture`, `glDeleteTextures`,
+//! GL 1.1) each keep their picture, mipmaps, filters and wrap modes; the
+//! texture environment (`glTexEnv`) and `GL_TEXTURE_2D` belong to the
+//! unit, not to an object, as in GL. Name 0 is the default texture, bound
+//! at the start.
 //!
 //! GL errors never panic: they are recorded, and [`Gl::get_error`] returns
 //! the first one since it was last called, as `glGetError` does; the call
@@ -51,7 +62,7 @@
 pub mod assemble;
 pub mod enums;
 mod frame;
-mod glut;
+pub mod glut;
 mod immediate;
 mod light;
 mod matrix;
@@ -187,6 +198,12 @@ impl Gl {
             Cap::CullFace => self.polygon.cull_face = on,
             Cap::Texture2D => self.texture.enabled = on,
             Cap::Normalize => {}
+            Cap::ColorMaterial => {
+                self.light.color_material = on;
+                if on {
+                    self.light.apply_color_material(self.immediate.color);
+                }
+            }
         }
     }
 
@@ -199,6 +216,7 @@ impl Gl {
             Cap::CullFace => self.polygon.cull_face,
             Cap::Texture2D => self.texture.enabled,
             Cap::Normalize => true,
+            Cap::ColorMaterial => self.light.color_material,
         }
     }
 

@@ -1,5 +1,5 @@
 //! Lighting state (Mesa's `main/light.c`): `glShadeModel`, `glLight`,
-//! `glLightModel`, `glMaterial`. Light positions and spot directions are
+//! `glLightModel`, `glMaterial`, `glColorMaterial`. Light positions and spot directions are
 //! carried to eye space at the call, through the modelview in effect.
 
 use glam::{DVec4, Vec3, Vec4};
@@ -59,6 +59,13 @@ pub(crate) struct LightingState {
     pub(crate) two_side: bool,
     pub(crate) material: MaterialPair,
     pub(crate) shade_model: ShadeModel,
+    /// `GL_COLOR_MATERIAL` and `glColorMaterial`'s face and mode.
+    pub(crate) color_material: bool,
+    color_material_face: Face,
+    color_material_mode: MaterialParam,
+    /// `glColor` changed between the vertices of the primitive being
+    /// specified while `GL_COLOR_MATERIAL` was on.
+    pub(crate) color_material_varies: bool,
 }
 
 impl LightingState {
@@ -75,6 +82,56 @@ impl LightingState {
                 back: gl_default_material(),
             },
             shade_model: ShadeModel::Smooth,
+            color_material: false,
+            color_material_face: Face::FrontAndBack,
+            color_material_mode: MaterialParam::AmbientAndDiffuse,
+            color_material_varies: false,
+        }
+    }
+
+    /// Under `GL_COLOR_MATERIAL`: `color` into the material components
+    /// `glColorMaterial` names.
+    pub(crate) fn apply_color_material(&mut self, c: Vec3) {
+        let mode = self.color_material_mode;
+        let set = |m: &mut Material| match mode {
+            MaterialParam::Ambient => m.ambient = c,
+            MaterialParam::Diffuse => m.diffuse = c,
+            MaterialParam::Specular => m.specular = c,
+            MaterialParam::Emission => m.emission = c,
+            MaterialParam::AmbientAndDiffuse => {
+                m.ambient = c;
+                m.diffuse = c;
+            }
+            MaterialParam::Shininess => {}
+        };
+        match self.color_material_face {
+            Face::Front => set(&mut self.material.front),
+            Face::Back => set(&mut self.material.back),
+            Face::FrontAndBack => {
+                set(&mut self.material.front);
+                set(&mut self.material.back);
+            }
+        }
+    }
+}
+
+impl Gl {
+    /// `glColorMaterial(face, mode)`: which material components follow
+    /// `glColor` while `GL_COLOR_MATERIAL` is enabled (`GL_AMBIENT`,
+    /// `GL_DIFFUSE`, `GL_SPECULAR`, `GL_EMISSION` or
+    /// `GL_AMBIENT_AND_DIFFUSE`, the initial one, of `GL_FRONT_AND_BACK`).
+    pub fn color_material(&mut self, face: Face, mode: MaterialParam) {
+        if self.in_begin() {
+            return;
+        }
+        if mode == MaterialParam::Shininess {
+            self.record(GlError::InvalidEnum);
+            return;
+        }
+        self.light.color_material_face = face;
+        self.light.color_material_mode = mode;
+        if self.light.color_material {
+            self.light.apply_color_material(self.immediate.color);
         }
     }
 }

@@ -1,12 +1,12 @@
 //! The matrix stacks (Mesa's `main/matrix.c`): `glMatrixMode`, the
 //! modelview, projection and texture stacks, `glLoadIdentity`,
 //! `glLoadMatrix`, `glMultMatrix`, `glPushMatrix`/`glPopMatrix`,
-//! `glTranslate`/`glRotate`/`glScale`, `gluLookAt`, `gluPerspective` and
-//! `glOrtho`. Matrices are kept in f64; the projection is remembered as the
+//! `glTranslate`/`glRotate`/`glScale`, `gluLookAt`, `gluPerspective`,
+//! `glFrustum` and `glOrtho`. Matrices are kept in f64; the projection is remembered as the
 //! [`Projection`] it is while it is one, since the renderer takes a
 //! `Projection`, not a matrix.
 
-use glam::{DMat4, DVec3, Mat4};
+use glam::{DMat4, DVec3, DVec4, Mat4};
 use tiler_scene::{Camera, Projection};
 
 use crate::{Gl, GlError, MatrixMode};
@@ -300,6 +300,44 @@ impl Gl {
             far,
         };
         self.mult(projection_matrix(&p), Some(p));
+    }
+
+    /// `glFrustum(left, right, bottom, top, near, far)`. A centered one
+    /// (left = −right, bottom = −top) is the `gluPerspective` of the same
+    /// matrix; an off-center one is kept as a matrix the renderer cannot
+    /// draw through (a warning at the draw).
+    pub fn frustum(&mut self, left: f64, right: f64, bottom: f64, top: f64, near: f64, far: f64) {
+        let finite = [left, right, bottom, top, near, far]
+            .iter()
+            .all(|x| x.is_finite());
+        if !finite || near <= 0.0 || far <= 0.0 || left == right || bottom == top || near == far {
+            self.calls += 1;
+            self.record(GlError::InvalidValue);
+            return;
+        }
+        if left == -right && bottom == -top && right > 0.0 && top > 0.0 && far > near {
+            let p = Projection::Perspective {
+                view_angle: 2.0 * (top / near).atan().to_degrees(),
+                aspect: right / top,
+                near,
+                far,
+            };
+            self.mult(projection_matrix(&p), Some(p));
+            return;
+        }
+        let (w, h, d) = (right - left, top - bottom, far - near);
+        let m = DMat4::from_cols(
+            DVec4::new(2.0 * near / w, 0.0, 0.0, 0.0),
+            DVec4::new(0.0, 2.0 * near / h, 0.0, 0.0),
+            DVec4::new(
+                (right + left) / w,
+                (top + bottom) / h,
+                -(far + near) / d,
+                -1.0,
+            ),
+            DVec4::new(0.0, 0.0, -2.0 * far * near / d, 0.0),
+        );
+        self.mult(m, None);
     }
 
     /// `glOrtho`.

@@ -1,18 +1,56 @@
-//! The texture state (Mesa's `main/teximage.c`, `texparam.c`, `texenv.c`):
-//! `glTexImage2D`, `gluBuild2DMipmaps`, `glTexParameter`, `glTexEnv`, and
-//! the renderer's [`Texturing`] of a shape drawn with it.
+//! The texture state (Mesa's `main/teximage.c`, `texparam.c`, `texenv.c`,
+//! `texobj.c`): `glTexImage2D`, `gluBuild2DMipmaps`, `glTexParameter`,
+//! `glTexEnv`, the texture objects (`glGenTextures`, `glBindTexture`,
+//! `glDeleteTextures`, `glIsTexture`), and the renderer's [`Texturing`] of
+//! a shape drawn with the bound one.
 
+use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use tiler_scene::{Image, TextureFilter, TextureMode, TextureSource, TextureWrap, Texturing};
 
 use crate::{Gl, GlError, PixelFormat, TexEnvMode, TexParam, TexValue};
 
-/// The texture object (there is one, as in OpenGL 1.0).
+/// Most texture names one `glGenTextures` gives (a bound on the memory a
+/// call can ask for; GL itself has none).
+const MAX_TEXTURE_NAMES: usize = 1 << 16;
+
+/// What a texture object keeps that is not bound now.
+#[derive(Clone, Debug)]
+struct TextureObject {
+    image: Option<Arc<Image>>,
+    mipmapped: bool,
+    min_filter: TexValue,
+    mag_filter: TexValue,
+    wrap_s: TexValue,
+    wrap_t: TexValue,
+}
+
+impl TextureObject {
+    /// A new object: no picture, `GL_NEAREST_MIPMAP_LINEAR` and
+    /// `GL_LINEAR`, `GL_REPEAT`.
+    fn new() -> TextureObject {
+        TextureObject {
+            image: None,
+            mipmapped: false,
+            min_filter: TexValue::NearestMipmapLinear,
+            mag_filter: TexValue::Linear,
+            wrap_s: TexValue::Repeat,
+            wrap_t: TexValue::Repeat,
+        }
+    }
+}
+
+/// The texture unit's state with the bound object's inline (the others in
+/// `objects`).
 #[derive(Clone, Debug)]
 pub(crate) struct TextureState {
     /// `GL_TEXTURE_2D`.
     pub(crate) enabled: bool,
+    /// The objects not bound now, by name; names generated and not bound
+    /// yet map to `None`.
+    objects: BTreeMap<u32, Option<TextureObject>>,
+    bound: u32,
     image: Option<Arc<Image>>,
     /// Levels above 0 were given (`gluBuild2DMipmaps`).
     mipmapped: bool,
@@ -27,15 +65,30 @@ impl TextureState {
     /// GL's initial state: disabled, no picture, `GL_NEAREST_MIPMAP_LINEAR`
     /// and `GL_LINEAR`, `GL_REPEAT`, `GL_MODULATE`.
     pub(crate) fn new() -> TextureState {
+        let o = TextureObject::new();
         TextureState {
             enabled: false,
-            image: None,
-            mipmapped: false,
-            min_filter: TexValue::NearestMipmapLinear,
-            mag_filter: TexValue::Linear,
-            wrap_s: TexValue::Repeat,
-            wrap_t: TexValue::Repeat,
+            objects: BTreeMap::new(),
+            bound: 0,
+            image: o.image,
+            mipmapped: o.mipmapped,
+            min_filter: o.min_filter,
+            mag_filter: o.mag_filter,
+            wrap_s: o.wrap_s,
+            wrap_t: o.wrap_t,
             env: TexEnvMode::Modulate,
+        }
+    }
+
+    /// Swaps the bound object's state for `o`'s, giving back the old one.
+    fn swap_object(&mut self, o: TextureObject) -> TextureObject {
+        TextureObject {
+            image: std::mem::replace(&mut self.image, o.image),
+            mipmapped: std::mem::replace(&mut self.mipmapped, o.mipmapped),
+            min_filter: std::mem::replace(&mut self.min_filter, o.min_filter),
+            mag_filter: std::mem::replace(&mut self.mag_filter, o.mag_filter),
+            wrap_s: std::mem::replace(&mut self.wrap_s, o.wrap_s),
+            wrap_t: std::mem::replace(&mut self.wrap_t, o.wrap_t),
         }
     }
 }
@@ -118,6 +171,67 @@ impl Gl {
             TexParam::WrapS => self.texture.wrap_s = value,
             TexParam::WrapT => self.texture.wrap_t = value,
         }
+    }
+
+    /// `glGenTextures(n)`: `n` names no texture object uses (they become
+    /// objects when first bound).
+    pub fn gen_textures(&mut self, n: usize) -> Vec<u32> {
+        if self.in_begin() {
+            return Vec::new();
+        }
+        if n > MAX_TEXTURE_NAMES {
+            self.record(GlError::InvalidValue);
+            return Vec::new();
+        }
+        let mut names = Vec::with_capacity(n);
+        let mut next = 1u32;
+        while names.len() < n {
+            if next != self.texture.bound && !self.texture.objects.contains_key(&next) {
+                self.texture.objects.insert(next, None);
+                names.push(next);
+            }
+            next += 1;
+        }
+        names
+    }
+
+    /// `glBindTexture(GL_TEXTURE_2D, name)`: makes `name` the texture that
+    /// `glTexImage2D`, `glTexParameter` and drawing use, creating it on its
+    /// first bind (0: the default texture).
+    pub fn bind_texture(&mut self, name: u32) {
+        if self.in_begin() || name == self.texture.bound {
+            return;
+        }
+        let t = &mut self.texture;
+        let next = t
+            .objects
+            .remove(&name)
+            .flatten()
+            .unwrap_or_else(TextureObject::new);
+        let old = t.swap_object(next);
+        t.objects.insert(t.bound, Some(old));
+        t.bound = name;
+    }
+
+    /// `glDeleteTextures`: the objects go (a bound one leaves the default
+    /// texture bound); 0 and unused names are ignored.
+    pub fn delete_textures(&mut self, names: &[u32]) {
+        if self.in_begin() {
+            return;
+        }
+        for &name in names.iter().filter(|&&n| n != 0) {
+            if name == self.texture.bound {
+                self.bind_texture(0);
+            }
+            self.texture.objects.remove(&name);
+        }
+    }
+
+    /// `glIsTexture`: whether `name` is a texture object (bound once, not
+    /// deleted).
+    pub fn is_texture(&self, name: u32) -> bool {
+        let t = &self.texture;
+        name != 0 && (name == t.bound || t.objects.get(&name).is_some_and(Option::is_some))
     }
 
     /// `glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, mode)`.
