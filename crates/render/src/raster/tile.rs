@@ -331,7 +331,7 @@ pub fn fill_triangle<F>(
 pub struct Frags {
     /// Fragments queued.
     pub n: usize,
-    /// `n` rounded up to whole groups of [`LANES`] (by [`Frags::pad`]):
+    /// `n` rounded up to whole groups of [`LANES`] (by `Frags::pad`):
     /// the kernels compute this many entries, the copies of the last
     /// fragment after `n` only so that no loop ends in a scalar remainder.
     pub lanes: usize,
