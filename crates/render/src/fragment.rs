@@ -8,8 +8,8 @@ use glam::{Vec3, Vec4};
 use tiler_scene::{MaterialPair, ShadeModel};
 
 use crate::framebuffer::to_unorm8;
-use crate::framebuffer::{to_unorm8_fast, TileBuffer};
-use crate::lanes::{shade_soa_body, SoaLight, SoaPoints};
+use crate::framebuffer::TileBuffer;
+use crate::lanes::{normalize_or_zero1, shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::{clamp_color, shade};
 use crate::raster::tile::{fill_triangle, fill_triangle_flat, fill_triangle_queued, Frags, QUEUE};
 use crate::raster::{Plane, PrimInfo, RasterTri};
@@ -109,14 +109,7 @@ fn fill_gouraud_body(
                     &mut color[c],
                 );
             }
-            for c in 0..3 {
-                for k in 0..f.n {
-                    bytes[c][k] = to_unorm8_fast(color[c][k]);
-                }
-            }
-            for k in 0..f.n {
-                colors[f.at[k] as usize] = [bytes[0][k], bytes[1][k], bytes[2][k]];
-            }
+            f.write_colors(color, bytes, colors);
         },
     );
 }
@@ -200,15 +193,7 @@ fn fill_phong_body(
         #[inline(always)]
         |f: &Frags, colors: &mut [[u8; 3]]| {
             let n = f.lanes;
-            f.w(t, w);
-            for j in 0..layout.count {
-                let linear = layout.screen_linear & (1 << j) != 0;
-                f.plane(
-                    &planes[t.planes as usize + j],
-                    (!linear).then_some(&*w),
-                    &mut var[j],
-                );
-            }
+            f.varyings(t, planes, layout, w, var);
             if var[p_at + 3][..n].contains(&0.0) {
                 // A point at infinity: the scalar equation's homogeneous rules.
                 for k in 0..f.n {
@@ -224,25 +209,16 @@ fn fill_phong_body(
                     pts.p[c][k] = var[p_at + c][k] / w;
                 }
                 // normalize_or_zero, then the side lit.
-                let (x, y, z) = (var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
-                let len = ((x * x) + (y * y) + (z * z)).sqrt();
-                let rcp = 1.0 / len;
-                let ok = rcp.is_finite() && rcp > 0.0;
-                let m = [x, y, z].map(|v| if ok { v * rcp } else { 0.0 });
+                let (x, y, z) =
+                    normalize_or_zero1(var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
+                let m = [x, y, z];
                 for c in 0..3 {
                     pts.m[c][k] = if back { -m[c] } else { m[c] };
                 }
             }
             shade_soa_body(state.lighting, material, pts, light, false);
             // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
-            for c in 0..3 {
-                for k in 0..n {
-                    bytes[c][k] = to_unorm8_fast(light.primary[c][k]);
-                }
-            }
-            for k in 0..f.n {
-                colors[f.at[k] as usize] = [bytes[0][k], bytes[1][k], bytes[2][k]];
-            }
+            f.write_colors(&light.primary, bytes, colors);
         },
     );
 }

@@ -394,7 +394,7 @@ fn light_loop<
 /// 1/|v| then v·(1/|v|) where that is finite and positive, else 0 (glam's
 /// `normalize_or_zero`).
 #[inline(always)]
-fn normalize_or_zero1(x: f32, y: f32, z: f32) -> (f32, f32, f32) {
+pub fn normalize_or_zero1(x: f32, y: f32, z: f32) -> (f32, f32, f32) {
     let len = ((x * x) + (y * y) + (z * z)).sqrt();
     let rcp = 1.0 / len;
     let ok = rcp.is_finite() && rcp > 0.0;

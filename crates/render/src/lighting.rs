@@ -191,6 +191,18 @@ pub fn clamp_color(c: Vec3) -> Vec3 {
     c.clamp(Vec3::ZERO, Vec3::ONE)
 }
 
+/// One channel of [`clamp_color`]: glam's `max` then `min`, as the
+/// comparisons they are (NaN becomes 0), in a form loops vectorize.
+#[inline(always)]
+pub fn clamp_channel(v: f32) -> f32 {
+    let v = if v > 0.0 { v } else { 0.0 };
+    if v < 1.0 {
+        v
+    } else {
+        1.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

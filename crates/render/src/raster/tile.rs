@@ -7,7 +7,7 @@
 //! functions stepped incrementally (the unit's double loop of §4.2), the
 //! depth tested (`GL_LESS`) before the fragment is shaded.
 
-use crate::framebuffer::TileBuffer;
+use crate::framebuffer::{to_unorm8_fast, TileBuffer};
 use crate::raster::setup::{edges, Edge, Plane, PrimInfo, RasterTri, SUBPIXEL_ONE};
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 
@@ -427,6 +427,45 @@ impl Frags {
                     *o = (plane.a + plane.dx * x + plane.dy * y) * w;
                 }
             }
+        }
+    }
+
+    /// The first `layout.count` varyings at every fragment, as
+    /// [`interpolate`] gives them (`w`: working space for the perspective
+    /// factors).
+    #[inline(always)]
+    pub fn varyings(
+        &self,
+        tri: &RasterTri,
+        planes: &[Plane],
+        layout: &Layout,
+        w: &mut [f32; QUEUE],
+        out: &mut [[f32; QUEUE]; MAX_VARYINGS],
+    ) {
+        self.w(tri, w);
+        let base = tri.planes as usize;
+        for j in 0..layout.count {
+            let linear = layout.screen_linear & (1 << j) != 0;
+            self.plane(&planes[base + j], (!linear).then_some(&*w), &mut out[j]);
+        }
+    }
+
+    /// Converts each fragment's color (`to_unorm8`, which clamps) and
+    /// writes it at the fragment's pixel (`bytes`: working space).
+    #[inline(always)]
+    pub fn write_colors(
+        &self,
+        color: &[[f32; QUEUE]; 3],
+        bytes: &mut [[u8; QUEUE]; 3],
+        colors: &mut [[u8; 3]],
+    ) {
+        for c in 0..3 {
+            for k in 0..self.n {
+                bytes[c][k] = to_unorm8_fast(color[c][k]);
+            }
+        }
+        for k in 0..self.n {
+            colors[self.at[k] as usize] = [bytes[0][k], bytes[1][k], bytes[2][k]];
         }
     }
 

@@ -37,9 +37,9 @@ use super::sample::{
 };
 use super::{shade_separate, ShapeTextures, Texture};
 use crate::clip::ClipVertex;
-use crate::framebuffer::{to_unorm8, to_unorm8_fast, TileBuffer};
-use crate::lanes::{shade_separate_lanes, shade_soa_body, SoaLight, SoaPoints};
-use crate::lighting::clamp_color;
+use crate::framebuffer::{to_unorm8, TileBuffer};
+use crate::lanes::{normalize_or_zero1, shade_separate_lanes, shade_soa_body, SoaLight, SoaPoints};
+use crate::lighting::{clamp_channel, clamp_color};
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::tile::{
     fill_triangle, fill_triangle_batched, fill_triangle_queued, interpolate, Frags, BATCH, QUEUE,
@@ -555,12 +555,7 @@ impl<'a> TexDraw<'a> {
             env_st,
             tmp,
         } = sc;
-        f.w(tri, w);
-        let base = tri.planes as usize;
-        for j in 0..layout.count {
-            let linear = layout.screen_linear & (1 << j) != 0;
-            f.plane(&planes[base + j], (!linear).then_some(&*w), &mut var[j]);
-        }
+        f.varyings(tri, planes, layout, w, var);
         if let Some(at) = layout.texcoord {
             for k in 0..n {
                 let q = var[at + 2][k];
@@ -632,22 +627,13 @@ impl<'a> TexDraw<'a> {
             S::sample_queue(env, n, (&env_st[0], &env_st[1]), lambda, sample, tmp);
             for c in 0..3 {
                 for k in 0..n {
-                    let v = color[c][k];
-                    let v = if v > 0.0 { v } else { 0.0 };
-                    let v = if v < 1.0 { v } else { 1.0 };
+                    let v = clamp_channel(color[c][k]);
                     color[c][k] = v * (1.0 - k_env) + tmp[c][k] * k_env;
                 }
             }
         }
         // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
-        for c in 0..3 {
-            for k in 0..n {
-                bytes[c][k] = to_unorm8_fast(color[c][k]);
-            }
-        }
-        for k in 0..f.n {
-            colors[f.at[k] as usize] = [bytes[0][k], bytes[1][k], bytes[2][k]];
-        }
+        f.write_colors(color, bytes, colors);
     }
 
     /// The unit normals of a queue, before two-sided flipping, as
@@ -666,13 +652,8 @@ impl<'a> TexDraw<'a> {
     ) {
         let n_at = self.layout.normal.unwrap_or(0);
         for k in 0..n {
-            let (x, y, z) = (var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
-            let len = ((x * x) + (y * y) + (z * z)).sqrt();
-            let rcp = 1.0 / len;
-            let ok = rcp.is_finite() && rcp > 0.0;
-            m[0][k] = if ok { x * rcp } else { 0.0 };
-            m[1][k] = if ok { y * rcp } else { 0.0 };
-            m[2][k] = if ok { z * rcp } else { 0.0 };
+            (m[0][k], m[1][k], m[2][k]) =
+                normalize_or_zero1(var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
         }
         let (Some((bump, strength)), Some(at)) = (self.bump, self.layout.tangents) else {
             return;
@@ -741,19 +722,10 @@ impl<'a> TexDraw<'a> {
             }
         }
         shade_soa_body(self.lighting, material, pts, light, true);
-        // clamp_color: glam's max then min, as comparisons.
-        let clamp = |v: f32| {
-            let v = if v > 0.0 { v } else { 0.0 };
-            if v < 1.0 {
-                v
-            } else {
-                1.0
-            }
-        };
         for c in 0..3 {
             for k in 0..n {
-                primary[c][k] = clamp(light.primary[c][k]);
-                secondary[c][k] = clamp(light.secondary[c][k]);
+                primary[c][k] = clamp_channel(light.primary[c][k]);
+                secondary[c][k] = clamp_channel(light.secondary[c][k]);
             }
         }
     }
