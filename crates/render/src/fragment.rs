@@ -8,7 +8,7 @@ use glam::{Vec3, Vec4};
 use tiler_scene::{MaterialPair, ShadeModel};
 
 use crate::framebuffer::to_unorm8;
-use crate::framebuffer::TileBuffer;
+use crate::framebuffer::{pack, Rgbx, TileBuffer};
 use crate::lanes::{normalize_or_zero1, shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::{clamp_color, shade};
 use crate::raster::tile::{fill_triangle, fill_triangle_flat, fill_triangle_queued, Frags, QUEUE};
@@ -98,7 +98,7 @@ fn fill_gouraud_body(
         t,
         frags,
         #[inline(always)]
-        |f: &Frags, colors: &mut [[u8; 3]]| {
+        |f: &Frags, colors: &mut [Rgbx]| {
             f.w(t, w);
             for c in 0..3 {
                 let j = at + c;
@@ -191,14 +191,14 @@ fn fill_phong_body(
         t,
         frags,
         #[inline(always)]
-        |f: &Frags, colors: &mut [[u8; 3]]| {
+        |f: &Frags, colors: &mut [Rgbx]| {
             let n = f.lanes;
             f.varyings(t, planes, layout, w, var);
             if var[p_at + 3][..n].contains(&0.0) {
                 // A point at infinity: the scalar equation's homogeneous rules.
                 for k in 0..f.n {
                     let v: Varyings = std::array::from_fn(|j| var[j][k]);
-                    colors[f.at[k] as usize] = state.shade_pixel(&t.info, &v);
+                    colors[f.at[k] as usize] = pack(state.shade_pixel(&t.info, &v));
                 }
                 return;
             }

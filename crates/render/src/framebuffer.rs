@@ -5,13 +5,23 @@ use rayon::prelude::*;
 
 use crate::raster::TILE_SIZE;
 
+/// A tile's pixel color: red, green and blue bytes packed in the low 24
+/// bits (red lowest), so that a fragment's color is one 4-byte store.
+pub type Rgbx = u32;
+
+/// Packs an RGB byte triple into an [`Rgbx`].
+#[inline(always)]
+pub fn pack([r, g, b]: [u8; 3]) -> Rgbx {
+    r as u32 | (g as u32) << 8 | (b as u32) << 16
+}
+
 /// The piece of the color and depth buffers one tile owns.
 pub struct TileBuffer {
     pub x0: u32,
     pub y0: u32,
     pub width: u32,
     pub height: u32,
-    pub color: Vec<[u8; 3]>,
+    pub color: Vec<Rgbx>,
     /// Window depth, cleared to 1.0 (the far plane).
     pub depth: Vec<f32>,
     /// A tile no primitive touches: never cleared nor drawn, its buffers
@@ -27,7 +37,7 @@ impl TileBuffer {
             y0,
             width,
             height,
-            color: vec![clear; n],
+            color: vec![pack(clear); n],
             depth: vec![1.0; n],
             blank: None,
         }
@@ -55,7 +65,7 @@ impl TileBuffer {
         (self.x0, self.y0, self.width, self.height) = (x0, y0, width, height);
         self.blank = None;
         self.color.clear();
-        self.color.resize(n, clear);
+        self.color.resize(n, pack(clear));
         self.depth.clear();
         self.depth.resize(n, 1.0);
     }
@@ -108,6 +118,24 @@ pub fn to_unorm8_fast(c: f32) -> u8 {
     ((x * 255.0 + 0.5).floor() + 8_388_608.0).to_bits() as u8
 }
 
+/// Writes `n` packed pixels as RGB bytes into `out` (3·n bytes): four
+/// pixels at a time as three 4-byte words, then one by one.
+#[inline]
+fn unpack_row(out: &mut [u8], src: &[Rgbx]) {
+    let mut quads = out.chunks_exact_mut(12);
+    let mut pixels = src.chunks_exact(4);
+    for (o, p) in (&mut quads).zip(&mut pixels) {
+        let (a, b, c, d) = (p[0] & 0xff_ffff, p[1] & 0xff_ffff, p[2] & 0xff_ffff, p[3]);
+        o[0..4].copy_from_slice(&(a | b << 24).to_le_bytes());
+        o[4..8].copy_from_slice(&(b >> 8 | c << 16).to_le_bytes());
+        o[8..12].copy_from_slice(&(c >> 16 | d << 8).to_le_bytes());
+    }
+    let rest = quads.into_remainder();
+    for (o, p) in rest.chunks_exact_mut(3).zip(pixels.remainder()) {
+        o.copy_from_slice(&p.to_le_bytes()[..3]);
+    }
+}
+
 /// Copies the tiles (in tile order, row by row) into one RGB picture, top
 /// row first: each band of tile rows in parallel.
 pub fn assemble_picture((width, height): (u32, u32), tiles: &[TileBuffer]) -> Vec<u8> {
@@ -118,25 +146,19 @@ pub fn assemble_picture((width, height): (u32, u32), tiles: &[TileBuffer]) -> Ve
         .zip(tiles.par_chunks(tiles_x))
         .for_each(|(out, row)| {
             for t in row {
+                let w = t.width as usize;
                 if let Some(c) = t.blank {
+                    let line = [pack(c); TILE_SIZE as usize];
                     for r in 0..t.height {
                         let dst = ((r * width + t.x0) * 3) as usize;
-                        for o in out[dst..dst + 3 * t.width as usize].chunks_exact_mut(3) {
-                            o.copy_from_slice(&c);
-                        }
+                        unpack_row(&mut out[dst..dst + 3 * w], &line[..w]);
                     }
                     continue;
                 }
                 for r in 0..t.height {
                     let dst = ((r * width + t.x0) * 3) as usize;
                     let src = (r * t.width) as usize;
-                    let line = &mut out[dst..dst + 3 * t.width as usize];
-                    for (o, c) in line
-                        .chunks_exact_mut(3)
-                        .zip(&t.color[src..src + t.width as usize])
-                    {
-                        o.copy_from_slice(c);
-                    }
+                    unpack_row(&mut out[dst..dst + 3 * w], &t.color[src..src + w]);
                 }
             }
         });
@@ -146,6 +168,19 @@ pub fn assemble_picture((width, height): (u32, u32), tiles: &[TileBuffer]) -> Ve
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rows_unpack_to_rgb_bytes() {
+        for n in 0..=9usize {
+            let src: Vec<Rgbx> = (0..n)
+                .map(|i| pack([i as u8 * 3, i as u8 * 3 + 1, i as u8 * 3 + 2]) | 0xab00_0000)
+                .collect();
+            let mut out = vec![0xee; 3 * n];
+            unpack_row(&mut out, &src);
+            let want: Vec<u8> = (0..3 * n as u8).collect();
+            assert_eq!(out, want, "{n} pixels");
+        }
+    }
 
     #[test]
     fn unorm8_fast_equals_to_unorm8() {

@@ -87,7 +87,7 @@ where
                     (a.var[k] * a.inv_w + (b.var[k] * b.inv_w - a.var[k] * a.inv_w) * t) / inv_w
                 };
             }
-            tile.color[i] = shade(&line.info, &var, px as u32, py as u32);
+            tile.color[i] = crate::framebuffer::pack(shade(&line.info, &var, px as u32, py as u32));
         }
     }
 }

@@ -7,7 +7,7 @@
 //! functions stepped incrementally (the unit's double loop of §4.2), the
 //! depth tested (`GL_LESS`) before the fragment is shaded.
 
-use crate::framebuffer::{to_unorm8_fast, TileBuffer};
+use crate::framebuffer::{pack, to_unorm8_fast, Rgbx, TileBuffer};
 use crate::raster::setup::{edges, Edge, Plane, PrimInfo, RasterTri, SUBPIXEL_ONE};
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 
@@ -168,6 +168,31 @@ pub struct Group {
     pub pass: u32,
 }
 
+/// `GL_LESS` on up to [`LANES`] pixels of a row: where `zs[k]` is below
+/// `depth[k]` the depth is replaced; bit k of the result says so. A whole
+/// group is tested without branches (lanes compared, selected and packed
+/// into the mask together).
+#[inline(always)]
+fn depth_test(depth: &mut [f32], zs: &[f32; LANES]) -> u32 {
+    if let Ok(d) = <&mut [f32; LANES]>::try_from(&mut *depth) {
+        let mut pass = 0u32;
+        for k in 0..LANES {
+            let lower = zs[k] < d[k];
+            d[k] = if lower { zs[k] } else { d[k] };
+            pass |= (lower as u32) << k;
+        }
+        return pass;
+    }
+    let mut pass = 0u32;
+    for (k, d) in depth.iter_mut().enumerate() {
+        if zs[k] < *d {
+            *d = zs[k];
+            pass |= 1 << k;
+        }
+    }
+    pass
+}
+
 /// The tiler's double loop over `tri`'s pixels in `tile` (the unit's §4.2):
 /// row by row, each row's covered span (exact, from the integer edge
 /// functions), [`LANES`] pixels at a time: depth evaluated, tested
@@ -213,14 +238,7 @@ where
             // Plane::at, lane by lane: a + dx·fx + dy·fy in that order.
             let zs: [f32; LANES] = std::array::from_fn(|k| z.a + z.dx * fx[k] + zy);
             let i = row + (px as u32 - tile.x0) as usize;
-            let depth = &mut tile.depth[i..i + n];
-            let mut pass = 0u32;
-            for (k, d) in depth.iter_mut().enumerate() {
-                if zs[k] < *d {
-                    *d = zs[k];
-                    pass |= 1 << k;
-                }
-            }
+            let pass = depth_test(&mut tile.depth[i..i + n], &zs);
             if pass != 0 {
                 group(&Group {
                     i,
@@ -318,7 +336,7 @@ pub fn fill_triangle<F>(
         interpolate_lanes(tri, planes, layout, g, &mut lanes);
         for k in passing(g.pass) {
             gather(&lanes, k, nvar, &mut var);
-            colors[g.i + k] = shade(&tri.info, &var, g.px + k as u32, g.py);
+            colors[g.i + k] = pack(shade(&tri.info, &var, g.px + k as u32, g.py));
         }
     });
     tile.color = colors;
@@ -457,7 +475,7 @@ impl Frags {
         &self,
         color: &[[f32; QUEUE]; 3],
         bytes: &mut [[u8; QUEUE]; 3],
-        colors: &mut [[u8; 3]],
+        colors: &mut [Rgbx],
     ) {
         for c in 0..3 {
             for k in 0..self.n {
@@ -465,7 +483,7 @@ impl Frags {
             }
         }
         for k in 0..self.n {
-            colors[self.at[k] as usize] = [bytes[0][k], bytes[1][k], bytes[2][k]];
+            colors[self.at[k] as usize] = pack([bytes[0][k], bytes[1][k], bytes[2][k]]);
         }
     }
 
@@ -491,7 +509,7 @@ pub fn fill_triangle_queued<F>(
     frags: &mut Frags,
     mut shade: F,
 ) where
-    F: FnMut(&Frags, &mut [[u8; 3]]),
+    F: FnMut(&Frags, &mut [Rgbx]),
 {
     frags.n = 0;
     let mut colors = std::mem::take(&mut tile.color);
@@ -518,6 +536,7 @@ pub fn fill_triangle_queued<F>(
 /// Fills `tri` into `tile` in one color (flat shading: no varying).
 pub fn fill_triangle_flat(tile: &mut TileBuffer, tri: &RasterTri, color: [u8; 3]) {
     let mut colors = std::mem::take(&mut tile.color);
+    let color = pack(color);
     walk_groups(tile, tri, |g| {
         for k in passing(g.pass) {
             colors[g.i + k] = color;
@@ -560,7 +579,7 @@ pub fn fill_triangle_batched<F>(
             if n == BATCH {
                 shade(&tri.info, &vars, n, &at, &mut out);
                 for m in 0..n {
-                    colors[at[m]] = out[m];
+                    colors[at[m]] = pack(out[m]);
                 }
                 n = 0;
             }
@@ -569,7 +588,7 @@ pub fn fill_triangle_batched<F>(
     if n > 0 {
         shade(&tri.info, &vars, n, &at, &mut out);
         for k in 0..n {
-            colors[at[k]] = out[k];
+            colors[at[k]] = pack(out[k]);
         }
     }
     tile.color = colors;

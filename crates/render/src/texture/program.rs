@@ -37,7 +37,7 @@ use super::sample::{
 };
 use super::{shade_separate, ShapeTextures, Texture};
 use crate::clip::ClipVertex;
-use crate::framebuffer::{to_unorm8, TileBuffer};
+use crate::framebuffer::{pack, to_unorm8, Rgbx, TileBuffer};
 use crate::lanes::{normalize_or_zero1, shade_separate_lanes, shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::{clamp_channel, clamp_color};
 use crate::raster::line::{draw_line, RasterLine};
@@ -533,7 +533,7 @@ impl<'a> TexDraw<'a> {
         planes: &[Plane],
         f: &Frags,
         sc: &mut QueueScratch,
-        colors: &mut [[u8; 3]],
+        colors: &mut [Rgbx],
     ) {
         let layout = &self.layout;
         // Computed on whole groups; written for the real fragments.
@@ -739,7 +739,7 @@ impl<'a> TexDraw<'a> {
         planes: &[Plane],
         f: &Frags,
         var: &[[f32; QUEUE]; MAX_VARYINGS],
-        colors: &mut [[u8; 3]],
+        colors: &mut [Rgbx],
     ) {
         for k in 0..f.n {
             let v: Varyings = std::array::from_fn(|j| var[j][k]);
@@ -754,7 +754,7 @@ impl<'a> TexDraw<'a> {
             } else {
                 (0.0, 0.0)
             };
-            colors[f.at[k] as usize] = self.shade::<S>(&tri.info, &v, lods);
+            colors[f.at[k] as usize] = pack(self.shade::<S>(&tri.info, &v, lods));
         }
     }
 
