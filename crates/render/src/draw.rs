@@ -417,7 +417,7 @@ impl ColorPass<'_> {
             let fill = |tile: &mut TileBuffer| fill_one(tile, t, d, planes);
             match (&mut stencil, d.shadow_of) {
                 (None, _) => o.fill(tile, &t.info, Some(at), fill),
-                (Some(s), None) => s.record(tile, t.bbox, d.stencil_id, |tile| {
+                (Some(s), None) => s.record(tile, d.stencil_id, |tile| {
                     o.fill(tile, &t.info, Some(at), fill)
                 }),
                 (Some(_), Some(_)) => {} // after the lines
@@ -428,12 +428,10 @@ impl ColorPass<'_> {
             let fill = |tile: &mut TileBuffer| line_one(tile, l, d);
             match &mut stencil {
                 None => o.fill(tile, &l.info, None, fill),
-                Some(s) => s.record(tile, l.bbox, d.stencil_id, |tile| {
-                    o.fill(tile, &l.info, None, fill)
-                }),
+                Some(s) => s.record(tile, d.stencil_id, |tile| o.fill(tile, &l.info, None, fill)),
             }
         }
-        if let Some(s) = &mut stencil {
+        if let Some(mut s) = stencil {
             for (at, t, planes) in tris_of(self.chunks, k) {
                 let d = &self.draws[t.info.draw as usize];
                 if let Some(id) = d.shadow_of {
@@ -442,7 +440,7 @@ impl ColorPass<'_> {
                     });
                 }
             }
-            s.finish(tile);
+            s.close(tile);
         }
     }
 }

@@ -11,11 +11,11 @@
 //!    receiver (the stencil decides: no z-fighting), each polygon over the
 //!    previous ones (overlapping shadows are not darker).
 //!
-//! The helpers here work on one tile's buffers through any fill routine
-//! (plain or textured) without changing it: the stencil is recorded where a
-//! fill changed the depth (a fragment passes `GL_LESS` exactly when it
-//! lowers the depth), and the stencil test is a depth buffer made to pass
-//! exactly where the stencil matches.
+//! The stencil is written by the tile walk itself (`raster::tile`, and the
+//! wire edges' walk), wherever a fragment passes the depth test; the
+//! stencil test works through any fill routine (plain or textured) without
+//! changing it: a depth buffer made to pass exactly where the stencil
+//! matches.
 
 use crate::framebuffer::TileBuffer;
 
@@ -35,52 +35,32 @@ fn local_box(tile: &TileBuffer, bbox: [i32; 4]) -> Option<(usize, usize, usize, 
     })
 }
 
-/// One tile's stencil buffer (receiver ids) and scratch space.
+/// One tile's stencil state: the receiver ids live in the tile
+/// ([`TileBuffer::ids`], written by the walk itself where a fragment
+/// passes the depth test); here, the real depth while a receiver's mask
+/// stands in the depth buffer, and the mask's memory.
 pub struct StencilTile {
-    pub ids: Vec<u32>,
-    scratch: Vec<f32>,
-    /// The real depth while a receiver's mask is in the depth buffer.
     saved: Option<(u32, Vec<f32>)>,
+    spare: Vec<f32>,
 }
 
 impl StencilTile {
-    pub fn new(tile: &TileBuffer) -> StencilTile {
+    /// Opens the tile's stencil, every pixel 0 (no receiver).
+    pub fn new(tile: &mut TileBuffer) -> StencilTile {
+        tile.ids.clear();
+        tile.ids.resize((tile.width * tile.height) as usize, 0);
         StencilTile {
-            ids: vec![0; (tile.width * tile.height) as usize],
-            scratch: Vec::new(),
             saved: None,
+            spare: Vec::new(),
         }
     }
 
-    /// Runs `fill` (a main-pass primitive with pixel box `bbox`) and writes
-    /// `id` wherever it passed the depth test.
-    pub fn record<F: FnOnce(&mut TileBuffer)>(
-        &mut self,
-        tile: &mut TileBuffer,
-        bbox: [i32; 4],
-        id: u32,
-        fill: F,
-    ) {
-        let Some((x0, y0, x1, y1)) = local_box(tile, bbox) else {
-            return;
-        };
-        let w = tile.width as usize;
-        self.scratch.clear();
-        for y in y0..=y1 {
-            self.scratch
-                .extend_from_slice(&tile.depth[y * w + x0..=y * w + x1]);
-        }
+    /// Runs `fill` (a main-pass primitive) writing `id` wherever it passes
+    /// the depth test.
+    #[inline]
+    pub fn record<F: FnOnce(&mut TileBuffer)>(&mut self, tile: &mut TileBuffer, id: u32, fill: F) {
+        tile.id = id;
         fill(tile);
-        let mut k = 0;
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                let i = y * w + x;
-                if tile.depth[i] != self.scratch[k] {
-                    self.ids[i] = id;
-                }
-                k += 1;
-            }
-        }
     }
 
     /// Runs `fill` (a shadow polygon of receiver `id`, pixel box `bbox`)
@@ -95,20 +75,21 @@ impl StencilTile {
     ) {
         if self.saved.as_ref().is_none_or(|(s, _)| *s != id) {
             self.finish(tile);
-            let mask: Vec<f32> = self
-                .ids
-                .iter()
-                .map(|&s| {
-                    if s == id {
-                        f32::INFINITY
-                    } else {
-                        f32::NEG_INFINITY
-                    }
-                })
-                .collect();
+            let mut mask = std::mem::take(&mut self.spare);
+            mask.clear();
+            mask.extend(tile.ids.iter().map(|&s| {
+                if s == id {
+                    f32::INFINITY
+                } else {
+                    f32::NEG_INFINITY
+                }
+            }));
             let real = std::mem::replace(&mut tile.depth, mask);
             self.saved = Some((id, real));
         }
+        // The walk writes the stencil where the polygon passes: only where
+        // it holds `id` already.
+        tile.id = id;
         fill(tile);
         // Reopen what the polygon wrote.
         if let Some((x0, y0, x1, y1)) = local_box(tile, bbox) {
@@ -126,7 +107,13 @@ impl StencilTile {
     /// Puts the real depth back after the shadow polygons.
     pub fn finish(&mut self, tile: &mut TileBuffer) {
         if let Some((_, real)) = self.saved.take() {
-            tile.depth = real;
+            self.spare = std::mem::replace(&mut tile.depth, real);
         }
+    }
+
+    /// Closes the tile's stencil (its fills write no id any more).
+    pub fn close(mut self, tile: &mut TileBuffer) {
+        self.finish(tile);
+        tile.ids.clear();
     }
 }

@@ -24,6 +24,12 @@ pub struct TileBuffer {
     pub color: Vec<Rgbx>,
     /// Window depth, cleared to 1.0 (the far plane).
     pub depth: Vec<f32>,
+    /// The stencil buffer under `shadows projected` (receiver ids; empty
+    /// otherwise): wherever a fragment passes the depth test, the walk
+    /// writes [`TileBuffer::id`] here (`GL_REPLACE` on depth pass).
+    pub ids: Vec<u32>,
+    /// The stencil value the primitive being filled writes.
+    pub id: u32,
     /// A tile no primitive touches: never cleared nor drawn, its buffers
     /// empty; the picture gets `clear` there (and a depth map 1.0).
     pub blank: Option<[u8; 3]>,
@@ -39,6 +45,8 @@ impl TileBuffer {
             height,
             color: vec![pack(clear); n],
             depth: vec![1.0; n],
+            ids: Vec::new(),
+            id: 0,
             blank: None,
         }
     }
@@ -52,6 +60,8 @@ impl TileBuffer {
             height,
             color: Vec::new(),
             depth: Vec::new(),
+            ids: Vec::new(),
+            id: 0,
             blank: Some(clear),
         }
     }
@@ -68,6 +78,7 @@ impl TileBuffer {
         self.color.resize(n, pack(clear));
         self.depth.clear();
         self.depth.resize(n, 1.0);
+        self.ids.clear();
     }
 }
 

@@ -79,6 +79,9 @@ where
         let i = ((py as u32 - tile.y0) * tile.width + (px as u32 - tile.x0)) as usize;
         if z < tile.depth[i] {
             tile.depth[i] = z;
+            if let Some(id) = tile.ids.get_mut(i) {
+                *id = tile.id;
+            }
             let inv_w = a.inv_w + (b.inv_w - a.inv_w) * t;
             for k in 0..layout.count {
                 var[k] = if layout.screen_linear & (1 << k) != 0 {

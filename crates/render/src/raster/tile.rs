@@ -239,6 +239,11 @@ where
             let zs: [f32; LANES] = std::array::from_fn(|k| z.a + z.dx * fx[k] + zy);
             let i = row + (px as u32 - tile.x0) as usize;
             let pass = depth_test(&mut tile.depth[i..i + n], &zs);
+            if pass != 0 && !tile.ids.is_empty() {
+                for k in passing(pass) {
+                    tile.ids[i + k] = tile.id;
+                }
+            }
             if pass != 0 {
                 group(&Group {
                     i,
