@@ -103,13 +103,15 @@ impl EdgeStep {
             };
         }
         let s = step.abs();
+        let (q, r) = div_rem_euclid(k, s);
+        let (dq, dr) = div_rem_euclid(dk, s);
         EdgeStep {
             side: if step > 0 { 1 } else { -1 },
-            q: k.div_euclid(s),
-            r: k.rem_euclid(s),
+            q,
+            r,
             s,
-            dq: dk.div_euclid(s),
-            dr: dk.rem_euclid(s),
+            dq,
+            dr,
             dk,
         }
     }
@@ -127,6 +129,30 @@ impl EdgeStep {
             self.q += 1;
         }
     }
+}
+
+/// ⌊k/s⌋ and k mod s (Euclidean, s > 0) without a 64-bit integer
+/// division (tens of cycles, six per triangle and tile): the quotient of
+/// the doubles, truncated, is within 2 of the true one while k and s are
+/// below 2⁵² (exact as doubles, the division correctly rounded), and the
+/// remainder puts it right. Larger values take the integer division.
+#[inline(always)]
+fn div_rem_euclid(k: i64, s: i64) -> (i64, i64) {
+    const EXACT: i64 = 1 << 52;
+    if k.unsigned_abs() >= EXACT as u64 || s >= EXACT {
+        return (k.div_euclid(s), k.rem_euclid(s));
+    }
+    let mut q = (k as f64 / s as f64) as i64;
+    let mut r = k - q * s;
+    while r < 0 {
+        q -= 1;
+        r += s;
+    }
+    while r >= s {
+        q += 1;
+        r -= s;
+    }
+    (q, r)
 }
 
 /// The pixels of the current row (inclusive, clipped to [x0, x1]) whose
@@ -608,6 +634,50 @@ mod tests {
     /// (None for zero area).
     fn oriented_edges(x: &mut [i64; 3], y: &mut [i64; 3]) -> Option<[Edge; 3]> {
         crate::raster::setup::orient(x, y).then(|| edges(x, y))
+    }
+
+    #[test]
+    fn division_by_doubles_equals_integer_division() {
+        let mut seed = 11u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            seed
+        };
+        let big = (1i64 << 52) - 1;
+        let mut ks = vec![
+            0,
+            1,
+            -1,
+            big,
+            -big,
+            big + 1,
+            -big - 1,
+            i64::MAX,
+            i64::MIN + 1,
+        ];
+        let mut ss = vec![1, 2, 3, 255, 256, 257, big, big + 1, i64::MAX];
+        for _ in 0..200_000 {
+            let bits = rnd() % 63;
+            ks.push((rnd() as i64) >> (63 - bits));
+            ss.push(((rnd() >> (rnd() % 63)) as i64).max(1));
+        }
+        for (i, &k) in ks.iter().enumerate() {
+            for &s in [ss[i % ss.len()], ss[(i * 7 + 3) % ss.len()], 256 * 37].iter() {
+                let want = (k.div_euclid(s), k.rem_euclid(s));
+                assert_eq!(div_rem_euclid(k, s), want, "{k} / {s}");
+                // Near multiples, where the rounded quotient is an integer.
+                for d in [-1, 0, 1] {
+                    let m = (k / s).saturating_mul(s).saturating_add(d);
+                    assert_eq!(
+                        div_rem_euclid(m, s),
+                        (m.div_euclid(s), m.rem_euclid(s)),
+                        "{m} / {s}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
