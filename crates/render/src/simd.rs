@@ -133,6 +133,27 @@ pub fn to_i32_clamped(f: f32) -> i32 {
     unsafe { f.to_int_unchecked::<i32>() }
 }
 
+/// Asks the CPU to bring the cache lines of `*value` (up to its first
+/// 128 bytes) toward the core, for a read soon after: a hint with no
+/// effect on any result (a no-op off x86-64).
+#[inline(always)]
+pub fn prefetch<T>(value: &T) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = value as *const T as *const i8;
+        let lines = std::mem::size_of::<T>().min(128).div_ceil(64);
+        for l in 0..lines {
+            // SAFETY: a prefetch never faults and reads nothing the program
+            // sees; the address is within (or one line past the start of)
+            // a live reference. SSE is part of the x86-64 baseline.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(64 * l)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = value;
+}
+
 /// Defines `$name` calling `$body` (an `#[inline(always)]` function with
 /// the same parameters) compiled for the variant [`isa`] names.
 macro_rules! dispatch {

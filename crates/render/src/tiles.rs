@@ -45,6 +45,10 @@ where
         .collect()
 }
 
+/// How many triangles ahead of the one being filled [`tris_of`] asks the
+/// CPU to fetch.
+const PREFETCH_AHEAD: usize = 4;
+
 /// Tile `tile`'s triangles in submission order: ((chunk, index in the
 /// chunk), the triangle, its chunk's planes).
 #[inline]
@@ -53,7 +57,13 @@ pub fn tris_of(
     tile: usize,
 ) -> impl Iterator<Item = ((u32, u32), &RasterTri, &[Plane])> {
     chunks.iter().enumerate().flat_map(move |(c, chunk)| {
-        chunk.tri_bins.tile(tile).iter().map(move |&i| {
+        let list = chunk.tri_bins.tile(tile);
+        list.iter().enumerate().map(move |(j, &i)| {
+            // The records of a big frame are far from cache: ask for the
+            // one a few places ahead while this one is filled.
+            if let Some(&ahead) = list.get(j + PREFETCH_AHEAD) {
+                crate::simd::prefetch(&chunk.tris[ahead as usize]);
+            }
             (
                 (c as u32, i),
                 &chunk.tris[i as usize],

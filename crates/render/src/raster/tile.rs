@@ -86,7 +86,7 @@ struct EdgeStep {
 }
 
 impl EdgeStep {
-    #[inline]
+    #[inline(always)]
     fn new(g: &Edge, cy: i64) -> EdgeStep {
         let k = g.b * cy + g.c + g.a * (SUBPIXEL_ONE / 2);
         let dk = g.b * SUBPIXEL_ONE;
@@ -132,27 +132,23 @@ impl EdgeStep {
 }
 
 /// ⌊k/s⌋ and k mod s (Euclidean, s > 0) without a 64-bit integer
-/// division (tens of cycles, six per triangle and tile): the quotient of
-/// the doubles, truncated, is within 2 of the true one while k and s are
-/// below 2⁵² (exact as doubles, the division correctly rounded), and the
-/// remainder puts it right. Larger values take the integer division.
+/// division (tens of cycles, six per triangle and tile) and without a
+/// branch: while k and s are below 2⁵² they are exact as doubles and the
+/// correctly rounded quotient f is within ½ of k/s, on the same side of
+/// every integer as k/s or on it (rounding is monotonic and integers are
+/// representable), so its truncation is ⌊k/s⌋ or ⌊k/s⌋ + 1; a negative
+/// remainder says which. Larger values take the integer division.
 #[inline(always)]
 fn div_rem_euclid(k: i64, s: i64) -> (i64, i64) {
     const EXACT: i64 = 1 << 52;
     if k.unsigned_abs() >= EXACT as u64 || s >= EXACT {
         return (k.div_euclid(s), k.rem_euclid(s));
     }
-    let mut q = (k as f64 / s as f64) as i64;
-    let mut r = k - q * s;
-    while r < 0 {
-        q -= 1;
-        r += s;
-    }
-    while r >= s {
-        q += 1;
-        r -= s;
-    }
-    (q, r)
+    let q = (k as f64 / s as f64) as i64;
+    let r = k - q * s;
+    // All ones when the remainder is negative (q one too big), else 0.
+    let over = r >> 63;
+    (q + over, r + (s & over))
 }
 
 /// The pixels of the current row (inclusive, clipped to [x0, x1]) whose
