@@ -20,7 +20,7 @@ use tiler_scene::camera_path::{
 };
 use tiler_scene::Scene;
 
-use crate::cli::{parse_size, Size};
+use crate::args::{parse_size, Size, ThreadArgs};
 use crate::output;
 
 /// Seconds of flight per path segment when `--duration` is not given.
@@ -52,9 +52,8 @@ pub struct AnimateArgs {
     /// Picture size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: Size,
-    /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N", value_parser = crate::cli::parse_threads)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
 }
 
 /// An inclusive range of frame numbers.
@@ -200,13 +199,13 @@ impl Flight {
 }
 
 fn load_scene(path: Option<&Path>) -> Result<Scene> {
-    crate::cli::read_scene(path).map_err(anyhow::Error::new)
+    crate::scene_input::read_scene(path).map_err(anyhow::Error::new)
 }
 
 /// Reads a camera path file.
 pub fn load_path(path: &Path) -> Result<CameraPath> {
     // A camera path is a few lines a key: bounded like a scene file.
-    let max = crate::cli::limits().file_bytes;
+    let max = crate::session::limits().file_bytes;
     let bytes = tiler_sdl::limits::read_bounded(path, max, false)
         .map_err(|why| anyhow!("cannot read the camera path '{}': {why}", path.display()))?;
     let text = String::from_utf8(bytes).map_err(|_| {
@@ -234,7 +233,7 @@ pub fn run(args: AnimateArgs) -> Result<()> {
     let scene = load_scene(args.scene.as_deref())?;
     let mut inputs: Vec<PathBuf> = args.scene.iter().chain(&args.path).cloned().collect();
     inputs.extend(scene.files_read.iter().cloned());
-    let threads = args.threads.unwrap_or_else(crate::cli::default_threads);
+    let threads = args.threads.count();
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
@@ -282,7 +281,7 @@ pub fn run(args: AnimateArgs) -> Result<()> {
     let start = std::time::Instant::now();
     let bar = indicatif::ProgressBar::with_draw_target(
         Some(todo),
-        if crate::cli::quiet() {
+        if crate::session::quiet() {
             indicatif::ProgressDrawTarget::hidden()
         } else {
             indicatif::ProgressDrawTarget::stderr()
@@ -312,13 +311,13 @@ pub fn run(args: AnimateArgs) -> Result<()> {
                 bar.inc(1);
             }
             bar.finish_and_clear();
-            crate::cli::report(&format!(
+            crate::session::report(&format!(
                 "wrote {todo} frames: {} to {} ({}x{}, {})",
                 frame_name(pattern, range.first)?,
                 frame_name(pattern, range.last)?,
                 args.size.width,
                 args.size.height,
-                crate::cli::duration_text(start.elapsed())
+                crate::session::duration_text(start.elapsed())
             ));
         }
         Sink::Gif(out) => {
@@ -330,12 +329,12 @@ pub fn run(args: AnimateArgs) -> Result<()> {
             let bytes = gif.finish()?;
             output::write_bytes(out, &bytes)?;
             bar.finish_and_clear();
-            crate::cli::report(&format!(
+            crate::session::report(&format!(
                 "wrote {todo} frames to {} ({}x{}, {})",
                 out.display(),
                 args.size.width,
                 args.size.height,
-                crate::cli::duration_text(start.elapsed())
+                crate::session::duration_text(start.elapsed())
             ));
         }
     }

@@ -1,4 +1,6 @@
-//! The command line: `tiler render` and `tiler bench`.
+//! The command line: the commands assembled (each module's own
+//! arguments, the shared ones from `args`), `tiler render`, `probe` and
+//! `bench`, and the mapping of errors to exit codes.
 //!
 //! Exit codes: 0 success, 1 a scene or render error (the message names
 //! file, line and column), 2 a usage error (clap's own code, kept for the
@@ -12,17 +14,13 @@ use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, Context, Result};
 use clap::{Args, Parser, Subcommand};
-use tiler_render::{RenderOptions, Renderer, MAX_SIZE};
+use tiler_render::{RenderOptions, Renderer};
 use tiler_scene::Scene;
-use tiler_sdl::Limits;
 
+use crate::args::{parse_format, parse_size, BudgetArgs, SceneEdits, Size, ThreadArgs};
 use crate::output;
-use crate::scene_input::{self, Extra, SceneError};
-
-/// The built-in scene `tiler render` draws when given no file.
-pub const DEFAULT_SCENE: &str = include_str!("default_scene.sdl");
-/// The name the built-in scene's picture takes by default (`teapot.png`).
-pub const DEFAULT_SCENE_NAME: &str = "teapot";
+use crate::scene_input::{self, read_scene, read_scene_with, SceneError, DEFAULT_SCENE_NAME};
+use crate::session::{destination_text, duration_text, report};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -39,117 +37,6 @@ pub struct Cli {
     /// Print nothing on success (errors are still printed).
     #[arg(short, long, global = true)]
     pub quiet: bool,
-}
-
-/// The statements a command adds to its scene: `--set` and `--camera`
-/// (`scene_input`).
-#[derive(Debug, Args)]
-pub struct SceneEdits {
-    /// A statement added at the end of the scene, such as "shading flat"
-    /// (scene-wide ones win over the scene's own); repeatable.
-    #[arg(long = "set", value_name = "STATEMENT", value_parser = scene_input::parse_statement)]
-    pub set: Vec<String>,
-    /// Look from elsewhere: "ex ey ez lx ly lz ux uy uz", the eye, the point
-    /// looked at and up (a `camera` statement added at the end).
-    #[arg(long, value_name = "EYE LOOK UP", allow_hyphen_values = true, value_parser = scene_input::parse_camera)]
-    pub camera: Option<String>,
-}
-
-impl SceneEdits {
-    /// The added statements, `--set`s first, then `--camera`.
-    pub fn extras(&self) -> Vec<Extra> {
-        let sets = self.set.iter().map(|text| Extra {
-            option: "--set",
-            text: text.clone(),
-        });
-        let camera = self.camera.iter().map(|text| Extra {
-            option: "--camera",
-            text: text.clone(),
-        });
-        sets.chain(camera).collect()
-    }
-}
-
-/// The scene budgets (docs/scene-format.md, "Budgets"), for every command.
-#[derive(Debug, Args)]
-pub struct BudgetArgs {
-    /// Most statements a scene executes, `use` expansions included.
-    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().statements)]
-    pub max_statements: u64,
-    /// Most triangles in a scene (counted before tessellating).
-    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().triangles)]
-    pub max_triangles: u64,
-    /// Most shapes in a scene.
-    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().shapes)]
-    pub max_shapes: u64,
-    /// Most texels of all the pictures a scene reads.
-    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().texels)]
-    pub max_texels: u64,
-    /// Most texels of all the shadow-buffer depth maps.
-    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().shadow_texels)]
-    pub max_shadow_texels: u64,
-    /// Most bytes of the scene file and the mesh files it reads.
-    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().file_bytes)]
-    pub max_file_bytes: u64,
-}
-
-impl BudgetArgs {
-    pub fn limits(&self) -> Limits {
-        Limits {
-            statements: self.max_statements,
-            triangles: self.max_triangles,
-            shapes: self.max_shapes,
-            texels: self.max_texels,
-            shadow_texels: self.max_shadow_texels,
-            file_bytes: self.max_file_bytes,
-            ..Limits::default()
-        }
-    }
-}
-
-/// The budgets of this run (the options', set once by [`run`]).
-static LIMITS: std::sync::OnceLock<Limits> = std::sync::OnceLock::new();
-
-/// The budgets every scene of this run is read within.
-pub fn limits() -> Limits {
-    LIMITS.get().copied().unwrap_or_default()
-}
-
-/// `--quiet`, set once by [`run`].
-static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
-
-/// Whether `--quiet` was given.
-pub fn quiet() -> bool {
-    QUIET.load(std::sync::atomic::Ordering::Relaxed)
-}
-
-/// Prints a command's one line of success (`wrote teapot.png (640x480,
-/// 12.3 ms)`) on standard error, unless `--quiet`: standard output carries
-/// only what a command makes (a picture for `-o -`, probe's report, bench's
-/// JSON).
-pub fn report(line: &str) {
-    if !quiet() {
-        eprintln!("{line}");
-    }
-}
-
-/// `12.3 ms` under a second, `4.56 s` above.
-pub fn duration_text(d: Duration) -> String {
-    let ms = d.as_secs_f64() * 1e3;
-    if ms < 1000.0 {
-        format!("{ms:.1} ms")
-    } else {
-        format!("{:.2} s", ms / 1e3)
-    }
-}
-
-/// How a written picture is named in the success line.
-pub fn destination_text(path: &Path, format: output::Format) -> String {
-    if path.as_os_str() == "-" {
-        format!("{} to standard output", format.name())
-    } else {
-        path.display().to_string()
-    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -181,9 +68,8 @@ pub struct ProbeArgs {
     /// Picture size, WIDTHxHEIGHT (1 to 16384 a side).
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: Size,
-    /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N", value_parser = parse_threads)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
@@ -216,9 +102,8 @@ pub struct RenderArgs {
     /// Picture size, WIDTHxHEIGHT (1 to 16384 a side).
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: Size,
-    /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N", value_parser = parse_threads)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
 }
 
 #[derive(Debug, Args)]
@@ -231,51 +116,8 @@ pub struct BenchArgs {
     /// Timed frames (after one warm-up frame).
     #[arg(long, value_name = "N", default_value_t = 30, value_parser = parse_frames)]
     pub frames: usize,
-    /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N", value_parser = parse_threads)]
-    pub threads: Option<usize>,
-}
-
-/// A picture size in pixels.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Size {
-    pub width: u32,
-    pub height: u32,
-}
-
-/// Parses `WxH` (also `WXH`), each side 1 to [`MAX_SIZE`].
-pub fn parse_size(text: &str) -> Result<Size, String> {
-    let (w, h) = text
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("expected WIDTHxHEIGHT such as 640x480, found '{text}'"))?;
-    let side = |s: &str, what: &str| -> Result<u32, String> {
-        let s = s.trim();
-        if s.is_empty() || !s.bytes().all(|b| b.is_ascii_digit()) {
-            return Err(format!(
-                "the {what} '{s}' is not a whole number (expected WIDTHxHEIGHT such as 640x480)"
-            ));
-        }
-        match s.parse::<u64>() {
-            Ok(v) if (1..=MAX_SIZE as u64).contains(&v) => Ok(v as u32),
-            _ => Err(format!(
-                "the {what} {s} is out of range: each side must be 1 to {MAX_SIZE} pixels"
-            )),
-        }
-    };
-    Ok(Size {
-        width: side(w, "width")?,
-        height: side(h, "height")?,
-    })
-}
-
-/// `--threads N`: 1 to 1024 (every command's).
-pub fn parse_threads(text: &str) -> Result<usize, String> {
-    match text.trim().parse::<usize>() {
-        Ok(n) if (1..=1024).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "expected a number of threads from 1 to 1024, found '{text}'"
-        )),
-    }
+    #[command(flatten)]
+    pub threads: ThreadArgs,
 }
 
 fn parse_frames(text: &str) -> Result<usize, String> {
@@ -285,22 +127,6 @@ fn parse_frames(text: &str) -> Result<usize, String> {
             "expected a number of frames from 1 to 1000000, found '{text}'"
         )),
     }
-}
-
-/// `--format png|ppm` (every command that writes one picture).
-pub fn parse_format(text: &str) -> Result<output::Format, String> {
-    match text.trim().to_ascii_lowercase().as_str() {
-        "png" => Ok(output::Format::Png),
-        "ppm" => Ok(output::Format::Ppm),
-        _ => Err(format!("expected png or ppm, found '{text}'")),
-    }
-}
-
-/// The default of `--threads`: the number of CPUs.
-pub fn default_threads() -> usize {
-    std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
 }
 
 /// An error to report with exit code 1 (or 2 for a usage error).
@@ -327,8 +153,8 @@ pub fn run() -> ExitCode {
             return ExitCode::from(err.exit_code().clamp(0, 255) as u8);
         }
     };
-    let _ = LIMITS.set(cli.budgets.limits());
-    QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
+    let _ = crate::session::LIMITS.set(cli.budgets.limits());
+    crate::session::QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::Bench(args) => bench(args),
@@ -355,25 +181,6 @@ pub fn run() -> ExitCode {
             code(err.downcast_ref::<output::UsageError>().is_some())
         }
     }
-}
-
-/// Reads a scene file (`-`: standard input), or the built-in teapot for
-/// `None`, with the statements `extras` adds; an error comes back as the
-/// user sees it (rustc-style, with the source line and caret). Every
-/// command reads its scene through this.
-pub fn read_scene_with(path: Option<&Path>, extras: &[Extra]) -> Result<Scene, SceneError> {
-    let read = scene_input::read(path, (DEFAULT_SCENE, "<built-in teapot>"), extras);
-    read.map(|mut scene| {
-        if path.is_none() {
-            scene.name = DEFAULT_SCENE_NAME.into();
-        }
-        scene
-    })
-}
-
-/// [`read_scene_with`] without added statements.
-pub fn read_scene(path: Option<&Path>) -> Result<Scene, SceneError> {
-    read_scene_with(path, &[])
 }
 
 fn load_scene(path: Option<&Path>, edits: &SceneEdits) -> Result<Scene, Failure> {
@@ -407,7 +214,7 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
-        threads: args.threads.unwrap_or_else(default_threads),
+        threads: args.threads.count(),
     };
     let start = Instant::now();
     let picture = tiler_render::render(&scene, options)
@@ -441,7 +248,7 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
-        threads: args.threads.unwrap_or_else(default_threads),
+        threads: args.threads.count(),
     };
     let renderer = Renderer::new(&scene, options)
         .map_err(|e| anyhow!(e))
@@ -460,7 +267,7 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
 
 fn bench(args: BenchArgs) -> Result<(), Failure> {
     let scene = read_scene(Some(&args.scene)).map_err(Failure::Scene)?;
-    let threads = args.threads.unwrap_or_else(default_threads);
+    let threads = args.threads.count();
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
@@ -546,46 +353,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn sizes() {
-        assert_eq!(
-            parse_size("640x480"),
-            Ok(Size {
-                width: 640,
-                height: 480
-            })
-        );
-        assert_eq!(parse_size("1X16384").map(|s| s.height), Ok(16384));
-        for bad in [
-            "0x10",
-            "10x0",
-            "16385x1",
-            "x",
-            "10",
-            "10x",
-            "-1x5",
-            "ax3",
-            "1.5x2",
-            "",
-            "99999999999999999999x1",
-        ] {
-            assert!(parse_size(bad).is_err(), "{bad}");
-        }
-        assert!(parse_size("0x10").unwrap_err().contains("out of range"));
-    }
-
-    #[test]
-    fn threads_and_frames() {
-        assert_eq!(parse_threads("2"), Ok(2));
-        assert!(parse_threads("0").is_err());
-        assert!(parse_threads("two").is_err());
+    fn frames() {
         assert!(parse_frames("0").is_err());
         assert_eq!(parse_frames("30"), Ok(30));
     }
 
     #[test]
     fn output_names() {
-        assert_eq!(parse_format("PPM"), Ok(output::Format::Ppm));
-        assert!(parse_format("jpg").is_err());
         assert_eq!(default_output(None), PathBuf::from("teapot.png"));
         assert_eq!(
             default_output(Some(Path::new("-"))),

@@ -43,7 +43,7 @@ use anyhow::{anyhow, Context, Result};
 use clap::Args;
 use tiler_render::{Picture, RenderOptions, Renderer};
 
-use crate::cli::{parse_size, Size};
+use crate::args::{parse_size, Size, ThreadArgs};
 use crate::font;
 use crate::output;
 
@@ -59,14 +59,13 @@ pub struct CompareArgs {
     #[arg(short, long, value_name = "OUT", default_value = "compare.png")]
     pub output: PathBuf,
     /// The format where OUT has no extension (-, a device): png or ppm.
-    #[arg(long, value_name = "png|ppm", value_parser = crate::cli::parse_format)]
+    #[arg(long, value_name = "png|ppm", value_parser = crate::args::parse_format)]
     pub format: Option<output::Format>,
     /// Size of each cell's picture, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", default_value = "320x240", value_parser = parse_size)]
     pub size: Size,
-    /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N", value_parser = crate::cli::parse_threads)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
 }
 
 /// One `--vary`: a statement (or macro) name and its values as written.
@@ -512,7 +511,7 @@ fn explain_failure(
 pub fn run(args: CompareArgs) -> Result<()> {
     let format =
         output::check_output(&args.output, std::slice::from_ref(&args.scene), args.format)?;
-    let limits = crate::cli::limits();
+    let limits = crate::session::limits();
     let source = crate::scene_input::read_source(&args.scene)?;
     let src = String::from_utf8_lossy(&source.bytes).into_owned();
     let (base, name) = (source.base, source.name);
@@ -522,7 +521,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
     let (_, cols, cells) = cells(&src, &args.vary)?;
     let lines = caption_lines(cells.iter().map(|c| c.caption.as_str()), args.size.width);
     grid_size(cells.len(), cols, args.size.width, args.size.height, lines)?;
-    let threads = args.threads.unwrap_or_else(crate::cli::default_threads);
+    let threads = args.threads.count();
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
@@ -554,14 +553,14 @@ pub fn run(args: CompareArgs) -> Result<()> {
     let count = pictures.len();
     let grid = grid(&pictures, cols)?;
     output::write_picture_as(&args.output, &grid, format)?;
-    crate::cli::report(&format!(
+    crate::session::report(&format!(
         "wrote {} ({count} cells of {}x{}, {}x{}, {})",
-        crate::cli::destination_text(&args.output, format),
+        crate::session::destination_text(&args.output, format),
         args.size.width,
         args.size.height,
         grid.width,
         grid.height,
-        crate::cli::duration_text(start.elapsed())
+        crate::session::duration_text(start.elapsed())
     ));
     Ok(())
 }

@@ -2,6 +2,7 @@
 //! OpenGL 1.x fixed-function pipeline. main → cli::run → ExitCode.
 
 mod animate;
+mod args;
 mod cli;
 mod compare;
 mod font;
@@ -12,6 +13,7 @@ mod font;
 mod keys;
 mod output;
 mod scene_input;
+mod session;
 #[cfg_attr(not(feature = "window"), allow(dead_code))]
 mod window;
 

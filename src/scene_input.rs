@@ -18,6 +18,11 @@ use std::path::{Path, PathBuf};
 use tiler_scene::Scene;
 use tiler_sdl::SdlError;
 
+/// The built-in scene `tiler render` draws when given no file.
+pub const DEFAULT_SCENE: &str = include_str!("default_scene.sdl");
+/// The name the built-in scene's picture takes by default (`teapot.png`).
+pub const DEFAULT_SCENE_NAME: &str = "teapot";
+
 /// The name of a scene read from standard input, in messages.
 pub const STDIN_NAME: &str = "<stdin>";
 
@@ -94,7 +99,7 @@ pub struct Source {
 /// The text of the scene file `path` (`-`: standard input), within the
 /// run's budget of file bytes.
 pub fn read_source(path: &Path) -> Result<Source, SceneError> {
-    let limits = crate::cli::limits();
+    let limits = crate::session::limits();
     let fail = |name: &str, why: String| SceneError {
         message: SdlError::new(name, 0, 0, why)
             .render()
@@ -140,7 +145,7 @@ pub fn read(
     builtin: (&str, &str),
     extras: &[Extra],
 ) -> Result<Scene, SceneError> {
-    let limits = crate::cli::limits();
+    let limits = crate::session::limits();
     let source = match path {
         Some(p) if extras.is_empty() && !is_stdin(p) => {
             return tiler_sdl::load_file_with(p, &limits).map_err(|e| SceneError {
@@ -208,6 +213,25 @@ pub fn blame_extra(err: &mut SdlError, name: &str, first_line: u32, extras: &[Ex
         }
         None => false,
     }
+}
+
+/// Reads a scene file (`-`: standard input), or the built-in teapot for
+/// `None`, with the statements `extras` adds; an error comes back as the
+/// user sees it (rustc-style, with the source line and caret). Every
+/// command reads its scene through this.
+pub fn read_scene_with(path: Option<&Path>, extras: &[Extra]) -> Result<Scene, SceneError> {
+    let read = read(path, (DEFAULT_SCENE, "<built-in teapot>"), extras);
+    read.map(|mut scene| {
+        if path.is_none() {
+            scene.name = DEFAULT_SCENE_NAME.into();
+        }
+        scene
+    })
+}
+
+/// [`read_scene_with`] without added statements.
+pub fn read_scene(path: Option<&Path>) -> Result<Scene, SceneError> {
+    read_scene_with(path, &[])
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@ use tiler_render::{Picture, RenderOptions, Renderer};
 use tiler_scene::camera_path::{automatic_depth_range, fit_depth_range, key_line, KeyFrame};
 use tiler_scene::{Camera, DVec3, Scene};
 
-use crate::cli::{parse_size, Size};
+use crate::args::{parse_size, Size, ThreadArgs};
 use crate::keys::{self, Action, Move};
 use crate::output;
 
@@ -37,9 +37,8 @@ pub struct ViewArgs {
     /// Window size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: Size,
-    /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N", value_parser = crate::cli::parse_threads)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
 }
 
 self_cell::self_cell!(
@@ -78,7 +77,7 @@ pub struct Viewer {
 }
 
 fn load(path: Option<&Path>) -> Result<Scene, String> {
-    crate::cli::read_scene(path).map_err(|e| e.message)
+    crate::scene_input::read_scene(path).map_err(|e| e.message)
 }
 
 fn prepare(scene: Scene, options: RenderOptions) -> Result<Prepared, String> {
@@ -106,14 +105,15 @@ impl Viewer {
         folder: PathBuf,
     ) -> Result<Viewer> {
         let mtime = modified(scene_file.as_deref());
-        let scene = crate::cli::read_scene(scene_file.as_deref()).map_err(anyhow::Error::new)?;
+        let scene =
+            crate::scene_input::read_scene(scene_file.as_deref()).map_err(anyhow::Error::new)?;
         let name = scene_file
             .as_deref()
             .and_then(Path::file_stem)
             .map(|s| s.to_string_lossy().into_owned())
             .filter(|s| !s.is_empty())
             .map(|s| if s == "-" { "stdin".into() } else { s })
-            .unwrap_or_else(|| crate::cli::DEFAULT_SCENE_NAME.into());
+            .unwrap_or_else(|| crate::scene_input::DEFAULT_SCENE_NAME.into());
         let prepared = prepare(scene, options)
             .map_err(|e| anyhow!(e))
             .context("cannot prepare the scene")?;
@@ -641,10 +641,7 @@ mod shell {
     }
 
     pub fn run(args: ViewArgs) -> Result<()> {
-        let threads = args
-            .threads
-            .filter(|&n| n > 0)
-            .unwrap_or_else(crate::cli::default_threads);
+        let threads = args.threads.count();
         let options = RenderOptions {
             width: args.size.width,
             height: args.size.height,
