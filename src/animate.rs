@@ -239,9 +239,7 @@ pub fn run(args: AnimateArgs) -> Result<()> {
         height: args.size.height,
         threads,
     };
-    let renderer = Renderer::new(&scene, options)
-        .map_err(|e| anyhow!(e))
-        .context("cannot prepare the scene")?;
+    let renderer = Renderer::new(&scene, options).context("cannot prepare the scene")?;
     let scene_camera = renderer.scene_camera();
     let aspect = args.size.width as f64 / args.size.height as f64;
     // Near and far follow the eye where the scene leaves them automatic,
@@ -299,7 +297,6 @@ pub fn run(args: AnimateArgs) -> Result<()> {
         }
         renderer
             .render(&camera)
-            .map_err(|e| anyhow!(e))
             .with_context(|| format!("cannot render frame {k}"))
     };
     match &sink {

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use tiler_render::{RenderOptions, Renderer};
 use tiler_scene::Scene;
@@ -217,9 +217,7 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
         threads: args.threads.count(),
     };
     let start = Instant::now();
-    let picture = tiler_render::render(&scene, options)
-        .map_err(|e| anyhow!(e))
-        .context("cannot render the scene")?;
+    let picture = tiler_render::render(&scene, options).context("cannot render the scene")?;
     let took = start.elapsed();
     output::write_picture_as(&out, &picture, format)?;
     report(&format!(
@@ -250,12 +248,9 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
         height: args.size.height,
         threads: args.threads.count(),
     };
-    let renderer = Renderer::new(&scene, options)
-        .map_err(|e| anyhow!(e))
-        .context("cannot prepare the scene")?;
+    let renderer = Renderer::new(&scene, options).context("cannot prepare the scene")?;
     let report = renderer
         .probe(&renderer.scene_camera(), x, y)
-        .map_err(|e| anyhow!(e))
         .context("cannot probe the scene")?;
     if args.json {
         println!("{}", report.to_json());
@@ -273,13 +268,10 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
         height: args.size.height,
         threads,
     };
-    let renderer = Renderer::new(&scene, options)
-        .map_err(|e| anyhow!(e))
-        .context("cannot prepare the scene")?;
+    let renderer = Renderer::new(&scene, options).context("cannot prepare the scene")?;
     let camera = renderer.scene_camera();
     renderer
         .render(&camera)
-        .map_err(|e| anyhow!(e))
         .context("cannot render the scene")?;
 
     let cpu_before = process_cpu_time();
@@ -288,7 +280,6 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
         let start = Instant::now();
         let picture = renderer
             .render(&camera)
-            .map_err(|e| anyhow!(e))
             .context("cannot render the scene")?;
         times.push(start.elapsed());
         std::hint::black_box(picture);

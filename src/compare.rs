@@ -543,10 +543,9 @@ pub fn run(args: CompareArgs) -> Result<()> {
             }
         };
         output::check_not_input(&args.output, &scene.files_read)?;
-        let renderer = Renderer::new(&scene, options).map_err(|e| anyhow!(e))?;
+        let renderer = Renderer::new(&scene, options)?;
         let picture = renderer
             .render(&renderer.scene_camera())
-            .map_err(|e| anyhow!(e))
             .with_context(|| format!("cannot render {}", cell.caption))?;
         pictures.push((picture, cell.caption));
     }
