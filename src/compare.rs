@@ -75,28 +75,6 @@ pub struct Vary {
     pub values: Vec<String>,
 }
 
-/// Statements whose last occurrence wins wherever it stands (scene-format.md).
-const SCENE_WIDE: &[&str] = &[
-    "background",
-    "globalAmbient",
-    "localViewer",
-    "twoSided",
-    "shading",
-    "specularModel",
-    "drawMode",
-    "cullBackFaces",
-    "maxRecursionDepth",
-    "minReflectivity",
-    "minTransparency",
-    "camera",
-    "cameraShape",
-    "cameraOrtho",
-    "shadows",
-    "shadowBufferSize",
-    "shadowBias",
-    "shadowSoftness",
-];
-
 /// Most cells in one grid.
 const MAX_CELLS: usize = 64;
 
@@ -188,35 +166,20 @@ pub fn value_text(value: &str) -> String {
     }
 }
 
-/// The words of SDL text outside comments (`!` to the end of the line),
-/// with `{` and `}` as words of their own, and their byte ranges.
-fn words(src: &str) -> Vec<(usize, usize)> {
-    let mut out = Vec::new();
-    let bytes = src.as_bytes();
-    let mut i = 0;
-    while i < bytes.len() {
-        let b = bytes[i];
-        if b == b'!' {
-            while i < bytes.len() && bytes[i] != b'\n' {
-                i += 1;
-            }
-        } else if b.is_ascii_whitespace() {
-            i += 1;
-        } else if b == b'{' || b == b'}' {
-            out.push((i, i + 1));
-            i += 1;
-        } else {
-            let start = i;
-            while i < bytes.len()
-                && !bytes[i].is_ascii_whitespace()
-                && !matches!(bytes[i], b'!' | b'{' | b'}')
-            {
-                i += 1;
-            }
-            out.push((start, i));
-        }
-    }
-    out
+/// The byte ranges of the words of SDL text, as the scene reader splits
+/// them (`tiler_sdl::lex`: comments left out, `{` and `}` words of their
+/// own).
+fn words(src: &str) -> Vec<std::ops::Range<usize>> {
+    tiler_sdl::lex::tokenize(src.as_bytes())
+        .into_iter()
+        .map(|t| t.span)
+        .collect()
+}
+
+/// Whether the last occurrence of `statement` wins wherever it stands
+/// (scene-format.md; the statement table's `last_wins`).
+fn scene_wide(statement: &str) -> bool {
+    tiler_sdl::statements::lookup(statement).is_some_and(|s| s.last_wins())
 }
 
 /// The scene text with one statement (or macro, or statement argument)
@@ -224,7 +187,7 @@ fn words(src: &str) -> Vec<(usize, usize)> {
 pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
     let value = value_text(value);
     let w = words(src);
-    let word = |k: usize| &src[w[k].0..w[k].1];
+    let word = |k: usize| &src[w[k].clone()];
     // STATEMENT.ARG: that argument of every such statement.
     if let Some((keyword, arg)) = statement.split_once('.') {
         let st = tiler_sdl::statements::lookup(keyword).ok_or_else(|| {
@@ -248,7 +211,11 @@ pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
         let mut last = 0;
         let mut found = false;
         for k in (0..w.len()).filter(|&k| word(k) == keyword) {
-            if let Some(&(from, to)) = w.get(k + index) {
+            if let Some(std::ops::Range {
+                start: from,
+                end: to,
+            }) = w.get(k + index).cloned()
+            {
                 if from >= last {
                     out.push_str(&src[last..from]);
                     out.push_str(&value);
@@ -271,11 +238,11 @@ pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
             let close = (k + 3..w.len())
                 .find(|&j| word(j) == "}")
                 .ok_or_else(|| anyhow!("the macro '{statement}' has no closing '}}'"))?;
-            let (from, to) = (w[k + 2].1, w[close].0);
+            let (from, to) = (w[k + 2].end, w[close].start);
             return Ok(format!("{} {value} {}", &src[..from], &src[to..]));
         }
     }
-    if SCENE_WIDE.contains(&statement) {
+    if scene_wide(statement) {
         return Ok(format!("{src}\n{statement} {value}\n"));
     }
     if (0..w.len()).any(|k| word(k) == statement) {
@@ -455,7 +422,7 @@ pub fn check_name(src: &str, vary: &Vary) -> Result<()> {
         return Ok(());
     }
     let w = words(src);
-    let word = |k: usize| &src[w[k].0..w[k].1];
+    let word = |k: usize| &src[w[k].clone()];
     if !name.contains('.') && (1..w.len()).any(|k| word(k - 1) == "def" && word(k) == name) {
         return Ok(());
     }
@@ -612,6 +579,27 @@ mod tests {
         assert!(edit_scene(s, "spot.size", "0").is_err());
         assert!(edit_scene(s, "spott.cutoff", "0").is_err());
         assert!(edit_scene(s, "attenuation.kc", "0").is_err());
+    }
+
+    #[test]
+    fn scene_wide_statements_are_the_tables() {
+        // The 18 of scene-format.md: the settings but tessellation, the
+        // camera's three, the shadows' four but shadowReceiver.
+        let wide = tiler_sdl::statements::STATEMENTS
+            .iter()
+            .filter(|s| scene_wide(s.keyword))
+            .count();
+        assert_eq!(wide, 18);
+        assert!(scene_wide("shadowSoftness") && scene_wide("cameraOrtho"));
+        assert!(!scene_wide("tessellation") && !scene_wide("shadowReceiver"));
+        assert!(!scene_wide("nosuch"));
+    }
+
+    #[test]
+    fn edits_follow_the_readers_words() {
+        // A vertical tab separates words for the reader (and so here).
+        let e = edit_scene("spot 0 0 -1\x0b45 2\n", "spot.cutoff", "9").unwrap();
+        assert_eq!(e, "spot 0 0 -1\x0b9 2\n");
     }
 
     #[test]

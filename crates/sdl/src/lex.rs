@@ -7,6 +7,11 @@
 //! trailing newline. Bytes are not decoded: a file need not be UTF-8 (a
 //! token's text is converted lossily, comments are never looked at).
 //! Lines and columns count from 1; a column counts bytes, as glref does.
+//! Each token also carries its byte span in the source, so a tool that
+//! edits scene text (`tiler compare`) replaces exactly the words the
+//! reader reads.
+
+use std::ops::Range;
 
 /// One word of the scene with where it starts.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -14,6 +19,8 @@ pub struct Token {
     pub text: String,
     pub line: u32,
     pub col: u32,
+    /// The token's bytes in the source: `source[span]` is its text.
+    pub span: Range<usize>,
 }
 
 impl Token {
@@ -72,6 +79,7 @@ pub fn tokenize_at_most(source: &[u8], max: u64) -> Vec<Token> {
                 text: String::from_utf8_lossy(&source[start..i]).into_owned(),
                 line,
                 col,
+                span: start..i,
             });
             col += (i - start) as u32;
         }
@@ -179,6 +187,15 @@ mod tests {
             at,
             [("light", 2, 3), ("1", 2, 9), ("cube", 3, 2), ("{", 3, 6)]
         );
+    }
+
+    #[test]
+    fn spans_are_the_bytes_of_each_word() {
+        let src = b"! c {\n\tcube{x}  pop\r\n";
+        let t = tokenize(src);
+        let spans: Vec<_> = t.iter().map(|t| &src[t.span.clone()]).collect();
+        assert_eq!(spans, [&b"cube"[..], b"{", b"x", b"}", b"pop"]);
+        assert_eq!(t[0].span, 7..11);
     }
 
     #[test]
