@@ -20,7 +20,7 @@ use tiler_scene::camera_path::{
 };
 use tiler_scene::Scene;
 
-use crate::args::{parse_size, Size, ThreadArgs};
+use crate::args::{parse_size, ReadArgs, Size, ThreadArgs};
 use crate::output;
 
 /// Seconds of flight per path segment when `--duration` is not given.
@@ -54,6 +54,8 @@ pub struct AnimateArgs {
     pub size: Size,
     #[command(flatten)]
     pub threads: ThreadArgs,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// An inclusive range of frame numbers.
@@ -198,8 +200,8 @@ impl Flight {
     }
 }
 
-fn load_scene(path: Option<&Path>) -> Result<Scene> {
-    crate::scene_input::read_scene(path).map_err(anyhow::Error::new)
+fn load_scene(path: Option<&Path>, lenient: bool) -> Result<Scene> {
+    crate::scene_input::read_scene(path, lenient).map_err(anyhow::Error::new)
 }
 
 /// Reads a camera path file.
@@ -230,7 +232,7 @@ pub fn run(args: AnimateArgs) -> Result<()> {
         Some(p) => Some(load_path(p)?),
         None => None,
     };
-    let scene = load_scene(args.scene.as_deref())?;
+    let scene = load_scene(args.scene.as_deref(), args.read.lenient)?;
     let mut inputs: Vec<PathBuf> = args.scene.iter().chain(&args.path).cloned().collect();
     inputs.extend(scene.files_read.iter().cloned());
     let threads = args.threads.count();

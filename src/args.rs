@@ -27,6 +27,17 @@ impl ThreadArgs {
     }
 }
 
+/// How a command reads its scene: `--lenient`.
+#[derive(Clone, Copy, Debug, Args)]
+pub struct ReadArgs {
+    /// Read as Hill's reader does: skip a mesh or picture file that cannot
+    /// be opened (the shape drawn without it), an unknown statement (to the
+    /// next statement keyword), a statement cut off by the end of the file,
+    /// with a warning each, and draw the rest.
+    #[arg(long)]
+    pub lenient: bool,
+}
+
 /// The statements a command adds to its scene: `--set` and `--camera`
 /// (`scene_input`).
 #[derive(Debug, Args)]

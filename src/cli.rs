@@ -17,7 +17,7 @@ use clap::{Args, Parser, Subcommand};
 use tiler_render::{RenderOptions, Renderer};
 use tiler_scene::Scene;
 
-use crate::args::{parse_format, parse_size, BudgetArgs, SceneEdits, Size, ThreadArgs};
+use crate::args::{parse_format, parse_size, BudgetArgs, ReadArgs, SceneEdits, Size, ThreadArgs};
 use crate::output;
 use crate::scene_input::{self, read_scene, read_scene_with, SceneError, DEFAULT_SCENE_NAME};
 use crate::session::{destination_text, duration_text, report};
@@ -62,6 +62,8 @@ pub struct ProbeArgs {
     pub scene: Option<PathBuf>,
     #[command(flatten)]
     pub edits: SceneEdits,
+    #[command(flatten)]
+    pub read: ReadArgs,
     /// The pixel, X,Y from the top-left corner of the picture.
     #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
     pub pixel: (u32, u32),
@@ -99,6 +101,8 @@ pub struct RenderArgs {
     pub format: Option<output::Format>,
     #[command(flatten)]
     pub edits: SceneEdits,
+    #[command(flatten)]
+    pub read: ReadArgs,
     /// Picture size, WIDTHxHEIGHT (1 to 16384 a side).
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: Size,
@@ -183,8 +187,8 @@ pub fn run() -> ExitCode {
     }
 }
 
-fn load_scene(path: Option<&Path>, edits: &SceneEdits) -> Result<Scene, Failure> {
-    read_scene_with(path, &edits.extras()).map_err(Failure::Scene)
+fn load_scene(path: Option<&Path>, edits: &SceneEdits, read: ReadArgs) -> Result<Scene, Failure> {
+    read_scene_with(path, &edits.extras(), read.lenient).map_err(Failure::Scene)
 }
 
 /// The picture's default name: the scene file's stem + `.png`, in the
@@ -209,7 +213,7 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
         .unwrap_or_else(|| default_output(args.scene.as_deref()));
     let scene_file: Vec<PathBuf> = args.scene.iter().cloned().collect();
     let format = output::check_output(&out, &scene_file, args.format)?;
-    let scene = load_scene(args.scene.as_deref(), &args.edits)?;
+    let scene = load_scene(args.scene.as_deref(), &args.edits, args.read)?;
     output::check_not_input(&out, &scene.files_read)?;
     let options = RenderOptions {
         width: args.size.width,
@@ -242,7 +246,7 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
         );
         return Err(Failure::Other(output::UsageError(message).into()));
     }
-    let scene = load_scene(args.scene.as_deref(), &args.edits)?;
+    let scene = load_scene(args.scene.as_deref(), &args.edits, args.read)?;
     let options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
@@ -261,7 +265,7 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
 }
 
 fn bench(args: BenchArgs) -> Result<(), Failure> {
-    let scene = read_scene(Some(&args.scene)).map_err(Failure::Scene)?;
+    let scene = read_scene(Some(&args.scene), false).map_err(Failure::Scene)?;
     let threads = args.threads.count();
     let options = RenderOptions {
         width: args.size.width,

@@ -43,7 +43,7 @@ use anyhow::{anyhow, Context, Result};
 use clap::Args;
 use tiler_render::{Picture, RenderOptions, Renderer};
 
-use crate::args::{parse_size, Size, ThreadArgs};
+use crate::args::{parse_size, ReadArgs, Size, ThreadArgs};
 use crate::font;
 use crate::output;
 
@@ -66,6 +66,8 @@ pub struct CompareArgs {
     pub size: Size,
     #[command(flatten)]
     pub threads: ThreadArgs,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// One `--vary`: a statement (or macro) name and its values as written.
@@ -452,7 +454,7 @@ fn explain_failure(
 ) -> anyhow::Error {
     if let Err(base) = read(src) {
         return anyhow::Error::new(crate::scene_input::SceneError {
-            message: base.render().trim_end().to_string(),
+            message: crate::scene_input::shown(&base),
             usage: false,
         });
     }
@@ -478,7 +480,10 @@ fn explain_failure(
 pub fn run(args: CompareArgs) -> Result<()> {
     let format =
         output::check_output(&args.output, std::slice::from_ref(&args.scene), args.format)?;
-    let limits = crate::session::limits();
+    let options = tiler_sdl::ReadOptions {
+        limits: crate::session::limits(),
+        lenient: args.read.lenient,
+    };
     let source = crate::scene_input::read_source(&args.scene)?;
     let src = String::from_utf8_lossy(&source.bytes).into_owned();
     let (base, name) = (source.base, source.name);
@@ -488,29 +493,38 @@ pub fn run(args: CompareArgs) -> Result<()> {
     let (_, cols, cells) = cells(&src, &args.vary)?;
     let lines = caption_lines(cells.iter().map(|c| c.caption.as_str()), args.size.width);
     grid_size(cells.len(), cols, args.size.width, args.size.height, lines)?;
-    let threads = args.threads.count();
-    let options = RenderOptions {
+    let render_options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
-        threads,
+        threads: args.threads.count(),
     };
     let read = |text: &str| {
-        tiler_sdl::parse_bytes_with(text.as_bytes(), &name, &base, &limits)
+        tiler_sdl::read_bytes(text.as_bytes(), &name, &base, &options)
             .map(|_| ())
             .map_err(Box::new)
     };
     let start = std::time::Instant::now();
     let mut pictures = Vec::with_capacity(cells.len());
+    // Each cell reads its own text: a warning is printed the first time.
+    let mut warned = std::collections::HashSet::new();
     for (k, cell) in cells.into_iter().enumerate() {
-        let scene = match tiler_sdl::parse_bytes_with(cell.text.as_bytes(), &name, &base, &limits) {
-            Ok(scene) => scene,
+        let scene = match tiler_sdl::read_bytes(cell.text.as_bytes(), &name, &base, &options) {
+            Ok(read) => {
+                let new: Vec<_> = read
+                    .warnings
+                    .into_iter()
+                    .filter(|w| warned.insert(w.clone()))
+                    .collect();
+                crate::scene_input::print_warnings(&new);
+                read.scene
+            }
             Err(err) => {
                 let values = cell_values(&args.vary, k);
                 return Err(explain_failure(&src, &read, &args.vary, &values, &err));
             }
         };
         output::check_not_input(&args.output, &scene.files_read)?;
-        let renderer = Renderer::new(&scene, options)?;
+        let renderer = Renderer::new(&scene, render_options)?;
         let picture = renderer
             .render(&renderer.scene_camera())
             .with_context(|| format!("cannot render {}", cell.caption))?;

@@ -139,19 +139,27 @@ pub fn read_source(path: &Path) -> Result<Source, SceneError> {
 
 /// Reads the scene at `path` (`-`: standard input; `None`: the text
 /// `builtin.0`, named `builtin.1`) with `extras` appended, within the run's
-/// budgets.
+/// budgets, leniently when `lenient` (`--lenient`); its warnings are
+/// printed on standard error, each with its place (a warning in an added
+/// statement named by its option).
 pub fn read(
     path: Option<&Path>,
     builtin: (&str, &str),
     extras: &[Extra],
+    lenient: bool,
 ) -> Result<Scene, SceneError> {
-    let limits = crate::session::limits();
+    let options = tiler_sdl::ReadOptions {
+        limits: crate::session::limits(),
+        lenient,
+    };
     let source = match path {
         Some(p) if extras.is_empty() && !is_stdin(p) => {
-            return tiler_sdl::load_file_with(p, &limits).map_err(|e| SceneError {
-                message: e.render().trim_end().to_string(),
+            let read = tiler_sdl::read_file(p, &options).map_err(|e| SceneError {
+                message: shown(&e),
                 usage: false,
-            });
+            })?;
+            print_warnings(&read.warnings);
+            return Ok(read.scene);
         }
         Some(p) => read_source(p)?,
         None => Source {
@@ -161,13 +169,46 @@ pub fn read(
         },
     };
     let (text, first_line) = with_extras(source.bytes, extras);
-    tiler_sdl::parse_bytes_with(&text, &source.name, &source.base, &limits).map_err(|mut err| {
-        let usage = blame_extra(&mut err, &source.name, first_line, extras);
-        SceneError {
-            message: err.render().trim_end().to_string(),
-            usage,
+    let read =
+        tiler_sdl::read_bytes(&text, &source.name, &source.base, &options).map_err(|mut err| {
+            let usage = blame_extra(&mut err, &source.name, first_line, extras);
+            SceneError {
+                message: shown(&err),
+                usage,
+            }
+        })?;
+    let mut warnings = read.warnings;
+    for w in &mut warnings {
+        if let Some(extra) = extra_at(&w.file, w.line, &source.name, first_line, extras) {
+            w.file = extra.option.to_string();
+            w.line = 1;
         }
-    })
+    }
+    print_warnings(&warnings);
+    Ok(read.scene)
+}
+
+/// What a scene error shows: the reader's text (source line, caret,
+/// notes), and for a fault Hill's reader skips, the hint that
+/// `--lenient` draws the rest.
+pub fn shown(err: &SdlError) -> String {
+    let mut text = err.render().trim_end().to_string();
+    if err.skippable {
+        text.push_str(LENIENT_HINT);
+    }
+    text
+}
+
+/// The last line of an error that `--lenient` would skip.
+pub const LENIENT_HINT: &str =
+    "\nhelp: with --lenient, tiler skips this (as Hill's reader does) and draws the rest";
+
+/// Prints warnings on standard error, one a line (they are not success
+/// output: `--quiet` keeps them).
+pub fn print_warnings(warnings: &[tiler_sdl::Warning]) {
+    for w in warnings {
+        eprintln!("{w}");
+    }
 }
 
 /// The scene's bytes with each extra statement on a line of its own after
@@ -184,17 +225,27 @@ pub fn with_extras(mut bytes: Vec<u8>, extras: &[Extra]) -> (Vec<u8>, u32) {
     (bytes, lines + 2)
 }
 
+/// The added statement at `line` of `file`, when that is one of the lines
+/// [`with_extras`] added after the scene `name`.
+fn extra_at<'a>(
+    file: &str,
+    line: u32,
+    name: &str,
+    first_line: u32,
+    extras: &'a [Extra],
+) -> Option<&'a Extra> {
+    if file != name || line < first_line || extras.is_empty() {
+        return None;
+    }
+    let k = ((line - first_line) as usize).min(extras.len() - 1);
+    Some(&extras[k])
+}
+
 /// When `err` (or one of its notes) lies in the added lines, names the
 /// option instead: `--set:1:COL` with the option's text as the source line.
 /// True when the error itself was in an option.
 pub fn blame_extra(err: &mut SdlError, name: &str, first_line: u32, extras: &[Extra]) -> bool {
-    let which = |file: &str, line: u32| -> Option<&Extra> {
-        if file != name || line < first_line || extras.is_empty() {
-            return None;
-        }
-        let k = ((line - first_line) as usize).min(extras.len() - 1);
-        Some(&extras[k])
-    };
+    let which = |file: &str, line: u32| extra_at(file, line, name, first_line, extras);
     for note in &mut err.notes {
         if let Some(extra) = which(&note.file, note.line) {
             note.file = extra.option.to_string();
@@ -218,9 +269,13 @@ pub fn blame_extra(err: &mut SdlError, name: &str, first_line: u32, extras: &[Ex
 /// Reads a scene file (`-`: standard input), or the built-in teapot for
 /// `None`, with the statements `extras` adds; an error comes back as the
 /// user sees it (rustc-style, with the source line and caret). Every
-/// command reads its scene through this.
-pub fn read_scene_with(path: Option<&Path>, extras: &[Extra]) -> Result<Scene, SceneError> {
-    let read = read(path, (DEFAULT_SCENE, "<built-in teapot>"), extras);
+/// command reads its scene through this, leniently when `lenient`.
+pub fn read_scene_with(
+    path: Option<&Path>,
+    extras: &[Extra],
+    lenient: bool,
+) -> Result<Scene, SceneError> {
+    let read = read(path, (DEFAULT_SCENE, "<built-in teapot>"), extras, lenient);
     read.map(|mut scene| {
         if path.is_none() {
             scene.name = DEFAULT_SCENE_NAME.into();
@@ -230,8 +285,8 @@ pub fn read_scene_with(path: Option<&Path>, extras: &[Extra]) -> Result<Scene, S
 }
 
 /// [`read_scene_with`] without added statements.
-pub fn read_scene(path: Option<&Path>) -> Result<Scene, SceneError> {
-    read_scene_with(path, &[])
+pub fn read_scene(path: Option<&Path>, lenient: bool) -> Result<Scene, SceneError> {
+    read_scene_with(path, &[], lenient)
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@ use tiler_render::{Picture, RenderOptions, Renderer};
 use tiler_scene::camera_path::{automatic_depth_range, fit_depth_range, key_line, KeyFrame};
 use tiler_scene::{Camera, DVec3, Scene};
 
-use crate::args::{parse_size, Size, ThreadArgs};
+use crate::args::{parse_size, ReadArgs, Size, ThreadArgs};
 use crate::keys::{self, Action, Move};
 use crate::output;
 
@@ -39,6 +39,8 @@ pub struct ViewArgs {
     pub size: Size,
     #[command(flatten)]
     pub threads: ThreadArgs,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 self_cell::self_cell!(
@@ -53,6 +55,8 @@ self_cell::self_cell!(
 /// The program of `tiler view` without its window.
 pub struct Viewer {
     scene_file: Option<PathBuf>,
+    /// `--lenient`: the scene (and every reload) read as Hill's reader does.
+    lenient: bool,
     /// Names snapshots (`NAME-001.png`) and the path file (`NAME.path`).
     name: String,
     /// `None` only when preparing the scene failed even at the old size.
@@ -76,8 +80,8 @@ pub struct Viewer {
     folder: PathBuf,
 }
 
-fn load(path: Option<&Path>) -> Result<Scene, String> {
-    crate::scene_input::read_scene(path).map_err(|e| e.message)
+fn load(path: Option<&Path>, lenient: bool) -> Result<Scene, String> {
+    crate::scene_input::read_scene(path, lenient).map_err(|e| e.message)
 }
 
 fn prepare(scene: Scene, options: RenderOptions) -> Result<Prepared, String> {
@@ -101,12 +105,13 @@ impl Viewer {
     /// Loads the scene; snapshots and the path file go to `folder`.
     pub fn new(
         scene_file: Option<PathBuf>,
+        lenient: bool,
         options: RenderOptions,
         folder: PathBuf,
     ) -> Result<Viewer> {
         let mtime = modified(scene_file.as_deref());
-        let scene =
-            crate::scene_input::read_scene(scene_file.as_deref()).map_err(anyhow::Error::new)?;
+        let scene = crate::scene_input::read_scene(scene_file.as_deref(), lenient)
+            .map_err(anyhow::Error::new)?;
         let name = scene_file
             .as_deref()
             .and_then(Path::file_stem)
@@ -121,6 +126,7 @@ impl Viewer {
         let depth_sphere = automatic_depth_range(prepared.borrow_owner());
         Ok(Viewer {
             scene_file,
+            lenient,
             name,
             prepared: Some(prepared),
             options,
@@ -260,7 +266,7 @@ impl Viewer {
             return None;
         }
         self.mtime = now;
-        let result = load(Some(&file)).and_then(|s| prepare(s, self.options));
+        let result = load(Some(&file), self.lenient).and_then(|s| prepare(s, self.options));
         Some(match result {
             Ok(p) => {
                 self.depth_sphere = automatic_depth_range(p.borrow_owner());
@@ -653,7 +659,7 @@ mod shell {
         if let Some(why) = super::missing_display(display.as_deref(), wayland.as_deref()) {
             return Err(anyhow!(why));
         }
-        let viewer = Viewer::new(args.scene, options, folder)?;
+        let viewer = Viewer::new(args.scene, args.read.lenient, options, folder)?;
         // winit's own message names its source file: say it in one line.
         let event_loop = EventLoop::new().map_err(|_| {
             anyhow!(
@@ -707,7 +713,7 @@ mod tests {
             height: 24,
             threads: 1,
         };
-        Viewer::new(Some(file), options, dir.to_path_buf()).unwrap()
+        Viewer::new(Some(file), false, options, dir.to_path_buf()).unwrap()
     }
 
     #[test]
@@ -745,7 +751,7 @@ mod tests {
             height: 24,
             threads: 1,
         };
-        let mut v = Viewer::new(Some(file), options, dir.clone()).unwrap();
+        let mut v = Viewer::new(Some(file), false, options, dir.clone()).unwrap();
         let near = |v: &Viewer| match v.camera().projection {
             tiler_scene::Projection::Perspective { near, .. } => near,
             _ => panic!("perspective expected"),

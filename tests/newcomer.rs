@@ -118,7 +118,7 @@ fn a_picture_to_standard_output_in_either_format() {
         "/dev/stdout is left as it was"
     );
     // compare writes to standard output too.
-    std::fs::write(dir.join("s.sdl"), "sphere\n").unwrap();
+    std::fs::write(dir.join("s.sdl"), "light 4 4 4 1 1 1\nsphere\n").unwrap();
     let out = tiler(
         &dir,
         &[
@@ -140,7 +140,7 @@ fn a_picture_to_standard_output_in_either_format() {
 #[test]
 fn every_command_says_what_it_wrote_once() {
     let dir = common::scratch("newcomer", "lines");
-    std::fs::write(dir.join("s.sdl"), "sphere\n").unwrap();
+    std::fs::write(dir.join("s.sdl"), "light 4 4 4 1 1 1\nsphere\n").unwrap();
     let runs: [&[&str]; 3] = [
         &["render", "s.sdl", "--size", "16x8", "-o", "sub/dir/r.png"],
         &[

@@ -12,6 +12,16 @@
 //! `mesh3vn`, `polymesh` and `picture` for the files it names. Meshes get
 //! their computed normals only after the whole file is read, because
 //! `shading` is scene-wide (last wins) and flat shading changes them.
+//!
+//! Read **leniently** ([`ReadOptions::lenient`]), the reader skips what
+//! Hill's own reader skips — a mesh or picture file that cannot be opened
+//! (the shape is drawn without it), a word that is no statement (skipped to
+//! the next statement keyword), a statement cut off by the end of the file,
+//! a boolean it cannot draw — and says so in one [`Warning`] each, with the
+//! place; Hill's ray-tracer fields are then mentioned once. Read strictly,
+//! each of those is the error, marked [`SdlError::skippable`]. In both
+//! modes a scene without a light source gets a warning: it is black but
+//! for emission and the global ambient.
 
 mod build;
 pub mod lex;
@@ -57,6 +67,50 @@ pub struct SdlError {
     pub width: u32,
     /// Innermost `use` first, then outward; or the first definition of a name.
     pub notes: Vec<Note>,
+    /// Whether a lenient read skips this fault (with a [`Warning`]) and
+    /// draws the rest, as Hill's reader does.
+    pub skippable: bool,
+}
+
+/// Something a read has to say about the scene without failing: what a
+/// lenient read skipped, with its place, or a scene without light.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Warning {
+    pub file: String,
+    /// 1-based; 0 when the warning is about the whole file.
+    pub line: u32,
+    pub column: u32,
+    pub message: String,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.line == 0 {
+            write!(f, "{}: warning: {}", self.file, self.message)
+        } else {
+            write!(
+                f,
+                "{}:{}:{}: warning: {}",
+                self.file, self.line, self.column, self.message
+            )
+        }
+    }
+}
+
+/// How a scene is read: within which budgets, and whether leniently.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ReadOptions {
+    pub limits: Limits,
+    /// Skip what Hill's reader skips, with a warning each, instead of
+    /// failing (the crate's doc says what).
+    pub lenient: bool,
+}
+
+/// A scene read, and its warnings in file order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loaded {
+    pub scene: Scene,
+    pub warnings: Vec<Warning>,
 }
 
 impl SdlError {
@@ -74,6 +128,7 @@ impl SdlError {
             source_line: None,
             width: 1,
             notes: Vec::new(),
+            skippable: false,
         }
     }
 
@@ -168,7 +223,19 @@ pub fn load_file(path: &Path) -> Result<Scene, SdlError> {
 /// device (read up to the budget of file bytes), not a directory.
 #[allow(clippy::result_large_err)]
 pub fn load_file_with(path: &Path, limits: &Limits) -> Result<Scene, SdlError> {
+    let options = ReadOptions {
+        limits: *limits,
+        lenient: false,
+    };
+    read_file(path, &options).map(|read| read.scene)
+}
+
+/// Reads a scene file as [`load_file`] does, with `options`, and gives
+/// its warnings too.
+#[allow(clippy::result_large_err)]
+pub fn read_file(path: &Path, options: &ReadOptions) -> Result<Loaded, SdlError> {
     let name = path.display().to_string();
+    let limits = &options.limits;
     let bytes = limits::read_bounded(path, limits.file_bytes, false).map_err(|why| {
         let mut err = SdlError::new(&name, 0, 0, format!("cannot open scene file: {why}"));
         err.expected = "a readable scene file".into();
@@ -180,7 +247,7 @@ pub fn load_file_with(path: &Path, limits: &Limits) -> Result<Scene, SdlError> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    build::read_scene(&bytes, &name, &stem, base, limits).map_err(|e| *e)
+    build::read_scene(&bytes, &name, &stem, base, options).map_err(|e| *e)
 }
 
 /// Reads the contents of a mesh file as `mesh FILE` does — OBJ when `obj`,
@@ -225,11 +292,27 @@ pub fn parse_bytes_with(
     base_dir: &Path,
     limits: &Limits,
 ) -> Result<Scene, SdlError> {
+    let options = ReadOptions {
+        limits: *limits,
+        lenient: false,
+    };
+    read_bytes(source, name, base_dir, &options).map(|read| read.scene)
+}
+
+/// Reads a scene from bytes as [`parse_bytes`] does, with `options`, and
+/// gives its warnings too.
+#[allow(clippy::result_large_err)]
+pub fn read_bytes(
+    source: &[u8],
+    name: &str,
+    base_dir: &Path,
+    options: &ReadOptions,
+) -> Result<Loaded, SdlError> {
     let stem = Path::new(name)
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| name.to_string());
-    build::read_scene(source, name, &stem, base_dir, limits).map_err(|e| *e)
+    build::read_scene(source, name, &stem, base_dir, options).map_err(|e| *e)
 }
 
 #[cfg(test)]

@@ -22,8 +22,14 @@
 //! hands each statement to its group's file, one per section of
 //! scene-format.md: `camera`, `settings`, `lights`, `materials`,
 //! `transforms`, `shapes`, `macros` (def and use), `textures`, `shadows`.
+//!
+//! Read leniently, [`Reader::run`] turns a skippable error (an unknown
+//! word, a statement cut off by the end of the file or definition, a
+//! boolean it cannot draw) into a warning and goes on at the next statement
+//! keyword; a missing mesh or picture file is handled where it is read (the
+//! shape is drawn without it); `lenient.rs` holds the warnings.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -35,9 +41,10 @@ use crate::lex::{parse_number, source_line, tokenize_at_most, Token};
 use crate::limits::{describe_io_error, describe_kind, Limits};
 use crate::polymesh::PolyMesh;
 use crate::statements::{self, Arg, ArgRange, MacroOp, Op, Statement};
-use crate::{Note, SdlError};
+use crate::{Note, ReadOptions, SdlError, Warning};
 
 mod camera;
+mod lenient;
 mod lights;
 mod macros;
 mod materials;
@@ -134,6 +141,17 @@ struct Reader<'a> {
     scene: Scene,
     /// Shapes whose mesh is finished at the end: (shape index, file contents).
     unfinished: Vec<(usize, Arc<PolyMesh>)>,
+    /// Skip what Hill's reader skips, with a warning (`lenient.rs`).
+    lenient: bool,
+    warnings: Vec<Warning>,
+    /// The warnings given so far: one a place (a macro used many times
+    /// warns once).
+    warned: HashSet<Warning>,
+    /// Whether the ray-tracer fields were mentioned (once, when lenient).
+    ray_tracer_mentioned: bool,
+    /// `makePixmap` slots whose picture a lenient read could not open:
+    /// `texture N` of one draws untextured without a second warning.
+    missing_pixmaps: HashSet<i64>,
 }
 
 /// Reads a whole scene.
@@ -142,8 +160,9 @@ pub fn read_scene(
     file: &str,
     stem: &str,
     base_dir: &Path,
-    limits: &Limits,
-) -> Result<Scene> {
+    options: &ReadOptions,
+) -> Result<crate::Loaded> {
+    let limits = &options.limits;
     let toks = tokenize_at_most(src, limits.tokens);
     let end = toks.len();
     let mut r = Reader {
@@ -184,6 +203,11 @@ pub fn read_scene(
             ..Scene::default()
         },
         unfinished: Vec::new(),
+        lenient: options.lenient,
+        warnings: Vec::new(),
+        warned: HashSet::new(),
+        ray_tracer_mentioned: false,
+        missing_pixmaps: HashSet::new(),
     };
     if end as u64 > limits.tokens {
         return Err(r.error(
@@ -208,7 +232,17 @@ pub fn read_scene(
         ));
     }
     r.finish_meshes();
-    Ok(r.scene)
+    r.warn_if_unlit();
+    Ok(crate::Loaded {
+        scene: r.scene,
+        warnings: r.warnings,
+    })
+}
+
+/// `e`, marked as a fault a lenient read skips.
+fn skippable(mut e: Box<SdlError>) -> Box<SdlError> {
+    e.skippable = true;
+    e
 }
 
 fn v3(f: &[f64]) -> Vec3 {
@@ -318,12 +352,12 @@ impl Reader<'_> {
                 "end of the definition"
             };
             let kw = self.kw(stmt).to_string();
-            return Err(self.error(
+            return Err(skippable(self.error(
                 stmt,
                 format!("'{kw}': missing {what} at {place}"),
                 what,
                 place,
-            ));
+            )));
         }
         self.pos += 1;
         Ok(self.pos - 1)
@@ -421,14 +455,29 @@ impl Reader<'_> {
                     "one more statement",
                 ));
             }
-            let statement = self.statement(t)?;
-            let args = self.read_args(t, statement)?;
-            self.execute(statement, args)?;
+            let statement = match self.statement(t) {
+                Ok(statement) => statement,
+                Err(e) => {
+                    self.skip_or_fail(t, e)?;
+                    continue;
+                }
+            };
+            if self.lenient {
+                self.mention_ray_tracer(t, statement);
+            }
+            let done = self
+                .read_args(t, statement)
+                .and_then(|args| self.execute(statement, args));
+            if let Err(e) = done {
+                self.skip_or_fail(t, e)?;
+            }
         }
         (self.pos, self.end) = saved;
         Ok(())
     }
 
+    /// The statement keyword at `t`, or a skippable error (Hill's reader
+    /// skips a word that is no statement).
     fn statement(&self, t: usize) -> Result<&'static Statement> {
         let text = &self.toks[t].text;
         if let Some(s) = statements::lookup(text) {
@@ -436,26 +485,26 @@ impl Reader<'_> {
         }
         let expected = "a statement keyword";
         if parse_number(text).is_some() {
-            return Err(self.bad(
+            return Err(skippable(self.bad(
                 t,
                 format!(
                     "expected a statement keyword, got the number '{text}' (too many arguments?)"
                 ),
                 expected,
-            ));
+            )));
         }
         if text == "{" || text == "}" {
-            return Err(self.bad(
+            return Err(skippable(self.bad(
                 t,
                 format!("unexpected '{text}' (braces belong to 'def NAME {{ ... }}')"),
                 expected,
-            ));
+            )));
         }
         let message = match statements::nearest_statement(text) {
             Some(s) => format!("unknown statement '{text}' (did you mean '{s}'?)"),
             None => format!("unknown statement '{text}'"),
         };
-        Err(self.bad(t, message, expected))
+        Err(skippable(self.bad(t, message, expected)))
     }
 
     fn read_args(&mut self, stmt: usize, st: &Statement) -> Result<Args> {
@@ -576,11 +625,11 @@ impl Reader<'_> {
     fn resolve(&self, tok: usize, kind: &str) -> Result<PathBuf> {
         let name = &self.toks[tok].text;
         resolve(self.base_dir, name).map_err(|why| {
-            self.bad(
+            skippable(self.bad(
                 tok,
                 format!("cannot open {kind} '{name}': {why}"),
                 format!("an existing {kind}"),
-            )
+            ))
         })
     }
 }

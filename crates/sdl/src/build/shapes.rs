@@ -32,14 +32,14 @@ impl Reader<'_> {
             }
             ShapeOp::Intersection | ShapeOp::Difference => {
                 let kw = self.kw(a.stmt).to_string();
-                Err(self.bad(
+                Err(super::skippable(self.bad(
                     a.stmt,
                     format!(
                         "'{kw}' (constructive solid geometry) is not supported yet: only 'union' \
                          is drawn, as both objects"
                     ),
                     "a supported statement",
-                ))
+                )))
             }
         }
     }
@@ -75,7 +75,11 @@ impl Reader<'_> {
 
     fn mesh(&mut self, a: &Args) -> Result<()> {
         let tok = a.tok[0];
-        let path = self.resolve(tok, "mesh file")?;
+        let found = self.resolve(tok, "mesh file");
+        let Some(path) = self.skip_file(found, "the shape is drawn without it")? else {
+            let name = format!("mesh {} (not found)", self.toks[tok].text);
+            return self.add_shape(a.stmt, name, Arc::new(Mesh::default()), false, None);
+        };
         let poly = match self.polys.get(&path) {
             Some(p) => p.clone(),
             None => {

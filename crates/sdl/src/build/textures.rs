@@ -17,8 +17,18 @@ impl Reader<'_> {
         let t = &mut self.texturing;
         match op {
             TextureOp::MakePixmap => {
-                let image = self.picture(a.tok[1])?;
-                self.pixmaps.insert(a.f[0] as i64, image);
+                let slot = a.f[0] as i64;
+                let found = self.picture(a.tok[1]);
+                match self.skip_file(found, "the slot stays empty (its shapes untextured)")? {
+                    Some(image) => {
+                        self.pixmaps.insert(slot, image);
+                        self.missing_pixmaps.remove(&slot);
+                    }
+                    None => {
+                        self.pixmaps.remove(&slot);
+                        self.missing_pixmaps.insert(slot);
+                    }
+                }
             }
             TextureOp::Select => self.texture(a.stmt)?,
             TextureOp::Parameters => {
@@ -39,7 +49,8 @@ impl Reader<'_> {
                 self.texturing.env_map = if self.toks[a.tok[0]].text == "none" {
                     None
                 } else {
-                    Some(self.picture(a.tok[0])?)
+                    let found = self.picture(a.tok[0]);
+                    self.skip_file(found, "no environment map")?
                 };
             }
             TextureOp::BumpMap => {
@@ -47,9 +58,10 @@ impl Reader<'_> {
                 self.texturing.bump_map = if self.toks[t].text == "none" {
                     None
                 } else {
-                    let image = self.picture(t)?;
+                    let found = self.picture(t);
+                    let image = self.skip_file(found, "no bump map")?;
                     let strength = self.want_number(a.stmt, "FILE strength", 2)?.0 as f32;
-                    Some(BumpMap { image, strength })
+                    image.map(|image| BumpMap { image, strength })
                 };
             }
         }
@@ -77,15 +89,19 @@ impl Reader<'_> {
                 -4 => TexSel::Source(TextureSource::Procedural(ProceduralKind::Marble)),
                 slot if slot > 0 => match self.pixmaps.get(&slot) {
                     Some(im) => TexSel::Source(TextureSource::Image(im.clone())),
+                    // its picture was not found: said at its makePixmap
+                    None if self.missing_pixmaps.contains(&slot) => TexSel::None,
                     None => {
-                        return Err(self.bad(
+                        let e = super::skippable(self.bad(
                             k,
                             format!(
                                 "texture {slot}: slot {slot} holds no picture (load one with \
                                  'makePixmap {slot} FILE')"
                             ),
                             "a slot filled by makePixmap",
-                        ))
+                        ));
+                        self.skip_file::<()>(Err(e), "the shapes after it are untextured")?;
+                        TexSel::None
                     }
                 },
                 _ => {
@@ -105,7 +121,11 @@ impl Reader<'_> {
             Some(TextureForm::None) => self.texture = TexSel::None,
             Some(TextureForm::Image) => {
                 let f = self.next_tok(stmt, "a file name (texture image FILE)")?;
-                self.texture = TexSel::Source(TextureSource::Image(self.picture(f)?));
+                let found = self.picture(f);
+                self.texture = match self.skip_file(found, "the shapes after it are untextured")? {
+                    Some(image) => TexSel::Source(TextureSource::Image(image)),
+                    None => TexSel::None,
+                };
             }
             Some(TextureForm::Checker) => {
                 let usage = "checker N r1 g1 b1 r2 g2 b2";
