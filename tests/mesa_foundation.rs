@@ -37,6 +37,23 @@ fn foundation_matches_mesa() {
     });
 }
 
+/// A zero scale factor (`scale 1 0 1`, legal as `glScalef(1, 0, 1)`): the
+/// flattened shapes, lit with the normals Mesa takes for a singular
+/// modelview (the identity normal matrix), at the foundation's bars.
+/// `tests/scenes/singular/`, references by `scripts/make-singular-refs.sh`
+/// (glref itself refuses a zero factor; the script builds a copy without
+/// that check).
+#[test]
+fn singular_modelview_matches_mesa() {
+    assert_eq!(common::manifest("singular").len(), 2);
+    common::check_set_against_mesa("singular", |_| {
+        Some(common::Bar {
+            min_psnr_db: MIN_PSNR_DB,
+            max_frac_gt8: MAX_FRAC_GT8,
+        })
+    });
+}
+
 /// Every foundation scene has its reference picture, of the manifest's size.
 #[test]
 fn every_scene_has_a_reference() {

@@ -42,10 +42,15 @@ pub struct VertexLighting<'a> {
 }
 
 /// The normal matrix: the inverse transpose of the modelview's upper 3×3.
+/// A singular modelview (`scale 1 0 1`, legal as `glScalef(1, 0, 1)`) has
+/// no inverse: Mesa then takes the identity (`matrix_invert` in
+/// `main/m_matrix.c`, singular when det² < 1e-25), so the object's normals
+/// are used as eye normals, and so they are here (a glref fixture checks).
 pub fn normal_matrix(eye_from_object: Mat4) -> Mat3 {
     let m = Mat3::from_mat4(eye_from_object);
-    if m.determinant() == 0.0 {
-        return Mat3::ZERO;
+    let det = m.determinant();
+    if det * det < 1e-25 {
+        return Mat3::IDENTITY;
     }
     m.inverse().transpose()
 }

@@ -98,7 +98,6 @@ const CASES: &[(&str, u32, u32, &str)] = &[
     ("taperedCylinder -1", 1, 17, "must be >= 0"),
     ("parameters 65", 1, 12, "an integer in [0, 64]"),
     ("parameters 2 1", 1, 1, "missing a number (argument 3 of 'parameters k p1 ... pk')"),
-    ("scale 1 0 1", 1, 9, "zero factor"),
     ("rotate 30 0 0 0", 1, 11, "the axis is the zero vector"),
     // lights
     ("directionalLight 1 1 1 1 1 1 spot 0 0 -1 30 2", 1, 30, "the most recent light is a directionalLight"),

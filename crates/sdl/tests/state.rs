@@ -40,6 +40,19 @@ fn transformations_post_multiply_like_gl() {
 }
 
 #[test]
+fn a_zero_scale_factor_flattens_as_gl_scale_does() {
+    // glScalef(1, 0, 1) is legal OpenGL: the shape is flattened onto y = 0
+    let s = read("translate 0 2 0 scale 1 0 1 sphere");
+    let m = s.shapes[0].world_from_object;
+    assert!(close(
+        m * Vec4::new(0.5, 0.7, -0.3, 1.0),
+        Vec4::new(0.5, 2.0, -0.3, 1.0)
+    ));
+    assert_eq!(m.determinant(), 0.0);
+    assert_eq!(read("scale 0 0 0 cube").shapes.len(), 1);
+}
+
+#[test]
 fn push_pop_save_only_the_ct_and_identity_affine_resets_the_top() {
     let s = read(
         "push translate 1 2 3 diffuse 1 0 0 cube pop sphere translate 5 0 0 identityAffine cone",

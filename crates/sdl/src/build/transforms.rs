@@ -1,5 +1,8 @@
 //! The CT and its stack: `translate`, `rotate`, `scale` post-multiply the CT
 //! (as `glTranslate/glRotate/glScale`); `push` and `pop` save only the CT.
+//! A zero scale factor is legal, as in OpenGL: it flattens the shapes after
+//! it (their normals then follow OpenGL's rule for a singular modelview,
+//! which the renderer applies).
 
 use glam::{DMat4, DVec3};
 
@@ -22,16 +25,8 @@ impl Reader<'_> {
                 }
                 self.ct *= DMat4::from_axis_angle(axis.normalize(), f[0].to_radians());
             }
-            TransformOp::Scale => {
-                if let Some(i) = (0..3).find(|&i| f[i] == 0.0) {
-                    return Err(self.bad(
-                        a.tok[i],
-                        "scale: a zero factor makes the transformation singular",
-                        "a nonzero factor",
-                    ));
-                }
-                self.ct *= DMat4::from_scale(d3(f));
-            }
+            // A zero factor is legal, as for glScale: the shape is flattened.
+            TransformOp::Scale => self.ct *= DMat4::from_scale(d3(f)),
             TransformOp::Push => self.stack.push(self.ct),
             TransformOp::Pop => match self.stack.pop() {
                 Some(m) => self.ct = m,
