@@ -248,3 +248,119 @@ fn bench_scene_error_exits_1() {
     assert_eq!(code(&out), 1, "{}", stderr(&out));
     assert!(stderr(&out).contains("bad.sdl:2:1"), "{}", stderr(&out));
 }
+
+/// `--lenient` (render, probe, compare, animate) draws what Hill's reader
+/// draws, with one located warning for each thing skipped; without it the
+/// first of them is the error (exit 1), ending with the hint.
+#[test]
+fn lenient_skips_what_hills_reader_skips() {
+    let dir = scratch("lenient");
+    let scene = "light 1 2 3 1 1 1\nextrude arch.dat\nmesh gone.3vn\nsphere\n";
+    fs::write(dir.join("s.sdl"), scene).unwrap();
+    let out = tiler(&dir, &["render", "s.sdl", "--size", "32x24"]);
+    assert_eq!(code(&out), 1);
+    let err = stderr(&out);
+    assert!(
+        err.starts_with("s.sdl:2:1: error: unknown statement 'extrude'"),
+        "{err}"
+    );
+    assert!(
+        err.trim_end().ends_with(
+            "help: with --lenient, tiler skips this (as Hill's reader does) and draws the rest"
+        ),
+        "{err}"
+    );
+    assert_eq!(files_in(&dir), ["s.sdl"]);
+    let expected = [
+        "s.sdl:2:1: warning: unknown statement 'extrude'; skipped with the word after it",
+        "s.sdl:3:6: warning: cannot open mesh file 'gone.3vn': no such file; the shape is drawn \
+         without it",
+    ];
+    let runs: [&[&str]; 4] = [
+        &["render", "s.sdl", "--lenient", "--size", "32x24"],
+        &[
+            "probe",
+            "s.sdl",
+            "--lenient",
+            "--size",
+            "32x24",
+            "--pixel",
+            "16,12",
+        ],
+        &[
+            "compare",
+            "s.sdl",
+            "--lenient",
+            "--size",
+            "32x24",
+            "--vary",
+            "shading=flat,phong",
+        ],
+        &[
+            "animate",
+            "s.sdl",
+            "--lenient",
+            "--size",
+            "32x24",
+            "--fps",
+            "2",
+            "--duration",
+            "1",
+            "-o",
+            "a.gif",
+        ],
+    ];
+    for args in runs {
+        let out = tiler(&dir, args);
+        let err = stderr(&out);
+        assert_eq!(code(&out), 0, "{args:?}: {err}");
+        // once each, also where compare reads the scene once a cell
+        let warnings: Vec<&str> = err.lines().filter(|l| l.contains(": warning: ")).collect();
+        assert_eq!(warnings, expected, "{args:?}");
+    }
+    assert!(files_in(&dir).contains(&"s.png".to_string()));
+    // a warning in an added statement names the option
+    let out = tiler(
+        &dir,
+        &[
+            "render",
+            "s.sdl",
+            "--lenient",
+            "--set",
+            "bogus 1",
+            "-o",
+            "t.png",
+        ],
+    );
+    assert_eq!(code(&out), 0);
+    assert!(
+        stderr(&out).contains("--set:1:1: warning: unknown statement 'bogus'"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+/// A scene with shapes and no light source renders, with a warning in both
+/// modes (printed under --quiet too): it is black but for emission and the
+/// global ambient.
+#[test]
+fn a_scene_without_light_warns() {
+    let dir = scratch("unlit");
+    fs::write(dir.join("dark.sdl"), "sphere\n").unwrap();
+    for extra in [None, Some("--lenient"), Some("--quiet")] {
+        let mut args = vec!["render", "dark.sdl", "--size", "32x24"];
+        args.extend(extra);
+        let out = tiler(&dir, &args);
+        assert_eq!(code(&out), 0);
+        let err = stderr(&out);
+        assert!(
+            err.starts_with("dark.sdl: warning: the scene has no light source"),
+            "{extra:?}: {err}"
+        );
+        assert_eq!(
+            err.lines().count(),
+            if extra == Some("--quiet") { 1 } else { 2 }
+        );
+    }
+    assert!(dir.join("dark.png").is_file());
+}

@@ -186,7 +186,12 @@ fn corpus_renders_or_fails_as_expected() {
             Expect::Fails(line, col, pieces, notes) => match tiler_sdl::load_file(&path) {
                 Ok(_) => Err(format!("{name}: read without error, expected one")),
                 Err(err) => check_error(name, &err, line, col, pieces).and_then(|()| {
-                    if notes && err.notes.is_empty() {
+                    if !err.skippable {
+                        Err(format!(
+                            "{name}: Hill's reader skips this, so --lenient should:\n{}",
+                            err.render()
+                        ))
+                    } else if notes && err.notes.is_empty() {
                         Err(format!(
                             "{name}: the error lacks the 'use' chain:\n{}",
                             err.render()
@@ -204,6 +209,104 @@ fn corpus_renders_or_fails_as_expected() {
         if let Err(msg) = outcome {
             failures.push(msg);
         }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// A warning expected: line, column, a piece of its message.
+type Expected = (u32, u32, &'static str);
+
+/// What a lenient read of each corpus file must say: one warning for each
+/// thing skipped, as `(line, column, piece of the message)` (line 0: about
+/// the whole file), in file order; `None` for a file whose warnings may also
+/// be none (the booleans, once the renderer draws them).
+fn lenient_warnings(name: &str) -> Option<(&'static [Expected], bool)> {
+    const MESH: &str = "cannot open mesh file";
+    Some(match name {
+        "bookScene.dat" => (&[(7, 1, "unknown statement 'exponent'")], false),
+        "hlscene1.dat" => (
+            &[
+                (
+                    7,
+                    1,
+                    "'maxRecursionDepth' is one of Hill's ray-tracer fields",
+                ),
+                (45, 69, MESH),
+                (46, 40, MESH),
+                (47, 37, MESH),
+                (49, 37, MESH),
+                (50, 36, MESH),
+            ],
+            false,
+        ),
+        "jared_myScene.dat" => (&[], false),
+        "room2.dat" => (
+            &[
+                (4, 14, "cannot open picture 'neat.bmp'"),
+                (5, 14, "cannot open picture 'cool.bmp'"),
+                (172, 3, "unknown statement 'taperedTube'"),
+                (176, 2, "unknown statement 'taperedTube'"),
+                (242, 3, "unknown statement 'taperedTube'"),
+            ],
+            false,
+        ),
+        "stacked_cubes.dat" => (&[(177, 2, "unknown statement 'extrude'")], false),
+        "stacked_cubes2.dat" => (&[(207, 2, "unknown statement 'extrude'")], false),
+        "testscene2.dat" => (&[(9, 1, "'texture': missing")], false),
+        "synthetic/booleans.sdl" => (&[(8, 1, "'intersection'"), (13, 1, "'difference'")], true),
+        "synthetic/tokenizer-edges.sdl" => (&[(0, 0, "no light source")], false),
+        _ => return None,
+    })
+}
+
+/// Every corpus file draws when read leniently, as Hill's reader draws
+/// them all, and each thing skipped is named in a warning at its place.
+#[test]
+fn every_corpus_file_draws_leniently() {
+    let options = tiler_sdl::ReadOptions {
+        lenient: true,
+        ..Default::default()
+    };
+    let mut failures = Vec::new();
+    for name in corpus_files() {
+        let Some((expected, may_be_none)) = lenient_warnings(&name) else {
+            failures.push(format!("{name}: not in lenient_warnings: add its warnings"));
+            continue;
+        };
+        let read = match tiler_sdl::read_file(&corpus_dir().join(&name), &options) {
+            Ok(read) => read,
+            Err(e) => {
+                failures.push(format!("{name}: {}", e.render()));
+                continue;
+            }
+        };
+        let got: Vec<(u32, u32, &str)> = read
+            .warnings
+            .iter()
+            .map(|w| (w.line, w.column, w.message.as_str()))
+            .collect();
+        let matches = got.len() == expected.len()
+            && got
+                .iter()
+                .zip(expected)
+                .all(|(g, e)| (g.0, g.1) == (e.0, e.1) && g.2.contains(e.2));
+        if !(matches || may_be_none && got.is_empty()) {
+            failures.push(format!("{name}: warnings {got:#?}, expected {expected:#?}"));
+        }
+        let file = name.rsplit('/').next().unwrap();
+        if let Some(w) = read.warnings.iter().find(|w| !w.file.ends_with(file)) {
+            failures.push(format!("{name}: a warning names {}", w.file));
+        }
+        let picture = tiler_render::render(
+            &read.scene,
+            RenderOptions {
+                width: 160,
+                height: 120,
+                threads: 2,
+            },
+        )
+        .expect("render");
+        assert_eq!(picture.rgb.len(), 160 * 120 * 3);
     }
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
