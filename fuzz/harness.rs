@@ -22,9 +22,38 @@ pub fn small_limits() -> Limits {
     }
 }
 
-/// An SDL scene's bytes; files it names are looked for in `assets`.
+/// An SDL scene's bytes; files it names are looked for in `assets`. Read
+/// strictly and leniently: a lenient read fails only where a strict one
+/// fails too, gives the same scene where the strict one reads, and its
+/// warnings have a place in the input and a short message.
 pub fn sdl(data: &[u8], assets: &Path) {
-    match tiler_sdl::parse_bytes_with(data, "fuzz.sdl", assets, &small_limits()) {
+    let options = tiler_sdl::ReadOptions {
+        limits: small_limits(),
+        lenient: true,
+    };
+    let strict = tiler_sdl::parse_bytes_with(data, "fuzz.sdl", assets, &small_limits());
+    let lines = data.iter().filter(|&&b| b == b'\n').count() as u32 + 1;
+    match tiler_sdl::read_bytes(data, "fuzz.sdl", assets, &options) {
+        Ok(read) => {
+            if let Ok(scene) = &strict {
+                assert!(*scene == read.scene, "a lenient read changed the scene");
+            }
+            for w in &read.warnings {
+                assert!(
+                    w.line <= lines,
+                    "warning at line {} of {lines}: {w}",
+                    w.line
+                );
+                assert!(
+                    w.message.len() < 64 * 1024,
+                    "{} bytes of warning",
+                    w.message.len()
+                );
+            }
+        }
+        Err(e) => assert!(strict.is_err(), "only the lenient read failed: {e}"),
+    }
+    match strict {
         Ok(scene) => {
             let triangles: usize = scene.shapes.iter().map(|s| s.mesh.triangle_count()).sum();
             assert!(triangles as u64 <= small_limits().triangles);
