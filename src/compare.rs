@@ -43,7 +43,7 @@ use anyhow::{anyhow, Context, Result};
 use clap::Args;
 use tiler_render::{Picture, RenderOptions, Renderer};
 
-use crate::cli::{parse_size, Size};
+use crate::args::{parse_size, ReadArgs, Size, ThreadArgs};
 use crate::font;
 use crate::output;
 
@@ -59,14 +59,15 @@ pub struct CompareArgs {
     #[arg(short, long, value_name = "OUT", default_value = "compare.png")]
     pub output: PathBuf,
     /// The format where OUT has no extension (-, a device): png or ppm.
-    #[arg(long, value_name = "png|ppm", value_parser = crate::cli::parse_format)]
+    #[arg(long, value_name = "png|ppm", value_parser = crate::args::parse_format)]
     pub format: Option<output::Format>,
     /// Size of each cell's picture, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", default_value = "320x240", value_parser = parse_size)]
     pub size: Size,
-    /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N", value_parser = crate::cli::parse_threads)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// One `--vary`: a statement (or macro) name and its values as written.
@@ -75,28 +76,6 @@ pub struct Vary {
     pub statement: String,
     pub values: Vec<String>,
 }
-
-/// Statements whose last occurrence wins wherever it stands (scene-format.md).
-const SCENE_WIDE: &[&str] = &[
-    "background",
-    "globalAmbient",
-    "localViewer",
-    "twoSided",
-    "shading",
-    "specularModel",
-    "drawMode",
-    "cullBackFaces",
-    "maxRecursionDepth",
-    "minReflectivity",
-    "minTransparency",
-    "camera",
-    "cameraShape",
-    "cameraOrtho",
-    "shadows",
-    "shadowBufferSize",
-    "shadowBias",
-    "shadowSoftness",
-];
 
 /// Most cells in one grid.
 const MAX_CELLS: usize = 64;
@@ -189,35 +168,20 @@ pub fn value_text(value: &str) -> String {
     }
 }
 
-/// The words of SDL text outside comments (`!` to the end of the line),
-/// with `{` and `}` as words of their own, and their byte ranges.
-fn words(src: &str) -> Vec<(usize, usize)> {
-    let mut out = Vec::new();
-    let bytes = src.as_bytes();
-    let mut i = 0;
-    while i < bytes.len() {
-        let b = bytes[i];
-        if b == b'!' {
-            while i < bytes.len() && bytes[i] != b'\n' {
-                i += 1;
-            }
-        } else if b.is_ascii_whitespace() {
-            i += 1;
-        } else if b == b'{' || b == b'}' {
-            out.push((i, i + 1));
-            i += 1;
-        } else {
-            let start = i;
-            while i < bytes.len()
-                && !bytes[i].is_ascii_whitespace()
-                && !matches!(bytes[i], b'!' | b'{' | b'}')
-            {
-                i += 1;
-            }
-            out.push((start, i));
-        }
-    }
-    out
+/// The byte ranges of the words of SDL text, as the scene reader splits
+/// them (`tiler_sdl::lex`: comments left out, `{` and `}` words of their
+/// own).
+fn words(src: &str) -> Vec<std::ops::Range<usize>> {
+    tiler_sdl::lex::tokenize(src.as_bytes())
+        .into_iter()
+        .map(|t| t.span)
+        .collect()
+}
+
+/// Whether the last occurrence of `statement` wins wherever it stands
+/// (scene-format.md; the statement table's `last_wins`).
+fn scene_wide(statement: &str) -> bool {
+    tiler_sdl::statements::lookup(statement).is_some_and(|s| s.last_wins())
 }
 
 /// The scene text with one statement (or macro, or statement argument)
@@ -225,7 +189,7 @@ fn words(src: &str) -> Vec<(usize, usize)> {
 pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
     let value = value_text(value);
     let w = words(src);
-    let word = |k: usize| &src[w[k].0..w[k].1];
+    let word = |k: usize| &src[w[k].clone()];
     // STATEMENT.ARG: that argument of every such statement.
     if let Some((keyword, arg)) = statement.split_once('.') {
         let st = tiler_sdl::statements::lookup(keyword).ok_or_else(|| {
@@ -249,7 +213,11 @@ pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
         let mut last = 0;
         let mut found = false;
         for k in (0..w.len()).filter(|&k| word(k) == keyword) {
-            if let Some(&(from, to)) = w.get(k + index) {
+            if let Some(std::ops::Range {
+                start: from,
+                end: to,
+            }) = w.get(k + index).cloned()
+            {
                 if from >= last {
                     out.push_str(&src[last..from]);
                     out.push_str(&value);
@@ -272,11 +240,11 @@ pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
             let close = (k + 3..w.len())
                 .find(|&j| word(j) == "}")
                 .ok_or_else(|| anyhow!("the macro '{statement}' has no closing '}}'"))?;
-            let (from, to) = (w[k + 2].1, w[close].0);
+            let (from, to) = (w[k + 2].end, w[close].start);
             return Ok(format!("{} {value} {}", &src[..from], &src[to..]));
         }
     }
-    if SCENE_WIDE.contains(&statement) {
+    if scene_wide(statement) {
         return Ok(format!("{src}\n{statement} {value}\n"));
     }
     if (0..w.len()).any(|k| word(k) == statement) {
@@ -456,7 +424,7 @@ pub fn check_name(src: &str, vary: &Vary) -> Result<()> {
         return Ok(());
     }
     let w = words(src);
-    let word = |k: usize| &src[w[k].0..w[k].1];
+    let word = |k: usize| &src[w[k].clone()];
     if !name.contains('.') && (1..w.len()).any(|k| word(k - 1) == "def" && word(k) == name) {
         return Ok(());
     }
@@ -486,7 +454,7 @@ fn explain_failure(
 ) -> anyhow::Error {
     if let Err(base) = read(src) {
         return anyhow::Error::new(crate::scene_input::SceneError {
-            message: base.render().trim_end().to_string(),
+            message: crate::scene_input::shown(&base),
             usage: false,
         });
     }
@@ -512,7 +480,10 @@ fn explain_failure(
 pub fn run(args: CompareArgs) -> Result<()> {
     let format =
         output::check_output(&args.output, std::slice::from_ref(&args.scene), args.format)?;
-    let limits = crate::cli::limits();
+    let options = tiler_sdl::ReadOptions {
+        limits: crate::session::limits(),
+        lenient: args.read.lenient,
+    };
     let source = crate::scene_input::read_source(&args.scene)?;
     let src = String::from_utf8_lossy(&source.bytes).into_owned();
     let (base, name) = (source.base, source.name);
@@ -522,46 +493,54 @@ pub fn run(args: CompareArgs) -> Result<()> {
     let (_, cols, cells) = cells(&src, &args.vary)?;
     let lines = caption_lines(cells.iter().map(|c| c.caption.as_str()), args.size.width);
     grid_size(cells.len(), cols, args.size.width, args.size.height, lines)?;
-    let threads = args.threads.unwrap_or_else(crate::cli::default_threads);
-    let options = RenderOptions {
+    let render_options = RenderOptions {
         width: args.size.width,
         height: args.size.height,
-        threads,
+        threads: args.threads.count(),
     };
     let read = |text: &str| {
-        tiler_sdl::parse_bytes_with(text.as_bytes(), &name, &base, &limits)
+        tiler_sdl::read_bytes(text.as_bytes(), &name, &base, &options)
             .map(|_| ())
             .map_err(Box::new)
     };
     let start = std::time::Instant::now();
     let mut pictures = Vec::with_capacity(cells.len());
+    // Each cell reads its own text: a warning is printed the first time.
+    let mut warned = std::collections::HashSet::new();
     for (k, cell) in cells.into_iter().enumerate() {
-        let scene = match tiler_sdl::parse_bytes_with(cell.text.as_bytes(), &name, &base, &limits) {
-            Ok(scene) => scene,
+        let scene = match tiler_sdl::read_bytes(cell.text.as_bytes(), &name, &base, &options) {
+            Ok(read) => {
+                let new: Vec<_> = read
+                    .warnings
+                    .into_iter()
+                    .filter(|w| warned.insert(w.clone()))
+                    .collect();
+                crate::scene_input::print_warnings(&new);
+                read.scene
+            }
             Err(err) => {
                 let values = cell_values(&args.vary, k);
                 return Err(explain_failure(&src, &read, &args.vary, &values, &err));
             }
         };
         output::check_not_input(&args.output, &scene.files_read)?;
-        let renderer = Renderer::new(&scene, options).map_err(|e| anyhow!(e))?;
+        let renderer = Renderer::new(&scene, render_options)?;
         let picture = renderer
             .render(&renderer.scene_camera())
-            .map_err(|e| anyhow!(e))
             .with_context(|| format!("cannot render {}", cell.caption))?;
         pictures.push((picture, cell.caption));
     }
     let count = pictures.len();
     let grid = grid(&pictures, cols)?;
     output::write_picture_as(&args.output, &grid, format)?;
-    crate::cli::report(&format!(
+    crate::session::report(&format!(
         "wrote {} ({count} cells of {}x{}, {}x{}, {})",
-        crate::cli::destination_text(&args.output, format),
+        crate::session::destination_text(&args.output, format),
         args.size.width,
         args.size.height,
         grid.width,
         grid.height,
-        crate::cli::duration_text(start.elapsed())
+        crate::session::duration_text(start.elapsed())
     ));
     Ok(())
 }
@@ -614,6 +593,27 @@ mod tests {
         assert!(edit_scene(s, "spot.size", "0").is_err());
         assert!(edit_scene(s, "spott.cutoff", "0").is_err());
         assert!(edit_scene(s, "attenuation.kc", "0").is_err());
+    }
+
+    #[test]
+    fn scene_wide_statements_are_the_tables() {
+        // The 18 of scene-format.md: the settings but tessellation, the
+        // camera's three, the shadows' four but shadowReceiver.
+        let wide = tiler_sdl::statements::STATEMENTS
+            .iter()
+            .filter(|s| scene_wide(s.keyword))
+            .count();
+        assert_eq!(wide, 18);
+        assert!(scene_wide("shadowSoftness") && scene_wide("cameraOrtho"));
+        assert!(!scene_wide("tessellation") && !scene_wide("shadowReceiver"));
+        assert!(!scene_wide("nosuch"));
+    }
+
+    #[test]
+    fn edits_follow_the_readers_words() {
+        // A vertical tab separates words for the reader (and so here).
+        let e = edit_scene("spot 0 0 -1\x0b45 2\n", "spot.cutoff", "9").unwrap();
+        assert_eq!(e, "spot 0 0 -1\x0b9 2\n");
     }
 
     #[test]

@@ -23,7 +23,7 @@ use tiler_render::{Picture, RenderOptions, Renderer};
 use tiler_scene::camera_path::{automatic_depth_range, fit_depth_range, key_line, KeyFrame};
 use tiler_scene::{Camera, DVec3, Scene};
 
-use crate::cli::{parse_size, Size};
+use crate::args::{parse_size, ReadArgs, Size, ThreadArgs};
 use crate::keys::{self, Action, Move};
 use crate::output;
 
@@ -37,9 +37,10 @@ pub struct ViewArgs {
     /// Window size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: Size,
-    /// Worker threads [default: the number of CPUs].
-    #[arg(long, value_name = "N", value_parser = crate::cli::parse_threads)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 self_cell::self_cell!(
@@ -54,6 +55,8 @@ self_cell::self_cell!(
 /// The program of `tiler view` without its window.
 pub struct Viewer {
     scene_file: Option<PathBuf>,
+    /// `--lenient`: the scene (and every reload) read as Hill's reader does.
+    lenient: bool,
     /// Names snapshots (`NAME-001.png`) and the path file (`NAME.path`).
     name: String,
     /// `None` only when preparing the scene failed even at the old size.
@@ -77,8 +80,8 @@ pub struct Viewer {
     folder: PathBuf,
 }
 
-fn load(path: Option<&Path>) -> Result<Scene, String> {
-    crate::cli::read_scene(path).map_err(|e| e.message)
+fn load(path: Option<&Path>, lenient: bool) -> Result<Scene, String> {
+    crate::scene_input::read_scene(path, lenient).map_err(|e| e.message)
 }
 
 fn prepare(scene: Scene, options: RenderOptions) -> Result<Prepared, String> {
@@ -102,18 +105,20 @@ impl Viewer {
     /// Loads the scene; snapshots and the path file go to `folder`.
     pub fn new(
         scene_file: Option<PathBuf>,
+        lenient: bool,
         options: RenderOptions,
         folder: PathBuf,
     ) -> Result<Viewer> {
         let mtime = modified(scene_file.as_deref());
-        let scene = crate::cli::read_scene(scene_file.as_deref()).map_err(anyhow::Error::new)?;
+        let scene = crate::scene_input::read_scene(scene_file.as_deref(), lenient)
+            .map_err(anyhow::Error::new)?;
         let name = scene_file
             .as_deref()
             .and_then(Path::file_stem)
             .map(|s| s.to_string_lossy().into_owned())
             .filter(|s| !s.is_empty())
             .map(|s| if s == "-" { "stdin".into() } else { s })
-            .unwrap_or_else(|| crate::cli::DEFAULT_SCENE_NAME.into());
+            .unwrap_or_else(|| crate::scene_input::DEFAULT_SCENE_NAME.into());
         let prepared = prepare(scene, options)
             .map_err(|e| anyhow!(e))
             .context("cannot prepare the scene")?;
@@ -121,6 +126,7 @@ impl Viewer {
         let depth_sphere = automatic_depth_range(prepared.borrow_owner());
         Ok(Viewer {
             scene_file,
+            lenient,
             name,
             prepared: Some(prepared),
             options,
@@ -260,7 +266,7 @@ impl Viewer {
             return None;
         }
         self.mtime = now;
-        let result = load(Some(&file)).and_then(|s| prepare(s, self.options));
+        let result = load(Some(&file), self.lenient).and_then(|s| prepare(s, self.options));
         Some(match result {
             Ok(p) => {
                 self.depth_sphere = automatic_depth_range(p.borrow_owner());
@@ -641,10 +647,7 @@ mod shell {
     }
 
     pub fn run(args: ViewArgs) -> Result<()> {
-        let threads = args
-            .threads
-            .filter(|&n| n > 0)
-            .unwrap_or_else(crate::cli::default_threads);
+        let threads = args.threads.count();
         let options = RenderOptions {
             width: args.size.width,
             height: args.size.height,
@@ -656,7 +659,7 @@ mod shell {
         if let Some(why) = super::missing_display(display.as_deref(), wayland.as_deref()) {
             return Err(anyhow!(why));
         }
-        let viewer = Viewer::new(args.scene, options, folder)?;
+        let viewer = Viewer::new(args.scene, args.read.lenient, options, folder)?;
         // winit's own message names its source file: say it in one line.
         let event_loop = EventLoop::new().map_err(|_| {
             anyhow!(
@@ -710,7 +713,7 @@ mod tests {
             height: 24,
             threads: 1,
         };
-        Viewer::new(Some(file), options, dir.to_path_buf()).unwrap()
+        Viewer::new(Some(file), false, options, dir.to_path_buf()).unwrap()
     }
 
     #[test]
@@ -748,7 +751,7 @@ mod tests {
             height: 24,
             threads: 1,
         };
-        let mut v = Viewer::new(Some(file), options, dir.clone()).unwrap();
+        let mut v = Viewer::new(Some(file), false, options, dir.clone()).unwrap();
         let near = |v: &Viewer| match v.camera().projection {
             tiler_scene::Projection::Perspective { near, .. } => near,
             _ => panic!("perspective expected"),
