@@ -190,16 +190,17 @@ pub struct Group {
     pub pass: u32,
 }
 
-/// `GL_LESS` on up to [`LANES`] pixels of a row: where `zs[k]` is below
-/// `depth[k]` the depth is replaced; bit k of the result says so. A whole
-/// group is tested without branches (lanes compared, selected and packed
-/// into the mask together).
+/// `GL_LESS` on up to [`LANES`] pixels of a row (`MASKED`: only those of
+/// mask `cover`):
+/// where `zs[k]` is below `depth[k]` the depth is replaced; bit k of the
+/// result says so. A whole group is tested without branches (lanes
+/// compared, selected and packed into the mask together).
 #[inline(always)]
-fn depth_test(depth: &mut [f32], zs: &[f32; LANES]) -> u32 {
+fn depth_test<const MASKED: bool>(depth: &mut [f32], zs: &[f32; LANES], cover: u32) -> u32 {
     if let Ok(d) = <&mut [f32; LANES]>::try_from(&mut *depth) {
         let mut pass = 0u32;
         for k in 0..LANES {
-            let lower = zs[k] < d[k];
+            let lower = (!MASKED || (cover >> k) & 1 != 0) && zs[k] < d[k];
             d[k] = if lower { zs[k] } else { d[k] };
             pass |= (lower as u32) << k;
         }
@@ -207,7 +208,7 @@ fn depth_test(depth: &mut [f32], zs: &[f32; LANES]) -> u32 {
     }
     let mut pass = 0u32;
     for (k, d) in depth.iter_mut().enumerate() {
-        if zs[k] < *d {
+        if (!MASKED || (cover >> k) & 1 != 0) && zs[k] < *d {
             *d = zs[k];
             pass |= 1 << k;
         }
@@ -215,11 +216,49 @@ fn depth_test(depth: &mut [f32], zs: &[f32; LANES]) -> u32 {
     pass
 }
 
+/// The lanes of `cover` (of `n` pixels from tile index `i`, pixel (px, py))
+/// depth-tested and written, the stencil written where they passed, and
+/// `group` called when some did.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn visit<const MASKED: bool, F: FnMut(&Group)>(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    (i, n, cover): (usize, usize, u32),
+    (px, py): (i32, i32),
+    fx: [f32; LANES],
+    fy: f32,
+    group: &mut F,
+) {
+    let z = tri.z;
+    let zy = z.dy * fy;
+    // Plane::at, lane by lane: a + dx·fx + dy·fy in that order.
+    let zs: [f32; LANES] = std::array::from_fn(|k| z.a + z.dx * fx[k] + zy);
+    let pass = depth_test::<MASKED>(&mut tile.depth[i..i + n], &zs, cover);
+    if pass == 0 {
+        return;
+    }
+    if !tile.ids.is_empty() {
+        for k in passing(pass) {
+            tile.ids[i + k] = tile.id;
+        }
+    }
+    group(&Group {
+        i,
+        px: px as u32,
+        py: py as u32,
+        fx,
+        fy,
+        pass,
+    });
+}
+
 /// The tiler's double loop over `tri`'s pixels in `tile` (the unit's §4.2):
 /// row by row, each row's covered span (exact, from the integer edge
 /// functions), [`LANES`] pixels at a time: depth evaluated, tested
 /// (`GL_LESS`) and written; `group` is called for each group where some
-/// pixel passed. The one walk every fill shares.
+/// pixel passed. The one walk every fill shares. A narrow triangle (at most
+/// [`LANES`] pixels wide in the tile) takes [`walk_narrow`] instead.
 #[inline(always)]
 pub fn walk_groups<F>(tile: &mut TileBuffer, tri: &RasterTri, mut group: F)
 where
@@ -232,6 +271,9 @@ where
     if x0 > x1 || y0 > y1 {
         return;
     }
+    if x1 - x0 < LANES as i32 {
+        return walk_narrow(tile, tri, (x0, y0, x1, y1), &mut group);
+    }
     let e = edges(&tri.x, &tri.y);
     let half = SUBPIXEL_ONE / 2;
     let cy0 = y0 as i64 * SUBPIXEL_ONE + half;
@@ -240,7 +282,6 @@ where
         EdgeStep::new(&e[1], cy0),
         EdgeStep::new(&e[2], cy0),
     ];
-    let z = tri.z;
     for py in y0..=y1 {
         let span = step_span(&steps, x0, x1);
         for s in &mut steps {
@@ -250,34 +291,66 @@ where
             continue;
         };
         let fy = py as f32 + 0.5 - tri.ref_y;
-        let zy = z.dy * fy;
         let row = ((py as u32 - tile.y0) * tile.width) as usize;
         let mut px = sx0;
         while px <= sx1 {
             let n = ((sx1 - px + 1) as usize).min(LANES);
             let fx: [f32; LANES] =
                 std::array::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
-            // Plane::at, lane by lane: a + dx·fx + dy·fy in that order.
-            let zs: [f32; LANES] = std::array::from_fn(|k| z.a + z.dx * fx[k] + zy);
             let i = row + (px as u32 - tile.x0) as usize;
-            let pass = depth_test(&mut tile.depth[i..i + n], &zs);
-            if pass != 0 && !tile.ids.is_empty() {
-                for k in passing(pass) {
-                    tile.ids[i + k] = tile.id;
-                }
-            }
-            if pass != 0 {
-                group(&Group {
-                    i,
-                    px: px as u32,
-                    py: py as u32,
-                    fx,
-                    fy,
-                    pass,
-                });
-            }
+            visit::<false, F>(tile, tri, (i, n, 0), (px, py), fx, fy, &mut group);
             px += n as i32;
         }
+    }
+}
+
+/// [`walk_groups`] for a triangle whose pixels in the tile, columns
+/// x0..=x1, fit in one group: each row is one group whose lanes test the
+/// three edge functions at their centers directly (E ≥ 0, the same test
+/// the spans solve), with no per-edge division to set up.
+#[inline(always)]
+fn walk_narrow<F: FnMut(&Group)>(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    (x0, y0, x1, y1): (i32, i32, i32, i32),
+    group: &mut F,
+) {
+    let e = edges(&tri.x, &tri.y);
+    let half = SUBPIXEL_ONE / 2;
+    let (cx0, cy0) = (
+        x0 as i64 * SUBPIXEL_ONE + half,
+        y0 as i64 * SUBPIXEL_ONE + half,
+    );
+    // Each edge at the row's lanes: its value at the first lane's center
+    // plus k steps of a pixel.
+    let mut at: [[i64; LANES]; 3] = std::array::from_fn(|j| {
+        let g = &e[j];
+        let first = g.at(cx0, cy0);
+        std::array::from_fn(|k| first + g.a * SUBPIXEL_ONE * k as i64)
+    });
+    let down: [i64; 3] = std::array::from_fn(|j| e[j].b * SUBPIXEL_ONE);
+    let n = (x1 - x0 + 1) as usize;
+    let lanes = (1u32 << n) - 1;
+    let fx: [f32; LANES] = std::array::from_fn(|k| (x0 + k as i32) as f32 + 0.5 - tri.ref_x);
+    for py in y0..=y1 {
+        let mut cover = 0u32;
+        for k in 0..LANES {
+            // All three are ≥ 0 exactly when their OR has no sign bit.
+            let inside = (at[0][k] | at[1][k] | at[2][k]) >= 0;
+            cover |= (inside as u32) << k;
+        }
+        for (a, d) in at.iter_mut().zip(down) {
+            for v in a.iter_mut() {
+                *v += d;
+            }
+        }
+        let cover = cover & lanes;
+        if cover == 0 {
+            continue;
+        }
+        let fy = py as f32 + 0.5 - tri.ref_y;
+        let i = ((py as u32 - tile.y0) * tile.width + (x0 as u32 - tile.x0)) as usize;
+        visit::<true, F>(tile, tri, (i, n, cover), (x0, py), fx, fy, group);
     }
 }
 
@@ -784,6 +857,64 @@ mod tests {
                 };
                 assert_eq!(got, want, "row {py} of {x:?} {y:?}");
             }
+        }
+    }
+
+    /// Every pixel center each walk visits, narrow or not, is exactly one
+    /// the three edge functions cover, in a tile away from the origin.
+    #[test]
+    fn walks_visit_exactly_the_covered_centers() {
+        let mut seed = 5u64;
+        let mut rnd = |m: i64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            ((seed >> 33) as i64) % m
+        };
+        let (tx, ty) = (64u32, 128u32);
+        for t in 0..4000 {
+            // Mostly narrow triangles (up to 12 pixels wide), some wide.
+            let w = if t % 4 == 0 { 80 * 256 } else { 12 * 256 };
+            let (ox, oy) = (60 * 256 + rnd(20 * 256), 124 * 256 + rnd(20 * 256));
+            let mut x = [ox + rnd(w), ox + rnd(w), ox + rnd(w)];
+            let mut y = [oy + rnd(40 * 256), oy + rnd(40 * 256), oy + rnd(40 * 256)];
+            let Some(e) = oriented_edges(&mut x, &mut y) else {
+                continue;
+            };
+            let bbox = [
+                (x.iter().min().unwrap() >> 8) as i32,
+                (y.iter().min().unwrap() >> 8) as i32,
+                (x.iter().max().unwrap() >> 8) as i32,
+                (y.iter().max().unwrap() >> 8) as i32,
+            ];
+            let tri = RasterTri {
+                x,
+                y,
+                bbox,
+                ref_x: 0.0,
+                ref_y: 0.0,
+                z: Plane::default(),
+                inv_w: Plane::default(),
+                planes: 0,
+                info: PrimInfo::default(),
+            };
+            let mut tile = TileBuffer::new(tx, ty, 64, 64, [0; 3]);
+            let mut got = Vec::new();
+            walk_groups(&mut tile, &tri, |g| {
+                for k in passing(g.pass) {
+                    got.push((g.px + k as u32, g.py));
+                }
+            });
+            got.sort_unstable();
+            let mut want = Vec::new();
+            for py in ty..ty + 64 {
+                for px in tx..tx + 64 {
+                    let (cx, cy) = (pixel_center(px as i64), pixel_center(py as i64));
+                    if e.iter().all(|g| g.at(cx, cy) >= 0) {
+                        want.push((px, py));
+                    }
+                }
+            }
+            want.sort_unstable();
+            assert_eq!(got, want, "{x:?} {y:?}");
         }
     }
 }
