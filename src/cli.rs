@@ -166,6 +166,8 @@ pub enum Command {
     Compare(crate::compare::CompareArgs),
     /// Take the lighting equation apart at one pixel of a rendered scene.
     Probe(ProbeArgs),
+    /// Write the scene's tessellated triangles as an OBJ in world coordinates.
+    Export(crate::export::ExportArgs),
 }
 
 #[derive(Debug, Args)]
@@ -336,6 +338,7 @@ pub fn run() -> ExitCode {
         Command::Animate(args) => crate::animate::run(args).map_err(Failure::from),
         Command::Compare(args) => crate::compare::run(args).map_err(Failure::from),
         Command::Probe(args) => probe(args),
+        Command::Export(args) => crate::export::run(args).map_err(Failure::from),
     };
     let code = |usage: bool| ExitCode::from(if usage { 2 } else { 1 });
     match result {

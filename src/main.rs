@@ -4,6 +4,7 @@
 mod animate;
 mod cli;
 mod compare;
+mod export;
 mod font;
 // Without the window feature (`--no-default-features`, a server build),
 // `tiler view` only reports that it is missing: the viewer and its keys are

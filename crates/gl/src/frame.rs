@@ -321,6 +321,7 @@ impl Gl {
             },
             lights: self.frame.lights.clone().unwrap_or_default(),
             shapes: self.frame.shapes.clone(),
+            booleans: Vec::new(),
             files_read: Vec::new(),
         }
     }

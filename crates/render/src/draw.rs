@@ -19,6 +19,7 @@ use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
 use crate::assembly::{assemble, screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
 use crate::binning::Grid;
 use crate::clip::ClipVertex;
+use crate::csg::{mirrors, resolve::tri_id, CsgTile, Leaf, SceneCsg};
 use crate::fragment::{FragmentShadow, FragmentState, Program};
 use crate::frame::StencilTile;
 use crate::framebuffer::{assemble_picture, to_unorm8, TileBuffer, TilePool};
@@ -52,6 +53,8 @@ struct Draw<'a> {
     /// A projected-shadow draw: the polygons of the receiver with this id,
     /// filled only where it is the visible surface (`frame`).
     shadow_of: Option<u32>,
+    /// A leaf of a boolean: filled where it is the boolean's surface (`csg`).
+    csg: Option<Leaf>,
 }
 
 fn layout_for(shade_model: ShadeModel) -> Layout {
@@ -173,6 +176,7 @@ fn prepare_draw<'a>(input: &DrawInput<'a>, shape: &'a Shape, memory: &mut FrameM
         wire: settings.draw_mode == DrawMode::Wire,
         stencil_id: 0,
         shadow_of: None,
+        csg: None,
     }
 }
 
@@ -192,7 +196,8 @@ impl Primitives for Draw<'_> {
     }
 
     fn facing(&self) -> Facing {
-        if self.cull_back {
+        // A boolean needs the back faces of its leaves.
+        if self.cull_back && self.csg.is_none() {
             Facing::CullBack
         } else {
             Facing::Both
@@ -265,6 +270,7 @@ impl Primitives for Draw<'_> {
 pub struct Prepared<'a> {
     pub textures: &'a SceneTextures,
     pub shadows: &'a SceneShadows,
+    pub csg: &'a SceneCsg,
     pub tiles: &'a TilePool,
     /// The frame's buffers, kept from frame to frame.
     pub memory: &'a std::sync::Mutex<FrameMemory>,
@@ -280,7 +286,10 @@ pub fn draw_frame(
     probe: Option<(u32, u32)>,
 ) -> (Vec<u8>, Option<Captured>) {
     let Prepared {
-        textures, shadows, ..
+        textures,
+        shadows,
+        csg,
+        ..
     } = *prepared;
     let frame = FrameState::new(scene, camera);
     let none = ShapeTextures::default();
@@ -306,8 +315,9 @@ pub fn draw_frame(
             lighting: &frame.lighting,
             shadows: frame_shadows.as_ref(),
         };
-        let mut d = prepare_draw(&input, s, &mut memory);
+        let mut d = prepare_draw(&input, csg.shape(i, s), &mut memory);
         d.stencil_id = shadows.receiver_ids.get(i).copied().unwrap_or(0);
+        d.csg = csg.leaf(i);
         draws.push(d);
     }
     // Projected shadows: each receiver's polygons, drawn with the receiver's
@@ -336,6 +346,10 @@ pub fn draw_frame(
         clear: [to_unorm8(bg.x), to_unorm8(bg.y), to_unorm8(bg.z)],
         tile_pool: prepared.tiles,
         size: (width, height),
+        csg: csg.any().then(|| {
+            let clip_from_world = frame.clip_from_eye.as_dmat4() * frame.eye_from_world.as_dmat4();
+            (csg, mirrors(clip_from_world))
+        }),
     };
     let (rgb, captured) = match probe {
         None => (pass.run(|_| NoProbe).0, None),
@@ -363,6 +377,8 @@ struct ColorPass<'a> {
     clear: [u8; 3],
     tile_pool: &'a TilePool,
     size: (u32, u32),
+    /// The scene's booleans and whether the projection mirrors.
+    csg: Option<(&'a SceneCsg, bool)>,
 }
 
 impl ColorPass<'_> {
@@ -412,9 +428,20 @@ impl ColorPass<'_> {
     /// under projected shadows, the shadow polygons last through the stencil.
     fn tile<O: Observer>(&self, k: usize, tile: &mut TileBuffer, o: &mut O) {
         let mut stencil = self.stencil.then(|| StencilTile::new(tile));
+        let mut csg = self.csg.map(|(csg, mirror)| {
+            let leaves = tris_of(self.chunks, k).filter_map(|(at, t, _)| {
+                let leaf = self.draws[t.info.draw as usize].csg?;
+                Some((tri_id(at), t, leaf))
+            });
+            CsgTile::new(tile, leaves, &csg.booleans, mirror)
+        });
         for (at, t, planes) in tris_of(self.chunks, k) {
             let d = &self.draws[t.info.draw as usize];
-            let fill = |tile: &mut TileBuffer| fill_one(tile, t, d, planes);
+            let gate = csg.as_mut().filter(|_| d.csg.is_some());
+            let fill = |tile: &mut TileBuffer| match gate {
+                None => fill_one(tile, t, d, planes),
+                Some(g) => g.gated(tile, tri_id(at), |tile| fill_one(tile, t, d, planes)),
+            };
             match (&mut stencil, d.shadow_of) {
                 (None, _) => o.fill(tile, &t.info, Some(at), fill),
                 (Some(s), None) => s.record(tile, t.bbox, d.stencil_id, |tile| {

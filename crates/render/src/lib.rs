@@ -10,6 +10,7 @@
 pub mod assembly;
 pub mod binning;
 pub mod clip;
+pub mod csg;
 pub mod draw;
 pub mod fragment;
 pub mod frame;
@@ -85,6 +86,8 @@ pub struct Renderer<'a> {
     textures: texture::SceneTextures,
     /// Projected-shadow polygons or shadow maps, made once.
     shadows: shadow::SceneShadows,
+    /// The booleans, compiled once (`csg`).
+    csg: csg::SceneCsg,
     /// Tile buffers reused from frame to frame.
     tiles: framebuffer::TilePool,
     /// The buffers of a frame, reused by the next.
@@ -110,6 +113,7 @@ impl<'a> Renderer<'a> {
             pool,
             textures,
             shadows,
+            csg: csg::SceneCsg::new(scene),
             tiles: framebuffer::TilePool::default(),
             memory: Default::default(),
         })
@@ -139,6 +143,7 @@ impl<'a> Renderer<'a> {
         draw::Prepared {
             textures: &self.textures,
             shadows: &self.shadows,
+            csg: &self.csg,
             tiles: &self.tiles,
             memory: &self.memory,
         }
@@ -191,6 +196,7 @@ impl<'a> Renderer<'a> {
             picture.pixel(x, y),
             captured,
             frame_shadows.as_ref(),
+            &self.csg,
         ))
     }
 }

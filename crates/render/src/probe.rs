@@ -15,6 +15,7 @@ use std::fmt::Write as _;
 use glam::{Mat3, Vec2, Vec3, Vec4};
 use tiler_scene::{Camera, Material, Mesh, Scene, ShadeModel, TextureMode};
 
+use crate::csg::SceneCsg;
 use crate::lighting::{base_color, clamp_color, light_terms};
 use crate::shadow::FrameShadows;
 use crate::state::{FrameState, LightingState};
@@ -123,6 +124,8 @@ pub struct ProbeHit {
     /// found here: texture coordinates, λ, the texture's color, the primary
     /// and secondary colors it combined, the env map's color and weight.
     pub texture: Option<FragParts>,
+    /// The shape is a leaf of a boolean: which, and where in it.
+    pub boolean: Option<String>,
 }
 
 fn lit_point(
@@ -216,8 +219,10 @@ pub fn explain(
     rendered: [u8; 3],
     captured: Option<Captured>,
     shadows: Option<&FrameShadows>,
+    csg: &SceneCsg,
 ) -> Probe {
-    let hit = captured.and_then(|c| explain_hit(scene, camera, width, height, pixel, c, shadows));
+    let hit =
+        captured.and_then(|c| explain_hit(scene, camera, width, height, pixel, c, shadows, csg));
     Probe {
         pixel,
         rendered,
@@ -225,6 +230,7 @@ pub fn explain(
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn explain_hit(
     scene: &Scene,
     camera: &Camera,
@@ -233,8 +239,9 @@ fn explain_hit(
     pixel: (u32, u32),
     c: Captured,
     shadows: Option<&FrameShadows>,
+    csg: &SceneCsg,
 ) -> Option<ProbeHit> {
-    let shape = scene.shapes.get(c.draw as usize)?;
+    let shape = csg.shape(c.draw as usize, scene.shapes.get(c.draw as usize)?);
     let tri = *shape.mesh.triangles.get(c.triangle as usize)?;
     let frame = FrameState::new(scene, camera);
     let eye_from_object =
@@ -363,7 +370,32 @@ fn explain_hit(
         predicted,
         projected_shadow: c.projected_shadow,
         texture: c.texture,
+        boolean: boolean_text(scene, c.draw as usize),
     })
+}
+
+/// Which boolean shape `i` is a leaf of, and where in it: "of `difference(cube
+/// (f:2), sphere (f:3))`: the right operand of `difference` (f:1),
+/// subtracted: seen from inside, its normal reversed".
+fn boolean_text(scene: &Scene, i: usize) -> Option<String> {
+    let e = scene.booleans.iter().find(|e| e.leaves().contains(&i))?;
+    let name = |s: usize| {
+        scene
+            .shapes
+            .get(s)
+            .map_or_else(String::new, |sh| format!("{} ({})", sh.name, sh.origin))
+    };
+    let place = e.describe_leaf(i)?;
+    let subtracted = e.polarities().iter().any(|&(s, neg)| s == i && neg);
+    Some(format!(
+        "of `{}`: {place}{}",
+        e.to_text(&name),
+        if subtracted {
+            ", subtracted: seen from inside, its normal reversed"
+        } else {
+            ""
+        }
+    ))
 }
 
 /// With a texture: the fragment program's texture color combined with the
@@ -541,6 +573,9 @@ impl Probe {
             h.vertices,
             if h.back_face { "back" } else { "front" }
         );
+        if let Some(b) = &h.boolean {
+            let _ = writeln!(o, "a leaf of a boolean, {b}");
+        }
         let _ = writeln!(
             o,
             "point: eye {}  world {}  texture (s, t) = ({:.4}, {:.4})",
@@ -626,8 +661,8 @@ impl Probe {
         match &self.hit {
             None => o.push_str("null"),
             Some(h) => {
-                let _ = write!(o, "{{\"shape\":{},\"shape_name\":{},\"origin\":{},\"triangle\":{},\"vertices\":[{},{},{}],\"back_face\":{},\"shading\":{},\"weights\":[{},{},{}],\"point_eye\":{},\"point_world\":{},\"texcoord\":[{},{}],\"vertex_colors\":[{},{},{}],\"predicted\":{},\"projected_shadow\":{},\"texture\":{},\"lit\":[",
-                    h.shape, jstr(&h.shape_name), jstr(&h.origin), h.triangle, h.vertices[0], h.vertices[1], h.vertices[2], h.back_face, jstr(&format!("{:?}", h.shade_model).to_lowercase()), jf(h.weights[0]), jf(h.weights[1]), jf(h.weights[2]), j3(h.point_eye), j3(h.point_world), jf(h.texcoord.x), jf(h.texcoord.y), j3(h.vertex_colors[0]), j3(h.vertex_colors[1]), j3(h.vertex_colors[2]), j3(h.predicted), h.projected_shadow, tex_json(&h.texture));
+                let _ = write!(o, "{{\"shape\":{},\"shape_name\":{},\"origin\":{},\"triangle\":{},\"vertices\":[{},{},{}],\"back_face\":{},\"shading\":{},\"weights\":[{},{},{}],\"point_eye\":{},\"point_world\":{},\"texcoord\":[{},{}],\"vertex_colors\":[{},{},{}],\"predicted\":{},\"projected_shadow\":{},\"texture\":{},\"boolean\":{},\"lit\":[",
+                    h.shape, jstr(&h.shape_name), jstr(&h.origin), h.triangle, h.vertices[0], h.vertices[1], h.vertices[2], h.back_face, jstr(&format!("{:?}", h.shade_model).to_lowercase()), jf(h.weights[0]), jf(h.weights[1]), jf(h.weights[2]), j3(h.point_eye), j3(h.point_world), jf(h.texcoord.x), jf(h.texcoord.y), j3(h.vertex_colors[0]), j3(h.vertex_colors[1]), j3(h.vertex_colors[2]), j3(h.predicted), h.projected_shadow, tex_json(&h.texture), h.boolean.as_deref().map_or_else(|| "null".to_string(), jstr));
                 for (i, p) in h.lit.iter().enumerate() {
                     if i > 0 {
                         o.push(',');

@@ -8,6 +8,7 @@
 
 pub mod camera;
 pub mod camera_path;
+pub mod csg;
 pub mod light;
 pub mod material;
 pub mod mesh;
@@ -16,6 +17,7 @@ pub mod shapes;
 pub mod texture;
 
 pub use camera::{Camera, Projection};
+pub use csg::{CsgExpr, CsgOp};
 pub use light::Light;
 pub use material::{Material, MaterialPair};
 pub use mesh::Mesh;

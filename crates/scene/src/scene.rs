@@ -259,6 +259,10 @@ pub struct Scene {
     pub camera: CameraSpec,
     pub lights: Vec<Light>,
     pub shapes: Vec<Shape>,
+    /// `union`, `intersection`, `difference`: each boolean's tree over
+    /// `shapes` (a shape is a leaf of at most one boolean; the others are
+    /// drawn as they are).
+    pub booleans: Vec<crate::csg::CsgExpr>,
     /// The files the scene read besides its own (meshes, pictures), as
     /// resolved: a command never writes its output over one of them.
     pub files_read: Vec<std::path::PathBuf>,

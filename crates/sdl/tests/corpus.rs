@@ -95,10 +95,9 @@ const TABLE: &[(&str, Outcome)] = &[
     ),
     (
         "synthetic/booleans.sdl",
-        Fails {
-            at: (8, 1),
-            message: "'intersection' (constructive solid geometry) is not supported yet",
-            notes: &[],
+        Renders {
+            shapes: 5,
+            triangles: 3160,
         },
     ),
 ];

@@ -111,8 +111,10 @@ const CASES: &[(&str, u32, u32, &str)] = &[
     // booleans and textures
     ("union cube", 1, 1, "'union' needs two objects"),
     ("union union cube sphere", 1, 1, "'union' needs two objects"),
-    ("cube\nintersection cube sphere", 2, 1, "'intersection' (constructive solid geometry) is not supported yet"),
-    ("difference cube sphere", 1, 1, "'difference' (constructive solid geometry) is not supported yet"),
+    ("cube\ndifference cube square", 2, 17, "'square' cannot be an object of a boolean: a square is a surface"),
+    ("union plane cube", 1, 7, "'plane' cannot be an object of a boolean: the plane is infinite"),
+    ("intersection cube teapot", 1, 19, "'teapot' cannot be an object of a boolean: the teapot is not closed"),
+    ("difference cube push scale 1 1 1 union sphere square pop", 1, 47, "a square is a surface"),
     ("texture 3", 1, 9, "slot 3 holds no picture"),
     ("texture -5", 1, 9, "Hill's procedural textures are -1"),
     ("texture 1.5", 1, 9, "must be an integer"),

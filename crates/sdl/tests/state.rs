@@ -270,10 +270,26 @@ fn macros_are_text_substitution_at_use_time() {
 }
 
 #[test]
-fn union_draws_both_objects() {
-    let s = read("union cube push translate 2 0 0 union sphere cone pop torus");
+fn booleans_make_trees_over_their_shapes() {
+    let s = read("union cube push translate 2 0 0 difference sphere cone pop torus");
     let names: Vec<_> = s.shapes.iter().map(|s| s.name.as_str()).collect();
     assert_eq!(names, ["cube", "sphere", "cone", "torus"]);
+    assert_eq!(s.booleans.len(), 1);
+    let name = |i: usize| s.shapes[i].name.clone();
+    assert_eq!(
+        s.booleans[0].to_text(&name),
+        "union(cube, difference(sphere, cone))"
+    );
+    assert_eq!(
+        s.booleans[0].polarities(),
+        vec![(0, false), (1, false), (2, true)]
+    );
+    // the transform between the objects applies to the next one only by
+    // the CT, as anywhere: the cone got translate 2 0 0 too
+    assert_eq!(s.shapes[2].world_from_object, s.shapes[1].world_from_object);
+    let two = read("intersection cube sphere difference cube cone");
+    assert_eq!(two.booleans.len(), 2);
+    assert_eq!(two.booleans[1].leaves(), vec![2, 3]);
 }
 
 #[test]

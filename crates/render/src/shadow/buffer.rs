@@ -37,6 +37,8 @@ use tiler_scene::{Camera, Light, Projection, Scene};
 use crate::assembly::{assemble, screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
 use crate::binning::Grid;
 use crate::clip::ClipVertex;
+use crate::csg::depth::render_booleans_depth;
+use crate::csg::SceneCsg;
 use crate::framebuffer::TilePool;
 use crate::raster::tile::fill_triangle;
 use crate::raster::PrimInfo;
@@ -194,9 +196,11 @@ impl Primitives for DepthDraw<'_> {
 
 /// Renders the depth of every shape of the scene through `clip_from_world`
 /// into a `size`×`size` map: the frame's stages 3–6 (draw.rs) with a
-/// depth-only draw and fill.
+/// depth-only draw and fill; the leaves of booleans as their booleans'
+/// exact solids (`csg::depth`).
 pub fn render_depth(
     scene: &Scene,
+    csg: &SceneCsg,
     clip_from_world: DMat4,
     size: u32,
     chunks: &mut Vec<Chunk>,
@@ -205,7 +209,9 @@ pub fn render_depth(
     let draws: Vec<DepthDraw> = scene
         .shapes
         .iter()
-        .map(|s| {
+        .enumerate()
+        .filter(|(i, _)| csg.leaf(*i).is_none())
+        .map(|(_, s)| {
             let m = (clip_from_world * s.world_from_object.as_dmat4()).as_mat4();
             let positions: Vec<Vec4> = s.mesh.positions.iter().map(|&p| m * p).collect();
             let mut screen = Vec::new();
@@ -237,6 +243,7 @@ pub fn render_depth(
         }
     }
     tiles.give_back(filled.into_iter().map(|(t, _)| t).collect());
+    render_booleans_depth(scene, csg, clip_from_world, size, &mut depth, tiles);
     depth
 }
 
@@ -246,6 +253,7 @@ impl ShadowBuffers {
         let size = scene.settings.shadow_buffer_size.clamp(1, 8192);
         let mut chunks = Vec::new();
         let tiles = TilePool::default();
+        let csg = SceneCsg::new(scene);
         let lights = scene
             .lights
             .iter()
@@ -260,7 +268,14 @@ impl ShadowBuffers {
                             far,
                             texel: width / size as f64,
                             size,
-                            depth: render_depth(scene, clip_from_world, size, &mut chunks, &tiles),
+                            depth: render_depth(
+                                scene,
+                                &csg,
+                                clip_from_world,
+                                size,
+                                &mut chunks,
+                                &tiles,
+                            ),
                         })
                         .collect()
                 })

@@ -156,6 +156,8 @@ pub fn shadow_mesh(scene: &Scene, receiver: &Shape) -> Option<Mesh> {
     let eps = 1e-5 * (2.0 * radius + 1e-9);
     let mut mesh = Mesh::default();
     let ln = plane.ln.as_vec3();
+    // A boolean casts as its leaves that are not subtracted (docs/csg.md).
+    let subtracted = crate::csg::subtracted(scene);
     for light in &scene.lights {
         // A light that moves with the camera projects from the eye: its
         // shadows lie exactly behind the casters, never visible.
@@ -186,10 +188,11 @@ pub fn shadow_mesh(scene: &Scene, receiver: &Shape) -> Option<Mesh> {
             Projector::Point(s)
         };
         let d_a = n.dot(plane.a);
-        for caster in scene
+        for (_, caster) in scene
             .shapes
             .iter()
-            .filter(|s| !s.shadow_receiver && !s.is_plane)
+            .enumerate()
+            .filter(|(i, s)| !s.shadow_receiver && !s.is_plane && !subtracted[*i])
         {
             let m = caster.world_from_object.as_dmat4();
             let cm = &caster.mesh;

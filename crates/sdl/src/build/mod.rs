@@ -38,6 +38,7 @@ use crate::statements::{self, Arg, ArgRange, MacroOp, Op, Statement};
 use crate::{Note, SdlError};
 
 mod camera;
+mod csg;
 mod lights;
 mod macros;
 mod materials;
@@ -129,8 +130,8 @@ struct Reader<'a> {
     /// Each definition's expansion: words executed by one `use` of it, and
     /// whether every name it uses was defined when it was counted.
     expansion: HashMap<String, (u64, bool)>,
-    /// Open booleans: the `union` token and how many objects it still needs.
-    booleans: Vec<(usize, u32)>,
+    /// Booleans being read (`csg`).
+    booleans: csg::Booleans,
     scene: Scene,
     /// Shapes whose mesh is finished at the end: (shape index, file contents).
     unfinished: Vec<(usize, Arc<PolyMesh>)>,
@@ -178,7 +179,7 @@ pub fn read_scene(
         file_bytes: src.len() as u64,
         shadow_stmt: None,
         expansion: HashMap::new(),
-        booleans: Vec::new(),
+        booleans: csg::Booleans::default(),
         scene: Scene {
             name: stem.to_string(),
             ..Scene::default()
@@ -198,7 +199,7 @@ pub fn read_scene(
     }
     r.run(0..end)?;
     r.check_shadow_maps()?;
-    if let Some(&(tok, _)) = r.booleans.last() {
+    if let Some(tok) = r.booleans.last_open() {
         let kw = r.toks[tok].text.clone();
         return Err(r.error(
             tok,
@@ -208,6 +209,7 @@ pub fn read_scene(
         ));
     }
     r.finish_meshes();
+    r.check_booleans()?;
     Ok(r.scene)
 }
 

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use glam::Vec2;
 use tiler_scene::shapes::{tessellate, GenericShape};
-use tiler_scene::{Mesh, ShadeModel, Shape, TextureSource, Texturing};
+use tiler_scene::{CsgOp, Mesh, ShadeModel, Shape, TextureSource, Texturing};
 
 use super::{Args, Reader, Result, TexSel};
 use crate::limits::read_bounded;
@@ -26,22 +26,15 @@ impl Reader<'_> {
                 self.generic(a, GenericShape::TaperedCylinder(a.f[0] as f32))
             }
             ShapeOp::Mesh => self.mesh(a),
-            ShapeOp::Union => {
-                self.booleans.push((a.stmt, 2));
-                Ok(())
-            }
-            ShapeOp::Intersection | ShapeOp::Difference => {
-                let kw = self.kw(a.stmt).to_string();
-                Err(self.bad(
-                    a.stmt,
-                    format!(
-                        "'{kw}' (constructive solid geometry) is not supported yet: only 'union' \
-                         is drawn, as both objects"
-                    ),
-                    "a supported statement",
-                ))
-            }
+            ShapeOp::Union => self.boolean(a, CsgOp::Union),
+            ShapeOp::Intersection => self.boolean(a, CsgOp::Intersection),
+            ShapeOp::Difference => self.boolean(a, CsgOp::Difference),
         }
+    }
+
+    fn boolean(&mut self, a: &Args, op: CsgOp) -> Result<()> {
+        self.open_boolean(a.stmt, op);
+        Ok(())
     }
 
     fn generic(&mut self, a: &Args, shape: GenericShape) -> Result<()> {
@@ -197,14 +190,7 @@ impl Reader<'_> {
             is_plane,
             parameters: self.params.iter().map(|&x| x as f32).collect(),
         });
-        // a finished object completes the open booleans it belongs to
-        while let Some(top) = self.booleans.last_mut() {
-            top.1 -= 1;
-            if top.1 > 0 {
-                break;
-            }
-            self.booleans.pop();
-        }
+        self.object_done(self.scene.shapes.len() - 1, stmt);
         Ok(())
     }
 
