@@ -34,6 +34,9 @@ for rep in $(seq "$reps"); do
             echo "rep $rep, $t threads: $scene" >&2
             line=$("$tiler" bench "$path" --size "$size" --frames "$frames" --threads "$t")
             printf 'tiler\t%s\t%s\t%s\t%s\n' "$rep" "$t" "$scene" "$line" >>"$out/runs.tsv"
+            # glref draws no booleans: the csg scenes are timed against their
+            # plain twin (csg_plain) instead
+            [ "$class" = csg ] && continue
             line=$(LP_NUM_THREADS=$t "$glref" "$path" -o "$out/g.png" --size "$size" \
                 --frames "$frames" 2>/dev/null | tail -n 1)
             printf 'llvmpipe\t%s\t%s\t%s\t%s\n' "$rep" "$t" "$scene" "$line" >>"$out/runs.tsv"

@@ -76,7 +76,13 @@ pub struct Boolean {
     steps: Vec<Step>,
     /// How many leaves.
     pub leaves: usize,
+    /// With at most [`TABLE_LEAVES`] leaves, the value for every inside
+    /// mask, one bit each (else empty: the steps are evaluated).
+    table: Vec<u64>,
 }
+
+/// Booleans of at most this many leaves are evaluated by a truth table.
+pub const TABLE_LEAVES: usize = 12;
 
 impl Boolean {
     fn compile(e: &CsgExpr, leaves: &[usize], steps: &mut Vec<Step>) {
@@ -95,10 +101,36 @@ impl Boolean {
         }
     }
 
+    fn new(steps: Vec<Step>, leaves: usize) -> Boolean {
+        let mut b = Boolean {
+            steps,
+            leaves,
+            table: Vec::new(),
+        };
+        if leaves <= TABLE_LEAVES {
+            let n = 1usize << leaves;
+            let mut table = vec![0u64; n.div_ceil(64)];
+            for mask in 0..n {
+                if b.eval_steps(mask as u64) {
+                    table[mask / 64] |= 1 << (mask % 64);
+                }
+            }
+            b.table = table;
+        }
+        b
+    }
+
     /// Whether a point inside the leaves whose bits `inside` sets is
     /// inside the boolean.
     #[inline]
     pub fn eval(&self, inside: u64) -> bool {
+        match self.table.get((inside / 64) as usize) {
+            Some(bits) => bits >> (inside % 64) & 1 != 0,
+            None => self.eval_steps(inside),
+        }
+    }
+
+    fn eval_steps(&self, inside: u64) -> bool {
         let mut stack = 0u64;
         for s in &self.steps {
             match *s {
@@ -175,10 +207,7 @@ impl SceneCsg {
                     outward: volume > 0.0,
                 });
             }
-            csg.booleans.push(Boolean {
-                steps,
-                leaves: leaves.len(),
-            });
+            csg.booleans.push(Boolean::new(steps, leaves.len()));
         }
         csg
     }
@@ -244,8 +273,13 @@ mod tests {
         let leaves = e.leaves();
         let mut steps = Vec::new();
         Boolean::compile(&e, &leaves, &mut steps);
-        let b = Boolean { steps, leaves: 4 };
+        let b = Boolean::new(steps, 4);
+        let slow = Boolean {
+            table: Vec::new(),
+            ..b.clone()
+        };
         for mask in 0u64..16 {
+            assert_eq!(b.eval(mask), slow.eval(mask));
             let inside = |s: usize| {
                 let k = leaves.iter().position(|&l| l == s).unwrap();
                 mask >> k & 1 != 0

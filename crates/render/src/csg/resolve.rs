@@ -11,23 +11,50 @@ use crate::raster::tile::{passing, walk_groups};
 use crate::raster::RasterTri;
 
 /// One fragment of a leaf triangle at a pixel of the tile.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Frag {
+    /// The order of the walk: the window depth's bits made monotone (high
+    /// 32 bits), whether the ray enters the leaf there (bit 31: a leaving
+    /// fragment first at equal depth), the triangle's place among the
+    /// tile's leaf triangles (low 31 bits: submission order).
+    key: u64,
     /// Tile-local pixel index.
     pixel: u32,
-    /// Window depth, as the fill computes it.
-    z: f32,
-    /// The triangle's place among the tile's leaf triangles.
-    s: u32,
+    /// The leaf's boolean (high 24 bits) and its place in it (low 8).
+    tag: u32,
 }
 
-/// What is known of the tile's `s`-th leaf triangle.
-#[derive(Clone, Copy, Debug)]
-struct Meta {
-    boolean: u32,
-    leaf: u8,
-    /// The ray enters the leaf's solid through this triangle.
-    enter: bool,
+impl Frag {
+    #[inline]
+    fn s(&self) -> u32 {
+        (self.key & 0x7fff_ffff) as u32
+    }
+
+    #[inline]
+    fn enter(&self) -> bool {
+        self.key & 0x8000_0000 != 0
+    }
+
+    #[inline]
+    fn z(&self) -> f32 {
+        let o = (self.key >> 32) as u32;
+        f32::from_bits(if o & 0x8000_0000 != 0 {
+            o ^ 0x8000_0000
+        } else {
+            !o
+        })
+    }
+}
+
+/// A float's bits, ordered as the floats are (NaN aside).
+#[inline]
+fn ordered(z: f32) -> u32 {
+    let b = z.to_bits();
+    if b & 0x8000_0000 != 0 {
+        !b
+    } else {
+        b ^ 0x8000_0000
+    }
 }
 
 /// A boolean's visible surface at a pixel: the tile's `s`-th leaf
@@ -44,11 +71,12 @@ pub struct Winner {
 pub struct Resolver {
     /// A depth buffer of +∞ the walks write into (reset after each).
     scratch: Option<TileBuffer>,
-    pending: Vec<u32>,
     frags: Vec<Frag>,
     sorted: Vec<Frag>,
     start: Vec<u32>,
-    meta: Vec<Meta>,
+    next: Vec<u32>,
+    /// The leaves' inside-counts during a walk.
+    count: Vec<i32>,
     /// Per pixel and boolean, the visible surface (pixel order).
     pub winners: Vec<Winner>,
 }
@@ -90,33 +118,32 @@ impl Resolver {
         scratch.depth.clear();
         scratch.depth.resize(n, f32::INFINITY);
         self.frags.clear();
-        self.meta.clear();
         self.winners.clear();
         // 1. Every leaf triangle's fragments, by the fill's own walk.
+        let mut count = 0;
         for (s, (tri, leaf)) in tris.enumerate() {
-            self.meta.push(Meta {
-                boolean: leaf.boolean,
-                leaf: leaf.leaf,
-                enter: !tri.info.back ^ !leaf.outward ^ mirror,
-            });
-            let pending = &mut self.pending;
-            pending.clear();
+            count = s + 1;
+            let enter = !tri.info.back ^ !leaf.outward ^ mirror;
+            let low = (u64::from(enter) << 31) | (s as u64 & 0x7fff_ffff);
+            let tag = (leaf.boolean << 8) | u32::from(leaf.leaf);
+            let first = self.frags.len();
+            let frags = &mut self.frags;
             walk_groups(scratch, tri, |g| {
                 for k in passing(g.pass) {
-                    pending.push((g.i + k) as u32);
+                    frags.push(Frag {
+                        key: low,
+                        pixel: (g.i + k) as u32,
+                        tag,
+                    });
                 }
             });
-            for &p in pending.iter() {
-                let z = &mut scratch.depth[p as usize];
-                self.frags.push(Frag {
-                    pixel: p,
-                    z: *z,
-                    s: s as u32,
-                });
+            // The depth each fragment wrote (the fill's own), then +∞ again.
+            for f in &mut self.frags[first..] {
+                let z = &mut scratch.depth[f.pixel as usize];
+                f.key |= u64::from(ordered(*z)) << 32;
                 *z = f32::INFINITY;
             }
         }
-        let count = self.meta.len();
         if self.frags.is_empty() {
             return count;
         }
@@ -130,55 +157,44 @@ impl Resolver {
             self.start[i + 1] += self.start[i];
         }
         self.sorted.clear();
-        self.sorted.resize(
-            self.frags.len(),
-            Frag {
-                pixel: 0,
-                z: 0.0,
-                s: 0,
-            },
-        );
-        {
-            let mut next: Vec<u32> = self.start[..n].to_vec();
-            for f in &self.frags {
-                let at = &mut next[f.pixel as usize];
-                self.sorted[*at as usize] = *f;
-                *at += 1;
-            }
+        self.sorted.resize(self.frags.len(), Frag::default());
+        self.next.clear();
+        self.next.extend_from_slice(&self.start[..n]);
+        for f in &self.frags {
+            let at = &mut self.next[f.pixel as usize];
+            self.sorted[*at as usize] = *f;
+            *at += 1;
         }
-        let meta = &self.meta;
+        self.count.clear();
+        self.count.resize(super::MAX_LEAVES, 0);
         for p in 0..n {
             let (a, b) = (self.start[p] as usize, self.start[p + 1] as usize);
             if a == b {
                 continue;
             }
             let list = &mut self.sorted[a..b];
-            // By boolean, then depth; at equal depth a leaving fragment
-            // first, then submission order (a total order: the same picture
-            // whatever the thread count).
-            list.sort_unstable_by(|x, y| {
-                let (mx, my) = (meta[x.s as usize], meta[y.s as usize]);
-                mx.boolean
-                    .cmp(&my.boolean)
-                    .then(x.z.total_cmp(&y.z))
-                    .then(mx.enter.cmp(&my.enter))
-                    .then(x.s.cmp(&y.s))
-            });
-            let mut rest = &*list;
-            while let Some(first) = rest.first() {
-                let bi = meta[first.s as usize].boolean;
-                let len = rest
-                    .iter()
-                    .position(|f| meta[f.s as usize].boolean != bi)
-                    .unwrap_or(rest.len());
-                let (seg, tail) = rest.split_at(len);
-                rest = tail;
-                if let Some(win) = walk(seg, meta, &booleans[bi as usize]) {
-                    self.winners.push(Winner {
-                        pixel: p as u32,
-                        s: win.s,
-                        z: win.z,
-                    });
+            // Front to back; at equal depth a leaving fragment first, then
+            // submission order (a total order: the same picture whatever
+            // the thread count).
+            insertion_sort(list);
+            let single = list.iter().all(|f| f.tag >> 8 == list[0].tag >> 8);
+            if single {
+                let bi = list[0].tag >> 8;
+                if let Some(win) = walk(list, bi, &booleans[bi as usize], &mut self.count, true) {
+                    self.winners.push(win.winner(p));
+                }
+                continue;
+            }
+            // Several booleans here: each walks its own fragments.
+            let mut done: Vec<u32> = Vec::new();
+            for f in list.iter() {
+                let bi = f.tag >> 8;
+                if done.contains(&bi) {
+                    continue;
+                }
+                done.push(bi);
+                if let Some(win) = walk(list, bi, &booleans[bi as usize], &mut self.count, false) {
+                    self.winners.push(win.winner(p));
                 }
             }
         }
@@ -186,29 +202,53 @@ impl Resolver {
     }
 }
 
-/// One boolean's fragments at one pixel, front to back: the first where
+impl Frag {
+    fn winner(&self, pixel: usize) -> Winner {
+        Winner {
+            pixel: pixel as u32,
+            s: self.s(),
+            z: self.z(),
+        }
+    }
+}
+
+/// Sorts a pixel's few fragments by key.
+#[inline]
+fn insertion_sort(list: &mut [Frag]) {
+    for i in 1..list.len() {
+        let f = list[i];
+        let mut j = i;
+        while j > 0 && list[j - 1].key > f.key {
+            list[j] = list[j - 1];
+            j -= 1;
+        }
+        list[j] = f;
+    }
+}
+
+/// Boolean `bi`'s fragments at one pixel, front to back: the first where
 /// the boolean's value changes. Each leaf's count starts at what the
 /// fragments imply for a closed solid (the exits not matched by entries
 /// in front of the far end: a solid cut by the near plane starts inside).
-fn walk(seg: &[Frag], meta: &[Meta], b: &Boolean) -> Option<Frag> {
-    let mut count = [0i32; super::MAX_LEAVES];
+fn walk(list: &[Frag], bi: u32, b: &Boolean, count: &mut [i32], single: bool) -> Option<Frag> {
     let n = b.leaves.min(super::MAX_LEAVES);
-    for f in seg {
-        let m = meta[f.s as usize];
-        count[m.leaf as usize] -= if m.enter { 1 } else { -1 };
+    let count = &mut count[..n];
+    count.fill(0);
+    let mine = |f: &&Frag| single || f.tag >> 8 == bi;
+    for f in list.iter().filter(mine) {
+        count[(f.tag & 0xff) as usize] -= if f.enter() { 1 } else { -1 };
     }
     let mut inside = 0u64;
-    for (l, c) in count.iter_mut().enumerate().take(n) {
+    for (l, c) in count.iter_mut().enumerate() {
         *c = (*c).max(0);
         if *c > 0 {
             inside |= 1 << l;
         }
     }
     let start = b.eval(inside);
-    for f in seg {
-        let m = meta[f.s as usize];
-        let l = m.leaf as usize;
-        count[l] += if m.enter { 1 } else { -1 };
+    for f in list.iter().filter(mine) {
+        let l = (f.tag & 0xff) as usize;
+        count[l] += if f.enter() { 1 } else { -1 };
         if count[l] > 0 {
             inside |= 1 << l;
         } else {
