@@ -16,3 +16,4 @@ $tiler compare $f/perspective.sdl --vary perspectiveCorrect=F,T --size 240x180 -
 $tiler compare $f/tessellation.sdl --vary tessellation=6x3,12x6,48x24 --vary shading=flat,gouraud --size 240x180 -o $f/tessellation.png
 $tiler compare $f/texture-mode.sdl --vary textureMode=replace,modulate --vary shading=gouraud,phong --size 240x180 -o $f/texture-mode.png
 $tiler compare $f/shadows.sdl --vary shadows=none,projected,buffer --size 240x180 -o $f/shadows.png
+$tiler compare $f/csg.sdl --vary tessellation=8x4,48x24 --vary op=union,intersection,difference --size 240x180 -o $f/csg.png
