@@ -264,3 +264,22 @@ fn probe_names_the_leaf_and_its_boolean() {
         "{b}"
     );
 }
+
+#[test]
+fn mirrors_in_the_ct_or_the_projection_keep_inside_and_outside() {
+    // A sphere mirrored by its CT (its triangles then run clockwise seen
+    // from outside), and the whole view mirrored by glOrtho with
+    // left > right: the classes are symmetric in x, so they are the same.
+    let classes = |x: f64, y: f64| {
+        let r = (x * x + y * y).sqrt();
+        if !in_square(x, y)? {
+            return Some(NONE);
+        }
+        Some(if side(r, 0.69f64.sqrt())? { NONE } else { RED })
+    };
+    let body = "difference emissive 1 0 0 cube emissive 0 1 0 \
+                push scale -1.3 1.3 1.3 sphere pop";
+    check("mirrored CT", &scene(1.0, body), &classes);
+    let mirrored_view = scene(1.0, body).replace("cameraOrtho -2 2", "cameraOrtho 2 -2");
+    check("mirrored view", &mirrored_view, &classes);
+}
