@@ -19,9 +19,9 @@ use clap::Args;
 use tiler_scene::{Mat3, Scene, ShadeModel};
 
 use crate::args::{ReadArgs, SceneEdits};
+use crate::output;
 use crate::scene_input::read_scene_with;
 use crate::session::report;
-use crate::output;
 
 #[derive(Debug, Args)]
 pub struct ExportArgs {
@@ -39,7 +39,11 @@ pub struct ExportArgs {
 
 /// Runs `tiler export`.
 pub fn run(args: ExportArgs) -> Result<()> {
-    let scene = read_scene_with(args.scene.as_deref(), &args.edits.extras(), args.read.lenient)?;
+    let scene = read_scene_with(
+        args.scene.as_deref(),
+        &args.edits.extras(),
+        args.read.lenient,
+    )?;
     let scene_file: Vec<PathBuf> = args.scene.iter().cloned().collect();
     output::check_not_input(&args.output, &scene_file)?;
     output::check_not_input(&args.output, &scene.files_read)?;

@@ -10,7 +10,7 @@ fn export_writes_world_triangles_and_the_booleans() {
     std::fs::write(
         dir.join("s.sdl"),
         "push translate 1 2 3 scale 2 1 1 cube pop\nplane\n\
-         difference sphere push scale .5 .5 .5 cone pop\n",
+         difference sphere push scale .5 .5 .5 cone pop\nlight 0 5 5 1 1 1\n",
     )
     .unwrap();
     let out = common::run_tiler(&dir, &["export", "s.sdl", "-o", "s.obj"]);

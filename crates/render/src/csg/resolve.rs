@@ -112,6 +112,8 @@ impl Resolver {
             height: 0,
             color: Vec::new(),
             depth: Vec::new(),
+            ids: Vec::new(),
+            id: 0,
             blank: None,
         });
         (scratch.x0, scratch.y0, scratch.width, scratch.height) = (tile.x0, tile.y0, w, h);
