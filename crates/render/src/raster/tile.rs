@@ -258,7 +258,7 @@ fn visit<const MASKED: bool, F: FnMut(&Group)>(
 /// functions), [`LANES`] pixels at a time: depth evaluated, tested
 /// (`GL_LESS`) and written; `group` is called for each group where some
 /// pixel passed. The one walk every fill shares. A narrow triangle (at most
-/// [`LANES`] pixels wide in the tile) takes [`walk_narrow`] instead.
+/// [`LANES`] pixels wide in the tile) takes `walk_narrow` instead.
 #[inline(always)]
 pub fn walk_groups<F>(tile: &mut TileBuffer, tri: &RasterTri, mut group: F)
 where
