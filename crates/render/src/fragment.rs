@@ -10,10 +10,10 @@ use tiler_scene::{MaterialPair, ShadeModel};
 use crate::framebuffer::to_unorm8;
 use crate::framebuffer::{pack, Rgbx, TileBuffer};
 use crate::lanes::{normalize_or_zero1, shade_soa_body, SoaLight, SoaPoints};
-use crate::lighting::{clamp_color, shade};
+use crate::lighting::{clamp_color, shade, sum};
 use crate::raster::tile::{fill_triangle, fill_triangle_flat, fill_triangle_queued, Frags, QUEUE};
 use crate::raster::{Plane, PrimInfo, RasterTri};
-use crate::shadow::{shade_shadowed, FrameShadows, VertexTerms};
+use crate::shadow::{FrameShadows, VertexTerms};
 use crate::state::LightingState;
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 
@@ -293,7 +293,7 @@ impl FragmentState<'_> {
                 };
                 match &self.shadow {
                     Some(sh) => {
-                        clamp_color(shade_shadowed(self.lighting, material, pos, m, sh.maps))
+                        clamp_color(sum::<false, _>(self.lighting, material, pos, m, sh.maps).0)
                     }
                     None => clamp_color(shade(self.lighting, material, pos, m)),
                 }

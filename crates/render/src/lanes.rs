@@ -101,7 +101,7 @@ pub fn shade_lanes(
     shade_lanes_parts(state, material, pos, m, false).0
 }
 
-/// `texture::shade_separate` lane by lane: the primary (emission + ambient
+/// `lighting::shade_separate` lane by lane: the primary (emission + ambient
 /// + diffuse) and secondary (specular) colors, unclamped.
 pub fn shade_separate_lanes(
     state: &LightingState,
@@ -191,7 +191,7 @@ impl<const N: usize> Default for SoaLight<N> {
 }
 
 /// The unclamped equation at `pts` — `lighting::shade`, or with
-/// `separate` `texture::shade_separate` (primary and secondary apart) —
+/// `separate` `lighting::shade_separate` (primary and secondary apart) —
 /// as one loop over the points per light, whose body is the scalar
 /// equation of one point without a branch (the light's kind and the
 /// specular model are fixed per loop): the compiler vectorizes it at the
@@ -418,8 +418,8 @@ fn pow01_1(x: f32, f: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lighting::shade_separate;
     use crate::lighting::{pow01, shade};
-    use crate::texture::shade_separate;
 
     fn lights() -> Vec<EyeLight> {
         let l = |position: Vec4, cut: Option<f32>, att: [f32; 3]| EyeLight {

@@ -176,14 +176,110 @@ pub fn base_color(state: &LightingState, material: &Material) -> Vec3 {
     material.emission + material.ambient * state.global_ambient
 }
 
-/// The whole equation, unclamped.
-pub fn shade(state: &LightingState, material: &Material, pos: Vec4, m: Vec3) -> Vec3 {
-    let mut c = base_color(state, material);
-    for light in &state.lights {
-        let t = light_terms(state, light, material, pos, m);
-        c += t.ambient + t.diffuse + t.specular;
+/// A per-light gate on the equation: how much of each light's diffuse and
+/// specular reaches the point (its shadow test).
+///
+/// An ungated sum ([`Ungated`]) adds each light as ambient + diffuse +
+/// specular. A gated one adds the light's ambient, then — only where its
+/// diffuse or specular is not zero — asks the gate, and adds them scaled by
+/// the fraction it gives, or leaves them out where it gives `None` (a gate
+/// that keeps them for later, as the per-vertex terms under shadow buffers
+/// do). The two orders of addition round differently, so [`Gate::GATED`]
+/// chooses one at compile time, and a picture keeps its bits.
+pub trait Gate {
+    /// Whether the sum asks the gate (the gated order of additions).
+    const GATED: bool;
+    /// The fraction (0 to 1) of light `i`'s diffuse and specular `t` that
+    /// reaches eye-space point `p`, or `None` to leave them out of the sum.
+    fn gate(&mut self, i: usize, p: Vec3, t: &LightTerms) -> Option<f32>;
+}
+
+/// The equation without shadows: every light reaches every point.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Ungated;
+
+impl Gate for Ungated {
+    const GATED: bool = false;
+    #[inline(always)]
+    fn gate(&mut self, _: usize, _: Vec3, _: &LightTerms) -> Option<f32> {
+        Some(1.0)
     }
-    c
+}
+
+/// The eye-space point of a homogeneous position (finite, or the direction
+/// itself at infinity).
+#[inline]
+pub fn point(pos: Vec4) -> Vec3 {
+    if pos.w != 0.0 {
+        pos.truncate() / pos.w
+    } else {
+        pos.truncate()
+    }
+}
+
+/// The whole equation at one point, unclamped, summed once for every
+/// caller: with `SEPARATE`, split as `GL_SEPARATE_SPECULAR_COLOR` splits
+/// it — (emission + ambient + diffuse terms, specular terms) — else (the
+/// whole sum, zero); each light's diffuse and specular gated by `gate`.
+#[inline]
+pub fn sum<const SEPARATE: bool, G: Gate>(
+    state: &LightingState,
+    material: &Material,
+    pos: Vec4,
+    m: Vec3,
+    mut gate: G,
+) -> (Vec3, Vec3) {
+    let mut primary = base_color(state, material);
+    let mut secondary = Vec3::ZERO;
+    let p = if G::GATED { point(pos) } else { Vec3::ZERO };
+    for (i, light) in state.lights.iter().enumerate() {
+        let t = light_terms(state, light, material, pos, m);
+        match (G::GATED, SEPARATE) {
+            (false, false) => primary += t.ambient + t.diffuse + t.specular,
+            (false, true) => {
+                primary += t.ambient + t.diffuse;
+                secondary += t.specular;
+            }
+            (true, false) => {
+                primary += t.ambient;
+                let ds = t.diffuse + t.specular;
+                if ds != Vec3::ZERO {
+                    if let Some(v) = gate.gate(i, p, &t) {
+                        primary += ds * v;
+                    }
+                }
+            }
+            (true, true) => {
+                primary += t.ambient;
+                if t.diffuse != Vec3::ZERO || t.specular != Vec3::ZERO {
+                    if let Some(v) = gate.gate(i, p, &t) {
+                        primary += t.diffuse * v;
+                        secondary += t.specular * v;
+                    }
+                }
+            }
+        }
+    }
+    (primary, secondary)
+}
+
+/// The whole equation, unclamped: [`sum`] ungated.
+#[inline]
+pub fn shade(state: &LightingState, material: &Material, pos: Vec4, m: Vec3) -> Vec3 {
+    sum::<false, _>(state, material, pos, m, Ungated).0
+}
+
+/// The equation split as `GL_SEPARATE_SPECULAR_COLOR` does: (primary,
+/// secondary) = (emission + ambient + diffuse terms, specular terms), both
+/// unclamped — [`sum`] ungated.
+#[inline]
+pub fn shade_separate(
+    state: &LightingState,
+    material: &Material,
+    pos: Vec4,
+    m: Vec3,
+) -> (Vec3, Vec3) {
+    sum::<true, _>(state, material, pos, m, Ungated)
 }
 
 /// Colors are clamped to [0, 1] after lighting, as OpenGL does.

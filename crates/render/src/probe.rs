@@ -15,7 +15,9 @@ use std::fmt::Write as _;
 use glam::{Mat3, Vec2, Vec3, Vec4};
 use tiler_scene::{Camera, Material, Mesh, Scene, ShadeModel, TextureMode};
 
-use crate::lighting::{base_color, clamp_color, light_terms};
+use crate::lighting::{
+    clamp_color, light_terms, point, shade, shade_separate, sum, Gate, LightTerms,
+};
 use crate::shadow::FrameShadows;
 use crate::state::{FrameState, LightingState};
 use crate::texture::program::FragParts;
@@ -125,6 +127,17 @@ pub struct ProbeHit {
     pub texture: Option<FragParts>,
 }
 
+/// The probe's gate on the equation: each light's visibility at the
+/// pixel's point as the frame found it (`None`, without shadows: lit).
+struct Found<'a>(&'a [Option<f32>]);
+
+impl Gate for Found<'_> {
+    const GATED: bool = true;
+    fn gate(&mut self, i: usize, _: Vec3, _: &LightTerms) -> Option<f32> {
+        Some(self.0.get(i).copied().flatten().unwrap_or(1.0))
+    }
+}
+
 fn lit_point(
     label: String,
     lighting: &LightingState,
@@ -133,42 +146,46 @@ fn lit_point(
     m: Vec3,
     visibility: &[Option<f32>],
 ) -> LitPoint {
-    let p = if pos.w != 0.0 {
-        pos.truncate() / pos.w
-    } else {
-        pos.truncate()
-    };
+    let p = point(pos);
     let v = if lighting.local_viewer {
         (-p).normalize_or_zero()
     } else {
         Vec3::Z
     };
-    let mut sum = base_color(lighting, material);
-    let mut primary = sum;
-    let mut secondary = Vec3::ZERO;
-    let mut lights = Vec::new();
-    for (index, light) in lighting.lights.iter().enumerate() {
-        let t = light_terms(lighting, light, material, pos, m);
-        let vis = visibility.get(index).copied().flatten();
-        let k = vis.unwrap_or(1.0);
-        sum += t.ambient + (t.diffuse + t.specular) * k;
-        primary += t.ambient + t.diffuse * k;
-        secondary += t.specular * k;
-        lights.push(LightReport {
-            index,
-            s: t.s,
-            h: (t.s + v).normalize_or_zero(),
-            r: -t.s + 2.0 * t.s.dot(m) * m,
-            lambert: t.lambert,
-            phong_f: t.specular_power,
-            attenuation: t.attenuation,
-            spot: t.spot,
-            visibility: vis,
-            ambient: t.ambient,
-            diffuse: t.diffuse * k,
-            specular: t.specular * k,
-        });
-    }
+    // The sums the renderer makes: gated where the frame tested shadows.
+    let (total, (primary, secondary)) = if visibility.iter().any(Option::is_some) {
+        let found = || Found(visibility);
+        (
+            sum::<false, _>(lighting, material, pos, m, found()).0,
+            sum::<true, _>(lighting, material, pos, m, found()),
+        )
+    } else {
+        (
+            shade(lighting, material, pos, m),
+            shade_separate(lighting, material, pos, m),
+        )
+    };
+    let lights = (lighting.lights.iter().enumerate())
+        .map(|(index, light)| {
+            let t = light_terms(lighting, light, material, pos, m);
+            let vis = visibility.get(index).copied().flatten();
+            let k = vis.unwrap_or(1.0);
+            LightReport {
+                index,
+                s: t.s,
+                h: (t.s + v).normalize_or_zero(),
+                r: -t.s + 2.0 * t.s.dot(m) * m,
+                lambert: t.lambert,
+                phong_f: t.specular_power,
+                attenuation: t.attenuation,
+                spot: t.spot,
+                visibility: vis,
+                ambient: t.ambient,
+                diffuse: t.diffuse * k,
+                specular: t.specular * k,
+            }
+        })
+        .collect();
     LitPoint {
         label,
         pos_eye: p,
@@ -177,8 +194,8 @@ fn lit_point(
         emission: material.emission,
         global_ambient: material.ambient * lighting.global_ambient,
         lights,
-        sum,
-        clamped: clamp_color(sum),
+        sum: total,
+        clamped: clamp_color(total),
         primary: clamp_color(primary),
         secondary: clamp_color(secondary),
     }
@@ -283,11 +300,7 @@ fn explain_hit(
     let shade_model = settings.shade_model;
     // Each light's visibility at the pixel's point gates it everywhere the
     // equation is evaluated for this pixel (per pixel, as the renderer does).
-    let point = if pos.w != 0.0 {
-        pos.truncate() / pos.w
-    } else {
-        pos.truncate()
-    };
+    let point = point(pos);
     let visibility: Vec<Option<f32>> = (0..lighting.lights.len())
         .map(|i| {
             if c.projected_shadow {

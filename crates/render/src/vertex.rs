@@ -9,9 +9,8 @@ use rayon::prelude::*;
 use tiler_scene::{MaterialPair, Mesh};
 
 use crate::lanes::{shade_lanes, LANES};
-use crate::lighting::{clamp_color, shade};
+use crate::lighting::{clamp_color, shade, shade_separate};
 use crate::state::LightingState;
-use crate::texture::shade_separate;
 
 /// A mesh vertex after the vertex stage.
 #[derive(Clone, Copy, Debug, Default)]

@@ -1,7 +1,7 @@
 //! Shadows (the unit's §4.4; scene-format.md, "Shadows"): projected
 //! polygons on receivers (`projected`) and shadow buffers (`buffer`), plus
-//! the lighting equation with each light's diffuse and specular gated by
-//! its shadow test.
+//! the gates ([`Gate`]) that scale each light's diffuse and specular in the
+//! lighting equation by its shadow test.
 //!
 //! What does not depend on the camera — the projected polygons, the depth
 //! maps — is built once in [`SceneShadows::new`] (from `Renderer::new`) and
@@ -12,9 +12,9 @@ pub mod projected;
 
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
-use tiler_scene::{Material, MaterialPair, Scene, Shadows};
+use tiler_scene::{MaterialPair, Scene, Shadows};
 
-use crate::lighting::{base_color, clamp_color, light_terms};
+use crate::lighting::{clamp_color, point, sum, Gate, LightTerms};
 use crate::state::LightingState;
 use crate::vertex::EyeVertex;
 
@@ -71,62 +71,41 @@ pub fn ambient_only(state: &LightingState) -> LightingState {
     s
 }
 
-/// The eye-space point of a homogeneous position (finite, or the direction
-/// itself at infinity).
-#[inline]
-fn point(pos: Vec4) -> Vec3 {
-    if pos.w != 0.0 {
-        pos.truncate() / pos.w
-    } else {
-        pos.truncate()
+/// Shadow buffers gate each light by its shadow test at the point (the
+/// lighting equation's [`Gate`]): [`crate::lighting::sum`] with a
+/// `&FrameShadows` is the equation with every light's diffuse and specular
+/// scaled by its visibility.
+impl Gate for &FrameShadows<'_> {
+    const GATED: bool = true;
+    #[inline]
+    fn gate(&mut self, i: usize, p: Vec3, _: &LightTerms) -> Option<f32> {
+        Some(self.visibility(i, p))
     }
 }
 
-/// The lighting equation at one point with every light's diffuse and
-/// specular scaled by its visibility (Phong, per pixel), unclamped.
-pub fn shade_shadowed(
-    state: &LightingState,
-    material: &Material,
-    pos: Vec4,
-    m: Vec3,
-    shadows: &FrameShadows,
-) -> Vec3 {
-    let mut c = base_color(state, material);
-    let p = point(pos);
-    for (i, light) in state.lights.iter().enumerate() {
-        let t = light_terms(state, light, material, pos, m);
-        c += t.ambient;
-        let ds = t.diffuse + t.specular;
-        if ds != Vec3::ZERO {
-            c += ds * shadows.visibility(i, p);
-        }
-    }
-    c
+/// The gate of [`VertexTerms`]: every light's diffuse and specular left
+/// out of the sum (which keeps the part no shadow changes) and kept in its
+/// slot, to be added per pixel where the light is found unshadowed.
+struct Deferred<'a> {
+    /// ds_0, …, ds_{L−1}; separate: d_0, …, d_{L−1}, s_0, …, s_{L−1}
+    /// (zero where the light gives nothing).
+    slots: &'a mut [Vec3],
+    separate: bool,
 }
 
-/// [`shade_shadowed`] split as `GL_SEPARATE_SPECULAR_COLOR` splits it
-/// (textures under `modulate`): (emission + ambient + v·diffuse, v·specular),
-/// unclamped — for the textured fragment program, per pixel.
-pub fn shade_separate_shadowed(
-    state: &LightingState,
-    material: &Material,
-    pos: Vec4,
-    m: Vec3,
-    shadows: &FrameShadows,
-) -> (Vec3, Vec3) {
-    let mut primary = base_color(state, material);
-    let mut secondary = Vec3::ZERO;
-    let p = point(pos);
-    for (i, light) in state.lights.iter().enumerate() {
-        let t = light_terms(state, light, material, pos, m);
-        primary += t.ambient;
-        if t.diffuse != Vec3::ZERO || t.specular != Vec3::ZERO {
-            let v = shadows.visibility(i, p);
-            primary += t.diffuse * v;
-            secondary += t.specular * v;
+impl Gate for Deferred<'_> {
+    const GATED: bool = true;
+    #[inline]
+    fn gate(&mut self, i: usize, _: Vec3, t: &LightTerms) -> Option<f32> {
+        if self.separate {
+            let lights = self.slots.len() / 2;
+            self.slots[i] = t.diffuse;
+            self.slots[lights + i] = t.specular;
+        } else {
+            self.slots[i] = t.diffuse + t.specular;
         }
+        None
     }
-    (primary, secondary)
 }
 
 /// Flat and Gouraud shading under shadow buffers: per vertex and per face
@@ -198,20 +177,14 @@ impl VertexTerms {
                     (&material.back, -v.normal_eye)
                 };
                 let at = out.len();
-                out.push(base_color(state, mat));
-                if separate {
-                    out.resize(at + 1 + 2 * lights, Vec3::ZERO);
-                }
-                for (i, light) in state.lights.iter().enumerate() {
-                    let t = light_terms(state, light, mat, v.pos_eye, m);
-                    out[at] += t.ambient;
-                    if separate {
-                        out[at + 1 + i] = t.diffuse;
-                        out[at + 1 + lights + i] = t.specular;
-                    } else {
-                        out.push(t.diffuse + t.specular);
-                    }
-                }
+                out.resize(at + 1 + per_light * lights, Vec3::ZERO);
+                let (head, slots) = out[at..].split_at_mut(1);
+                let gate = Deferred { slots, separate };
+                head[0] = if separate {
+                    sum::<true, _>(state, mat, v.pos_eye, m, gate).0
+                } else {
+                    sum::<false, _>(state, mat, v.pos_eye, m, gate).0
+                };
             }
             out
         };

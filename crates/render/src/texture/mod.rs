@@ -30,11 +30,7 @@ pub mod sample;
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use glam::{Vec3, Vec4};
-use tiler_scene::{Image, Material, Scene, TextureFilter, TextureSource};
-
-use crate::lighting::{base_color, light_terms};
-use crate::state::LightingState;
+use tiler_scene::{Image, Scene, TextureFilter, TextureSource};
 
 pub use program::TexDraw;
 
@@ -172,23 +168,4 @@ impl SceneTextures {
             distinct: built.values().filter(|t| t.is_some()).count(),
         }
     }
-}
-
-/// The lighting equation split as `GL_SEPARATE_SPECULAR_COLOR` does:
-/// (primary, secondary) = (emission + ambient + diffuse terms, specular
-/// terms), both unclamped.
-pub fn shade_separate(
-    state: &LightingState,
-    material: &Material,
-    pos: Vec4,
-    m: Vec3,
-) -> (Vec3, Vec3) {
-    let mut primary = base_color(state, material);
-    let mut secondary = Vec3::ZERO;
-    for light in &state.lights {
-        let t = light_terms(state, light, material, pos, m);
-        primary += t.ambient + t.diffuse;
-        secondary += t.specular;
-    }
-    (primary, secondary)
 }

@@ -20,7 +20,7 @@
 //!
 //! Under `shadows buffer` (scene-format.md "Shadows") each light's diffuse
 //! and specular are gated by its shadow test: per pixel with
-//! [`shade_separate_shadowed`]; per vertex (flat, Gouraud) the colors are
+//! [`crate::lighting::sum`] gated by the frame's shadows; per vertex (flat, Gouraud) the colors are
 //! replaced by [`VertexTerms`] — each light's terms per vertex, primary and
 //! secondary apart under `modulate` — read at the pixel's barycentrics (the
 //! `layout.shadow` varyings, plus screen-linear weights under
@@ -35,17 +35,17 @@ use super::envmap::{blend_weight, sphere_map};
 use super::sample::{
     lambda, linear_queue, Clamp, Linear, Mipmap, Nearest, Repeat, SampleScratch, Sampler, Wrap, Q,
 };
-use super::{shade_separate, ShapeTextures, Texture};
+use super::{ShapeTextures, Texture};
 use crate::clip::ClipVertex;
 use crate::framebuffer::{pack, to_unorm8, Rgbx, TileBuffer};
 use crate::lanes::{normalize_or_zero1, shade_separate_lanes, shade_soa_body, SoaLight, SoaPoints};
-use crate::lighting::{clamp_channel, clamp_color};
+use crate::lighting::{clamp_channel, clamp_color, shade_separate, sum};
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::tile::{
     fill_triangle, fill_triangle_batched, fill_triangle_queued, interpolate, Frags, BATCH, QUEUE,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
-use crate::shadow::{shade_separate_shadowed, FrameShadows, VertexTerms};
+use crate::shadow::{FrameShadows, VertexTerms};
 use crate::state::LightingState;
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 use crate::vertex::EyeVertex;
@@ -1015,7 +1015,7 @@ impl<'a> TexDraw<'a> {
             };
             let pos = self.position(var);
             let (p, s) = match &self.shadow {
-                Some(sh) => shade_separate_shadowed(self.lighting, material, pos, m, sh.maps),
+                Some(sh) => sum::<true, _>(self.lighting, material, pos, m, sh.maps),
                 None => shade_separate(self.lighting, material, pos, m),
             };
             (clamp_color(p), clamp_color(s))
