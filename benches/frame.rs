@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 mod common;
 use common::{scene, threads};
-use tiler_render::{RenderOptions, Renderer};
+use tiler_render::{Renderer, Threads};
 
 fn frames(c: &mut Criterion) {
     let mut group = common::group(c, "frame");
@@ -20,15 +20,11 @@ fn frames(c: &mut Criterion) {
         ("small.sdl", threads()),
     ] {
         let scene = scene(name);
-        let options = RenderOptions {
-            width: 640,
-            height: 480,
-            threads,
-        };
-        let renderer = Renderer::new(&scene, options).expect("renderer");
-        let camera = renderer.scene_camera();
+        let size = (640, 480);
+        let renderer = Renderer::new(&scene, Threads::new(threads).expect("threads"));
+        let camera = renderer.scene_camera(size);
         group.bench_function(format!("{name}/640x480/t{threads}"), |b| {
-            b.iter(|| renderer.render(&camera).expect("render"))
+            b.iter(|| renderer.render(&camera, size).expect("render"))
         });
     }
     group.finish();

@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 mod common;
-use tiler_render::{RenderOptions, Renderer};
+use tiler_render::{Renderer, Threads};
 
 fn suite(c: &mut Criterion) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -38,15 +38,11 @@ fn suite(c: &mut Criterion) {
         }
         let scene = tiler_sdl::load_file(&path).unwrap_or_else(|e| panic!("{}", e.render()));
         let (w, h) = size.split_once('x').expect("WxH");
-        let options = RenderOptions {
-            width: w.parse().expect("width"),
-            height: h.parse().expect("height"),
-            threads,
-        };
-        let renderer = Renderer::new(&scene, options).expect("renderer");
-        let camera = renderer.scene_camera();
+        let wh = (w.parse().expect("width"), h.parse().expect("height"));
+        let renderer = Renderer::new(&scene, Threads::new(threads).expect("threads"));
+        let camera = renderer.scene_camera(wh);
         group.bench_function(format!("{name}/{size}/t{threads}"), |b| {
-            b.iter(|| renderer.render(&camera).expect("render"))
+            b.iter(|| renderer.render(&camera, wh).expect("render"))
         });
     }
     group.finish();

@@ -17,7 +17,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 mod common;
 use common::{scene, threads};
-use tiler_render::{RenderOptions, Renderer};
+use tiler_render::{Renderer, Threads};
 
 fn textures(c: &mut Criterion) {
     let mut group = common::group(c, "textures");
@@ -27,15 +27,11 @@ fn textures(c: &mut Criterion) {
     ] {
         let scene = scene(name);
         for threads in [1, threads()] {
-            let options = RenderOptions {
-                width,
-                height,
-                threads,
-            };
-            let renderer = Renderer::new(&scene, options).expect("renderer");
-            let camera = renderer.scene_camera();
+            let size = (width, height);
+            let renderer = Renderer::new(&scene, Threads::new(threads).expect("threads"));
+            let camera = renderer.scene_camera(size);
             group.bench_function(format!("{name}/{width}x{height}/t{threads}"), |b| {
-                b.iter(|| renderer.render(&camera).expect("render"))
+                b.iter(|| renderer.render(&camera, size).expect("render"))
             });
         }
     }

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
-use tiler_render::{Picture, RenderOptions, Renderer};
+use tiler_render::{Picture, Renderer, Threads};
 use tiler_scene::camera_path::{
     automatic_depth_range, fit_depth_range, view_angle_of, CameraPath, Orbit, Pose,
 };
@@ -236,13 +236,10 @@ pub fn run(args: AnimateArgs) -> Result<()> {
     let mut inputs: Vec<PathBuf> = args.scene.iter().chain(&args.path).cloned().collect();
     inputs.extend(scene.files_read.iter().cloned());
     let threads = args.threads.count();
-    let options = RenderOptions {
-        width: args.size.width,
-        height: args.size.height,
-        threads,
-    };
-    let renderer = Renderer::new(&scene, options).context("cannot prepare the scene")?;
-    let scene_camera = renderer.scene_camera();
+    let size = (args.size.width, args.size.height);
+    let pool = Threads::new(threads).context("cannot prepare the scene")?;
+    let renderer = Renderer::new(&scene, pool);
+    let scene_camera = renderer.scene_camera(size);
     let aspect = args.size.width as f64 / args.size.height as f64;
     // Near and far follow the eye where the scene leaves them automatic,
     // and always on an orbit (it is not the scene's camera).
@@ -298,7 +295,7 @@ pub fn run(args: AnimateArgs) -> Result<()> {
             fit_depth_range(&mut camera, center, radius);
         }
         renderer
-            .render(&camera)
+            .render(&camera, size)
             .with_context(|| format!("cannot render frame {k}"))
     };
     match &sink {

@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
-use tiler_render::{RenderOptions, Renderer};
+use tiler_render::{RenderOptions, Renderer, Threads};
 use tiler_scene::Scene;
 
 use crate::args::{parse_format, parse_size, BudgetArgs, ReadArgs, SceneEdits, Size, ThreadArgs};
@@ -247,14 +247,11 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
         return Err(Failure::Other(output::UsageError(message).into()));
     }
     let scene = load_scene(args.scene.as_deref(), &args.edits, args.read)?;
-    let options = RenderOptions {
-        width: args.size.width,
-        height: args.size.height,
-        threads: args.threads.count(),
-    };
-    let renderer = Renderer::new(&scene, options).context("cannot prepare the scene")?;
+    let size = (args.size.width, args.size.height);
+    let threads = Threads::new(args.threads.count()).context("cannot prepare the scene")?;
+    let renderer = Renderer::new(&scene, threads);
     let report = renderer
-        .probe(&renderer.scene_camera(), x, y)
+        .probe(&renderer.scene_camera(size), size, (x, y))
         .context("cannot probe the scene")?;
     if args.json {
         println!("{}", report.to_json());
@@ -267,15 +264,12 @@ fn probe(args: ProbeArgs) -> Result<(), Failure> {
 fn bench(args: BenchArgs) -> Result<(), Failure> {
     let scene = read_scene(Some(&args.scene), false).map_err(Failure::Scene)?;
     let threads = args.threads.count();
-    let options = RenderOptions {
-        width: args.size.width,
-        height: args.size.height,
-        threads,
-    };
-    let renderer = Renderer::new(&scene, options).context("cannot prepare the scene")?;
-    let camera = renderer.scene_camera();
+    let size = (args.size.width, args.size.height);
+    let pool = Threads::new(threads).context("cannot prepare the scene")?;
+    let renderer = Renderer::new(&scene, pool);
+    let camera = renderer.scene_camera(size);
     renderer
-        .render(&camera)
+        .render(&camera, size)
         .context("cannot render the scene")?;
 
     let cpu_before = process_cpu_time();
@@ -283,7 +277,7 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
     for _ in 0..args.frames {
         let start = Instant::now();
         let picture = renderer
-            .render(&camera)
+            .render(&camera, size)
             .context("cannot render the scene")?;
         times.push(start.elapsed());
         std::hint::black_box(picture);

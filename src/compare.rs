@@ -41,7 +41,7 @@ use std::path::PathBuf;
 
 use anyhow::{anyhow, Context, Result};
 use clap::Args;
-use tiler_render::{Picture, RenderOptions, Renderer};
+use tiler_render::{Picture, Renderer, Threads};
 
 use crate::args::{parse_size, ReadArgs, Size, ThreadArgs};
 use crate::font;
@@ -493,11 +493,9 @@ pub fn run(args: CompareArgs) -> Result<()> {
     let (_, cols, cells) = cells(&src, &args.vary)?;
     let lines = caption_lines(cells.iter().map(|c| c.caption.as_str()), args.size.width);
     grid_size(cells.len(), cols, args.size.width, args.size.height, lines)?;
-    let render_options = RenderOptions {
-        width: args.size.width,
-        height: args.size.height,
-        threads: args.threads.count(),
-    };
+    let size = (args.size.width, args.size.height);
+    // One pool for every cell.
+    let threads = Threads::new(args.threads.count())?;
     let read = |text: &str| {
         tiler_sdl::read_bytes(text.as_bytes(), &name, &base, &options)
             .map(|_| ())
@@ -524,9 +522,9 @@ pub fn run(args: CompareArgs) -> Result<()> {
             }
         };
         output::check_not_input(&args.output, &scene.files_read)?;
-        let renderer = Renderer::new(&scene, render_options)?;
+        let renderer = Renderer::new(&scene, threads.clone());
         let picture = renderer
-            .render(&renderer.scene_camera())
+            .render(&renderer.scene_camera(size), size)
             .with_context(|| format!("cannot render {}", cell.caption))?;
         pictures.push((picture, cell.caption));
     }

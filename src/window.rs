@@ -1,8 +1,8 @@
 //! `tiler view`: fly the unit's camera through a scene in a window (§4.5.1).
 //!
 //! Two halves. The [`Viewer`] is the program without the window: the scene,
-//! one `Renderer` kept while only the camera changes (its shadow buffers are
-//! made once), the camera, the keys' actions (`keys.rs`), snapshots, the
+//! one `Renderer` that owns it, kept while only the camera or the window's
+//! size changes (its shadow buffers are made once per scene), the camera, the keys' actions (`keys.rs`), snapshots, the
 //! recorded path and the reload of a changed scene file; it is compiled and
 //! tested in every build. The window (`winit` + `softbuffer`, feature
 //! `window`) only turns events into `Viewer` calls and presents its
@@ -19,7 +19,7 @@ use std::time::{Duration, Instant, SystemTime};
 
 use anyhow::{anyhow, Context, Result};
 use clap::Args;
-use tiler_render::{Picture, RenderOptions, Renderer};
+use tiler_render::{check_size, Picture, RenderOptions, Renderer, Threads};
 use tiler_scene::camera_path::{automatic_depth_range, fit_depth_range, key_line, KeyFrame};
 use tiler_scene::{Camera, DVec3, Scene};
 
@@ -43,15 +43,6 @@ pub struct ViewArgs {
     pub read: ReadArgs,
 }
 
-self_cell::self_cell!(
-    /// A scene and the renderer prepared from it (which borrows it).
-    struct Prepared {
-        owner: Scene,
-        #[not_covariant]
-        dependent: Renderer,
-    }
-);
-
 /// The program of `tiler view` without its window.
 pub struct Viewer {
     scene_file: Option<PathBuf>,
@@ -59,9 +50,13 @@ pub struct Viewer {
     lenient: bool,
     /// Names snapshots (`NAME-001.png`) and the path file (`NAME.path`).
     name: String,
-    /// `None` only when preparing the scene failed even at the old size.
-    prepared: Option<Prepared>,
-    options: RenderOptions,
+    /// The scene, prepared; a reload replaces it.
+    renderer: Renderer<Scene>,
+    /// The picture's (the window's) size.
+    size: (u32, u32),
+    /// How many scenes were prepared (the first and every reload).
+    #[cfg(test)]
+    preparations: usize,
     camera: Camera,
     /// Whether the camera has left the scene's own (a reload then keeps it).
     flown: bool,
@@ -82,19 +77,6 @@ pub struct Viewer {
 
 fn load(path: Option<&Path>, lenient: bool) -> Result<Scene, String> {
     crate::scene_input::read_scene(path, lenient).map_err(|e| e.message)
-}
-
-fn prepare(scene: Scene, options: RenderOptions) -> Result<Prepared, String> {
-    Prepared::try_new(scene, |s| Renderer::new(s, options)).map_err(|e| e.to_string())
-}
-
-/// As `prepare`, but a failure gives the scene back.
-fn prepare_or_recover(
-    scene: Scene,
-    options: RenderOptions,
-) -> Result<Prepared, Box<(Scene, String)>> {
-    Prepared::try_new_or_recover(scene, |s| Renderer::new(s, options))
-        .map_err(|(scene, e)| Box::new((scene, e.to_string())))
 }
 
 fn modified(path: Option<&Path>) -> Option<SystemTime> {
@@ -119,17 +101,20 @@ impl Viewer {
             .filter(|s| !s.is_empty())
             .map(|s| if s == "-" { "stdin".into() } else { s })
             .unwrap_or_else(|| crate::scene_input::DEFAULT_SCENE_NAME.into());
-        let prepared = prepare(scene, options)
-            .map_err(|e| anyhow!(e))
-            .context("cannot prepare the scene")?;
-        let camera = prepared.with_dependent(|_, r| r.scene_camera());
-        let depth_sphere = automatic_depth_range(prepared.borrow_owner());
+        let size = (options.width, options.height);
+        check_size(size.0, size.1).context("cannot prepare the scene")?;
+        let threads = Threads::new(options.threads).context("cannot prepare the scene")?;
+        let renderer = Renderer::new(scene, threads);
+        let camera = renderer.scene_camera(size);
+        let depth_sphere = automatic_depth_range(renderer.scene());
         Ok(Viewer {
             scene_file,
             lenient,
             name,
-            prepared: Some(prepared),
-            options,
+            renderer,
+            size,
+            #[cfg(test)]
+            preparations: 1,
             camera,
             flown: false,
             depth_sphere,
@@ -157,7 +142,7 @@ impl Viewer {
     }
 
     pub fn size(&self) -> (u32, u32) {
-        (self.options.width, self.options.height)
+        self.size
     }
 
     /// The last good picture (`None` before the first).
@@ -188,41 +173,23 @@ impl Viewer {
 
     /// The scene's own camera at the current size.
     fn scene_camera(&self) -> Camera {
-        match &self.prepared {
-            Some(p) => p.with_dependent(|_, r| r.scene_camera()),
-            None => self.camera,
-        }
+        self.renderer.scene_camera(self.size)
     }
 
-    /// A new window size: the renderer is prepared again for it.
+    /// A new window size: the next frame is drawn at it by the same
+    /// renderer (nothing of the scene is prepared again).
     pub fn resize(&mut self, width: u32, height: u32) {
         if (width, height) == self.size() || width == 0 || height == 0 {
             return;
         }
-        let options = RenderOptions {
-            width,
-            height,
-            ..self.options
-        };
-        let Some(old) = self.prepared.take() else {
-            return;
-        };
-        match prepare_or_recover(old.into_owner(), options) {
-            Ok(p) => {
-                self.prepared = Some(p);
-                self.options = options;
+        match check_size(width, height) {
+            Ok(()) => {
+                self.size = (width, height);
                 self.camera = self.camera.with_aspect(width as f64 / height as f64);
                 self.changed();
             }
-            Err(failed) => {
-                let (scene, e) = *failed;
-                // Too large, say: keep drawing at the old size.
-                self.error = Some(format!("cannot draw at {width}x{height}: {e}"));
-                match prepare(scene, self.options) {
-                    Ok(p) => self.prepared = Some(p),
-                    Err(e) => self.error = Some(e),
-                }
-            }
+            // Too large, say: keep drawing at the old size.
+            Err(e) => self.error = Some(format!("cannot draw at {width}x{height}: {e}")),
         }
     }
 
@@ -235,12 +202,10 @@ impl Viewer {
         self.stale = false;
         let start = Instant::now();
         let camera = self.camera;
-        let result = match &self.prepared {
-            Some(p) => p
-                .with_dependent(|_, r| r.render(&camera))
-                .map_err(|e| e.to_string()),
-            None => Err("no scene is prepared".to_string()),
-        };
+        let result = self
+            .renderer
+            .render(&camera, self.size)
+            .map_err(|e| e.to_string());
         match result {
             Ok(p) => {
                 self.frame_time = Some(start.elapsed());
@@ -266,11 +231,14 @@ impl Viewer {
             return None;
         }
         self.mtime = now;
-        let result = load(Some(&file), self.lenient).and_then(|s| prepare(s, self.options));
-        Some(match result {
-            Ok(p) => {
-                self.depth_sphere = automatic_depth_range(p.borrow_owner());
-                self.prepared = Some(p);
+        Some(match load(Some(&file), self.lenient) {
+            Ok(scene) => {
+                self.depth_sphere = automatic_depth_range(&scene);
+                self.renderer.set_scene(scene);
+                #[cfg(test)]
+                {
+                    self.preparations += 1;
+                }
                 if !self.flown {
                     self.camera = self.scene_camera();
                 }
@@ -823,11 +791,32 @@ mod tests {
     }
 
     #[test]
-    fn resize_prepares_again() {
+    fn resize_keeps_the_prepared_scene() {
         let dir = temp("resize");
         let mut v = viewer(&dir);
+        v.render().unwrap();
         v.resize(64, 32);
         assert_eq!(v.size(), (64, 32));
+        v.render().unwrap();
+        assert_eq!(v.picture().map(|p| (p.width, p.height)), Some((64, 32)));
+        assert_eq!(v.preparations, 1);
+        // Shadow maps are the scene's, not the window's: made once.
+        let file = dir.join("shadowed.sdl");
+        let text = "shadows buffer\nlight 2 3 1 1 1 1\ncamera 4 4 4 0 0 0 0 1 0\ncube\n";
+        std::fs::write(&file, text).unwrap();
+        let options = RenderOptions {
+            width: 32,
+            height: 24,
+            threads: 1,
+        };
+        let mut w = Viewer::new(Some(file), false, options, dir.clone()).unwrap();
+        assert_eq!(w.renderer.shadow_map_builds(), 1);
+        for (width, height) in [(40, 30), (33, 17)] {
+            w.resize(width, height);
+            w.render().unwrap();
+        }
+        assert_eq!(w.renderer.shadow_map_builds(), 1);
+        assert_eq!(w.renderer.shadow_maps(), 6);
         match v.camera().projection {
             tiler_scene::Projection::Perspective { aspect, .. } => assert_eq!(aspect, 2.0),
             _ => panic!("perspective expected"),

@@ -333,6 +333,36 @@ fn lit_sphere(project: impl Fn(&mut Gl)) -> (Picture, Gl) {
     (picture, gl)
 }
 
+/// One frame of a lit sphere, drawn from a clear in `gl`.
+fn sphere_frame(gl: &mut Gl) -> Picture {
+    start(gl, [3.0, 2.0, 4.0], [0.0; 3]);
+    gl.light_fv(LIGHT0, LightParam::Position, &[3.0, 4.0, 5.0, 1.0]);
+    gl.enable(Cap::Lighting);
+    gl.enable(Cap::Light(LIGHT0));
+    gl.solid_sphere(1.0, 24, 12);
+    gl.finish()
+}
+
+#[test]
+fn a_context_draws_frame_after_frame_with_one_renderer() {
+    // One context keeps its renderer (threads, buffers) across frames, a
+    // viewport change and a new thread count: every frame is the picture a
+    // fresh context draws.
+    let fresh = sphere_frame(&mut Gl::new(W, H));
+    let mut quarter = Gl::new(W, H);
+    quarter.viewport(0, 0, W as i32 / 2, H as i32 / 2);
+    let fresh_quarter = sphere_frame(&mut quarter);
+    let mut gl = Gl::new(W, H);
+    assert_same(&sphere_frame(&mut gl), &fresh);
+    gl.viewport(0, 0, W as i32 / 2, H as i32 / 2);
+    assert_same(&sphere_frame(&mut gl), &fresh_quarter);
+    gl.viewport(0, 0, W as i32, H as i32);
+    assert_same(&sphere_frame(&mut gl), &fresh);
+    gl.set_threads(3);
+    assert_same(&sphere_frame(&mut gl), &fresh);
+    assert!(colors(&fresh) > 10 && fresh != fresh_quarter);
+}
+
 #[test]
 fn a_centered_frustum_is_the_perspective_of_the_same_matrix() {
     let (n, f, t) = (0.5, 20.0, 0.2);

@@ -18,7 +18,7 @@
 
 mod common;
 
-use tiler_render::{RenderOptions, Renderer};
+use tiler_render::{Renderer, Threads};
 
 const MIN_PSNR_DB: f64 = 45.0;
 const MAX_FRAC_GT8: f64 = 0.001;
@@ -50,13 +50,9 @@ fn shadow_scenes_need_their_shadows() {
     for row in common::manifest("shadows") {
         let mut scene = tiler_sdl::load_file(&scenes.join(&row.scene)).unwrap();
         scene.settings.shadows = tiler_scene::Shadows::None;
-        let options = RenderOptions {
-            width: row.width,
-            height: row.height,
-            threads: 2,
-        };
-        let renderer = Renderer::new(&scene, options).unwrap();
-        let picture = renderer.render(&renderer.scene_camera()).unwrap();
+        let size = (row.width, row.height);
+        let renderer = Renderer::new(&scene, Threads::new(2).unwrap());
+        let picture = renderer.render(&renderer.scene_camera(size), size).unwrap();
         let reference = common::read_png(&refs.join(format!("{}.png", row.name()))).unwrap();
         let diff = common::compare(&picture, &reference).unwrap();
         assert!(
@@ -98,13 +94,12 @@ fn shadow_buffers_do_not_show_under_replace() {
             shape.texturing.mode = tiler_scene::TextureMode::Replace;
         }
         let render = |scene: &tiler_scene::Scene| {
-            let options = RenderOptions {
-                width: 160,
-                height: 120,
-                threads: 2,
-            };
-            let renderer = Renderer::new(scene, options).unwrap();
-            renderer.render(&renderer.scene_camera()).unwrap().rgb
+            let size = (160, 120);
+            let renderer = Renderer::new(scene, Threads::new(2).unwrap());
+            renderer
+                .render(&renderer.scene_camera(size), size)
+                .unwrap()
+                .rgb
         };
         let shadowed = render(&scene);
         scene.settings.shadows = tiler_scene::Shadows::None;

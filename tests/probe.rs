@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use tiler_render::{RenderOptions, Renderer};
+use tiler_render::{Renderer, Threads};
 
 const LIT: &str = "
 camera 3 2.5 4 0 0 0 0 1 0
@@ -32,21 +32,14 @@ push translate 0 -1 0 rotate -90 1 0 0 scale 3 3 1 square pop
 fn check_all(source: &str, extra: &str, (w, h): (u32, u32), step: usize) -> (usize, usize) {
     let text = format!("{source}\n{extra}\n");
     let scene = tiler_sdl::parse_str(&text, "probe-test.sdl", Path::new(".")).unwrap();
-    let renderer = Renderer::new(
-        &scene,
-        RenderOptions {
-            width: w,
-            height: h,
-            threads: 2,
-        },
-    )
-    .unwrap();
-    let camera = renderer.scene_camera();
-    let picture = renderer.render(&camera).unwrap();
+    let size = (w, h);
+    let renderer = Renderer::new(&scene, Threads::new(2).unwrap());
+    let camera = renderer.scene_camera(size);
+    let picture = renderer.render(&camera, size).unwrap();
     let (mut hits, mut textured) = (0, 0);
     for y in (0..h).step_by(step) {
         for x in (0..w).step_by(step) {
-            let p = renderer.probe(&camera, x, y).unwrap();
+            let p = renderer.probe(&camera, size, (x, y)).unwrap();
             assert_eq!(
                 p.rendered,
                 picture.pixel(x, y),
@@ -143,20 +136,13 @@ push translate 0 1 0 scale .6 .6 .6 cube pop
     // The point under the cube is reported as in a projected shadow.
     let text = format!("{scene}\nshading phong\n");
     let s = tiler_sdl::parse_str(&text, "p.sdl", Path::new(".")).unwrap();
-    let r = Renderer::new(
-        &s,
-        RenderOptions {
-            width: 96,
-            height: 72,
-            threads: 1,
-        },
-    )
-    .unwrap();
-    let cam = r.scene_camera();
+    let size = (96, 72);
+    let r = Renderer::new(&s, Threads::new(1).unwrap());
+    let cam = r.scene_camera(size);
     let mut shadowed = 0;
     for y in (0..72).step_by(2) {
         for x in (0..96).step_by(2) {
-            if let Some(h) = r.probe(&cam, x, y).unwrap().hit {
+            if let Some(h) = r.probe(&cam, size, (x, y)).unwrap().hit {
                 shadowed += usize::from(h.projected_shadow);
             }
         }
@@ -167,24 +153,17 @@ push translate 0 1 0 scale .6 .6 .6 cube pop
 #[test]
 fn probe_reports_background_and_json() {
     let scene = tiler_sdl::parse_str(LIT, "p.sdl", Path::new(".")).unwrap();
-    let r = Renderer::new(
-        &scene,
-        RenderOptions {
-            width: 64,
-            height: 48,
-            threads: 1,
-        },
-    )
-    .unwrap();
-    let cam = r.scene_camera();
-    let corner = r.probe(&cam, 0, 0).unwrap();
+    let size = (64, 48);
+    let r = Renderer::new(&scene, Threads::new(1).unwrap());
+    let cam = r.scene_camera(size);
+    let corner = r.probe(&cam, size, (0, 0)).unwrap();
     assert!(corner.hit.is_none());
     assert!(corner.to_text().contains("background"));
-    let center = r.probe(&cam, 40, 24).unwrap();
+    let center = r.probe(&cam, size, (40, 24)).unwrap();
     let json = center.to_json();
     let v: serde_json::Value = serde_json::from_str(&json).expect("valid JSON");
     assert!(v["hit"]["lit"][0]["lights"].as_array().unwrap().len() == 2);
-    assert!(r.probe(&cam, 64, 0).is_err());
+    assert!(r.probe(&cam, size, (64, 0)).is_err());
 }
 
 fn assets() -> String {

@@ -18,7 +18,7 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use tiler_render::{RenderOptions, Renderer};
+use tiler_render::{Renderer, Threads};
 
 const SIZES: [(u32, u32); 2] = [(320, 240), (211, 157)];
 const THREADS: [usize; 3] = [1, 2, 3];
@@ -58,30 +58,32 @@ fn hashes_path() -> PathBuf {
 }
 
 /// Renders `scene` at every size and thread count; the key is
-/// `NAME\tWxH` and all thread counts must agree.
+/// `NAME\tWxH` and all thread counts must agree. One renderer per thread
+/// count draws every size (as a window resize does), so the pictures also
+/// show that a renderer's preparation does not depend on the size.
 fn hash_scene(name: &str, scene: &tiler_scene::Scene, got: &mut BTreeMap<String, String>) {
-    for (width, height) in SIZES {
-        let mut first: Option<u64> = None;
-        for threads in THREADS {
-            let options = RenderOptions {
-                width,
-                height,
-                threads,
-            };
-            let renderer = Renderer::new(scene, options).expect("renderer");
-            let picture = renderer.render(&renderer.scene_camera()).expect("render");
+    let mut first: [Option<u64>; SIZES.len()] = [None; SIZES.len()];
+    for threads in THREADS {
+        let renderer = Renderer::new(scene, Threads::new(threads).expect("threads"));
+        for (k, size) in SIZES.into_iter().enumerate() {
+            let picture = renderer
+                .render(&renderer.scene_camera(size), size)
+                .expect("render");
             let h = fnv1a(picture.width, picture.height, &picture.rgb);
-            match first {
-                None => first = Some(h),
+            match first[k] {
+                None => first[k] = Some(h),
                 Some(f) => assert_eq!(
                     f, h,
-                    "{name} at {width}x{height}: {threads} threads differ from 1 thread"
+                    "{name} at {}x{}: {threads} threads differ from 1 thread",
+                    size.0, size.1
                 ),
             }
         }
+    }
+    for (k, (width, height)) in SIZES.into_iter().enumerate() {
         got.insert(
             format!("{name}\t{width}x{height}"),
-            format!("{:016x}", first.expect("hashed")),
+            format!("{:016x}", first[k].expect("hashed")),
         );
     }
 }

@@ -6,7 +6,7 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use tiler_render::Picture;
+use tiler_render::{Picture, Threads};
 
 /// A fresh, empty folder `target/test-output/SET/NAME` for one test.
 pub fn scratch(set: &str, name: &str) -> PathBuf {
@@ -273,9 +273,13 @@ pub fn render_scene(set: &str, scene: &str, width: u32, height: u32) -> Result<P
         height,
         threads: 2,
     };
-    let renderer = tiler_render::Renderer::new(&scene, options).map_err(|e| e.to_string())?;
+    let size = (options.width, options.height);
+    let renderer = tiler_render::Renderer::new(
+        &scene,
+        Threads::new(options.threads).map_err(|e| e.to_string())?,
+    );
     renderer
-        .render(&renderer.scene_camera())
+        .render(&renderer.scene_camera(size), size)
         .map_err(|e| e.to_string())
 }
 

@@ -5,7 +5,7 @@
 use std::sync::Arc;
 
 use glam::{DVec3, Vec3};
-use tiler_render::{Picture, RenderOptions, Renderer};
+use tiler_render::{Picture, Renderer, Threads};
 use tiler_scene::{
     Camera, CameraSpec, DrawMode, Material, MaterialPair, Mesh, Projection, ProjectionSpec,
     RayTraceFields, Scene, Settings, Shape,
@@ -358,17 +358,24 @@ impl Gl {
         let (ww, wh) = self.frame.window;
         let (vx, vy, vw, vh) = self.frame.viewport;
         let scene = self.scene();
-        let opts = RenderOptions {
-            width: vw,
-            height: vh,
-            threads: self.threads,
-        };
         let bg = self
             .frame
             .background
             .to_array()
             .map(tiler_render::framebuffer::to_unorm8);
-        let rendered = Renderer::new(&scene, opts).and_then(|r| r.render(&self.camera()));
+        let camera = self.camera();
+        let renderer = match self.renderer.take() {
+            Some(mut r) => {
+                r.set_scene(scene);
+                Ok(r)
+            }
+            None => Threads::new(self.threads).map(|t| Renderer::new(scene, t)),
+        };
+        let rendered = renderer.and_then(|r| {
+            let picture = r.render(&camera, (vw, vh));
+            self.renderer = Some(r);
+            picture
+        });
         let view = match rendered {
             Ok(p) => p,
             Err(e) => {

@@ -89,6 +89,9 @@ struct PolygonState {
 /// state (as Mesa's `gl_context`), and the frame being drawn.
 pub struct Gl {
     threads: usize,
+    /// The renderer of every frame, made at the first `glFinish` and kept
+    /// (its thread pool and buffers); each frame's scene is prepared in it.
+    renderer: Option<tiler_render::Renderer<tiler_scene::Scene>>,
     /// The matrix stacks ([`matrix`]).
     transform: TransformState,
     /// The current vertex attributes and the primitive being specified
@@ -114,6 +117,7 @@ impl Gl {
     pub fn new(width: u32, height: u32) -> Gl {
         let mut gl = Gl {
             threads: 1,
+            renderer: None,
             transform: TransformState::new(),
             immediate: Immediate::new(),
             light: LightingState::new(),
@@ -137,7 +141,11 @@ impl Gl {
 
     /// The renderer's worker threads (pictures are the same for any count).
     pub fn set_threads(&mut self, threads: usize) {
-        self.threads = threads.max(1);
+        let threads = threads.max(1);
+        if threads != self.threads {
+            self.renderer = None;
+        }
+        self.threads = threads;
     }
 
     fn record(&mut self, e: GlError) {

@@ -26,6 +26,8 @@ pub mod tiles;
 pub mod varyings;
 pub mod vertex;
 
+use std::borrow::Borrow;
+
 use tiler_scene::{Camera, Scene};
 
 /// Largest picture side accepted.
@@ -74,51 +76,137 @@ pub enum RenderError {
     OutsidePicture(u32, u32, u32, u32),
 }
 
-/// A scene prepared for drawing: everything that does not depend on the
-/// camera (mipmaps, shadow buffers) is made once here and reused by every
-/// frame rendered from it.
-pub struct Renderer<'a> {
-    scene: &'a Scene,
-    options: RenderOptions,
-    pool: rayon::ThreadPool,
+/// Worker threads, shared by every renderer given them (a clone is the
+/// same pool): frames of several scenes, or the scenes one after another
+/// of `tiler-gl`'s frames, start no thread of their own.
+#[derive(Clone)]
+pub struct Threads {
+    pool: std::sync::Arc<rayon::ThreadPool>,
+}
+
+impl Threads {
+    /// A pool of `count` workers (at least one; 1 = all on the pool's one
+    /// thread).
+    pub fn new(count: usize) -> Result<Threads, RenderError> {
+        let count = count.max(1);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(count)
+            .build()
+            .map_err(|e| RenderError::Threads(count, e.to_string()))?;
+        Ok(Threads {
+            pool: std::sync::Arc::new(pool),
+        })
+    }
+
+    /// How many workers the pool has.
+    pub fn count(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+
+    fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        self.pool.install(f)
+    }
+}
+
+impl std::fmt::Debug for Threads {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Threads")
+            .field("count", &self.count())
+            .finish()
+    }
+}
+
+/// Whether a picture of `width × height` can be drawn (1 to [`MAX_SIZE`]
+/// a side).
+pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
+    if width == 0 || height == 0 || width > MAX_SIZE || height > MAX_SIZE {
+        return Err(RenderError::BadSize(width, height));
+    }
+    Ok(())
+}
+
+/// A scene prepared for drawing, and the frames drawn from it.
+///
+/// Three lifetimes, kept apart: the worker [`Threads`] are shared (and
+/// outlive any scene); the scene's preparation — everything that depends
+/// on neither the camera nor the picture size (pictures and mipmaps,
+/// projected-shadow polygons, shadow maps) — is made once, in
+/// [`Renderer::new`] or [`Renderer::set_scene`], and reused by every
+/// frame; the picture size is the frame's own ([`Renderer::render`]), so
+/// a window resize redraws without preparing anything again. The scene is
+/// owned (`Renderer<Scene>`), shared (`Renderer<Arc<Scene>>`) or borrowed
+/// (`Renderer<&Scene>`). The tile buffers and the frame's buffers are kept
+/// from frame to frame, whatever the scene.
+pub struct Renderer<S: Borrow<Scene>> {
+    scene: S,
+    threads: Threads,
     /// Every picture prepared once (procedural ones drawn, mipmaps built).
     textures: texture::SceneTextures,
     /// Projected-shadow polygons or shadow maps, made once.
     shadows: shadow::SceneShadows,
+    /// How many times shadow maps were rendered, over every scene.
+    map_builds: usize,
     /// Tile buffers reused from frame to frame.
     tiles: framebuffer::TilePool,
     /// The buffers of a frame, reused by the next.
     memory: std::sync::Mutex<draw::FrameMemory>,
 }
 
-impl<'a> Renderer<'a> {
-    pub fn new(scene: &'a Scene, options: RenderOptions) -> Result<Renderer<'a>, RenderError> {
-        let RenderOptions { width, height, .. } = options;
-        if width == 0 || height == 0 || width > MAX_SIZE || height > MAX_SIZE {
-            return Err(RenderError::BadSize(width, height));
-        }
-        let threads = options.threads.max(1);
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| RenderError::Threads(threads, e.to_string()))?;
-        let textures = pool.install(|| texture::SceneTextures::new(scene));
-        let shadows = pool.install(|| shadow::SceneShadows::new(scene));
-        Ok(Renderer {
+impl<S: Borrow<Scene>> Renderer<S> {
+    /// Prepares `scene` on `threads`.
+    pub fn new(scene: S, threads: Threads) -> Renderer<S> {
+        let mut r = Renderer {
             scene,
-            options,
-            pool,
-            textures,
-            shadows,
+            threads,
+            textures: Default::default(),
+            shadows: Default::default(),
+            map_builds: 0,
             tiles: framebuffer::TilePool::default(),
             memory: Default::default(),
-        })
+        };
+        r.prepare();
+        r
     }
 
-    /// How many times this renderer rendered its shadow maps (`shadows
-    /// buffer`): once, in [`Renderer::new`], however many frames follow.
+    /// Draws `scene` from now on: prepares it, keeping the threads and the
+    /// buffers (`tiler-gl`'s frames, each a new scene).
+    pub fn set_scene(&mut self, scene: S) {
+        self.scene = scene;
+        self.prepare();
+    }
+
+    fn prepare(&mut self) {
+        let scene = self.scene.borrow();
+        let (textures, shadows) = self.threads.install(|| {
+            (
+                texture::SceneTextures::new(scene),
+                shadow::SceneShadows::new(scene),
+            )
+        });
+        self.map_builds += shadows.map_builds;
+        (self.textures, self.shadows) = (textures, shadows);
+    }
+
+    /// The scene drawn.
+    pub fn scene(&self) -> &Scene {
+        self.scene.borrow()
+    }
+
+    /// The scene back.
+    pub fn into_scene(self) -> S {
+        self.scene
+    }
+
+    /// The worker threads.
+    pub fn threads(&self) -> &Threads {
+        &self.threads
+    }
+
+    /// How many times this renderer rendered shadow maps (`shadows
+    /// buffer`): once per scene prepared, however many frames follow, at
+    /// whatever sizes.
     pub fn shadow_map_builds(&self) -> usize {
-        self.shadows.map_builds
+        self.map_builds
     }
 
     /// How many shadow maps the scene has (six per point light).
@@ -144,38 +232,41 @@ impl<'a> Renderer<'a> {
         }
     }
 
-    /// The scene's own camera for this picture's aspect ratio.
-    pub fn scene_camera(&self) -> Camera {
-        self.scene
-            .camera(self.options.width as f64 / self.options.height as f64)
+    /// The scene's own camera for a picture of `(width, height)` (its
+    /// aspect ratio).
+    pub fn scene_camera(&self, (width, height): (u32, u32)) -> Camera {
+        self.scene().camera(width as f64 / height as f64)
     }
 
-    /// Renders one frame through `camera`.
-    pub fn render(&self, camera: &Camera) -> Result<Picture, RenderError> {
-        let RenderOptions { width, height, .. } = self.options;
-        let (rgb, _) = self.pool.install(|| {
-            draw::draw_frame(self.scene, &self.prepared(), camera, (width, height), None)
-        });
+    /// Renders one `(width, height)` frame through `camera`.
+    pub fn render(&self, camera: &Camera, size: (u32, u32)) -> Result<Picture, RenderError> {
+        let (width, height) = size;
+        check_size(width, height)?;
+        let (scene, prepared) = (self.scene(), self.prepared());
+        let (rgb, _) = self
+            .threads
+            .install(|| draw::draw_frame(scene, &prepared, camera, size, None));
         Ok(Picture { width, height, rgb })
     }
 
-    /// Renders one frame and takes the lighting equation apart at pixel
-    /// (x, y) (x right, y down from the top-left corner): what `tiler probe`
-    /// prints.
-    pub fn probe(&self, camera: &Camera, x: u32, y: u32) -> Result<probe::Probe, RenderError> {
-        let RenderOptions { width, height, .. } = self.options;
+    /// Renders one `(width, height)` frame and takes the lighting equation
+    /// apart at pixel (x, y) (x right, y down from the top-left corner):
+    /// what `tiler probe` prints.
+    pub fn probe(
+        &self,
+        camera: &Camera,
+        size: (u32, u32),
+        (x, y): (u32, u32),
+    ) -> Result<probe::Probe, RenderError> {
+        let (width, height) = size;
+        check_size(width, height)?;
         if x >= width || y >= height {
             return Err(RenderError::OutsidePicture(x, y, width, height));
         }
-        let (rgb, captured) = self.pool.install(|| {
-            draw::draw_frame(
-                self.scene,
-                &self.prepared(),
-                camera,
-                (width, height),
-                Some((x, y)),
-            )
-        });
+        let (scene, prepared) = (self.scene(), self.prepared());
+        let (rgb, captured) = self
+            .threads
+            .install(|| draw::draw_frame(scene, &prepared, camera, size, Some((x, y))));
         let picture = Picture { width, height, rgb };
         let frame_shadows = self
             .shadows
@@ -183,7 +274,7 @@ impl<'a> Renderer<'a> {
             .as_ref()
             .map(|b| b.for_frame(camera.eye_from_world().inverse()));
         Ok(probe::explain(
-            self.scene,
+            scene,
             camera,
             width,
             height,
@@ -197,6 +288,12 @@ impl<'a> Renderer<'a> {
 
 /// Renders a scene through its own camera.
 pub fn render(scene: &Scene, options: RenderOptions) -> Result<Picture, RenderError> {
-    let renderer = Renderer::new(scene, options)?;
-    renderer.render(&renderer.scene_camera())
+    let RenderOptions {
+        width,
+        height,
+        threads,
+    } = options;
+    check_size(width, height)?;
+    let renderer = Renderer::new(scene, Threads::new(threads)?);
+    renderer.render(&renderer.scene_camera((width, height)), (width, height))
 }

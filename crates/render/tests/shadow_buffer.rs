@@ -10,7 +10,7 @@ mod common;
 
 use std::sync::Arc;
 
-use tiler_render::{Picture, RenderOptions, Renderer};
+use tiler_render::{Picture, Renderer, Threads};
 use tiler_scene::shapes::GenericShape;
 use tiler_scene::{
     Camera, DVec3, Light, Mat4, Material, Projection, Scene, ShadeModel, Shadows, Shape, Vec3,
@@ -93,16 +93,9 @@ fn grid(n: u32) -> tiler_scene::Mesh {
 }
 
 fn render(scene: &Scene, threads: usize) -> Picture {
-    let r = Renderer::new(
-        scene,
-        RenderOptions {
-            width: W,
-            height: H,
-            threads,
-        },
-    )
-    .unwrap();
-    r.render(&r.scene_camera()).unwrap()
+    let size = (W, H);
+    let r = Renderer::new(scene, Threads::new(threads).unwrap());
+    r.render(&r.scene_camera(size), size).unwrap()
 }
 
 /// The pixel whose center sees world point (x, y) from above.
@@ -231,18 +224,11 @@ fn lit_floor_under_a_directional_light_is_uniform() {
 fn shadow_maps_are_built_once_for_many_cameras() {
     let (_, light) = lights().remove(2);
     let s = scene(light, ShadeModel::Phong, Shadows::Buffer, true);
-    let r = Renderer::new(
-        &s,
-        RenderOptions {
-            width: W,
-            height: H,
-            threads: 2,
-        },
-    )
-    .unwrap();
+    let size = (W, H);
+    let r = Renderer::new(&s, Threads::new(2).unwrap());
     assert_eq!(r.shadow_map_builds(), 1);
     assert_eq!(r.shadow_maps(), 6, "a point light has six maps");
-    let a = r.render(&r.scene_camera()).unwrap();
+    let a = r.render(&r.scene_camera(size), size).unwrap();
     let other = Camera::looking_at(
         DVec3::new(5.0, -6.0, 6.0),
         DVec3::ZERO,
@@ -254,14 +240,14 @@ fn shadow_maps_are_built_once_for_many_cameras() {
             far: 30.0,
         },
     );
-    let b = r.render(&other).unwrap();
-    let c = r.render(&r.scene_camera()).unwrap();
+    let b = r.render(&other, size).unwrap();
+    let c = r.render(&r.scene_camera(size), size).unwrap();
     assert_ne!(a, b);
     assert_eq!(a, c);
     assert_eq!(r.shadow_map_builds(), 1);
     // A scene without shadow buffers builds none.
     let none = scene(light, ShadeModel::Phong, Shadows::Projected, true);
-    let r = Renderer::new(&none, RenderOptions::default()).unwrap();
+    let r = Renderer::new(&none, Threads::new(1).unwrap());
     assert_eq!((r.shadow_map_builds(), r.shadow_maps()), (0, 0));
     assert!(r.shadow_triangles() > 0);
 }
