@@ -10,6 +10,7 @@
 pub mod assembly;
 pub mod binning;
 pub mod clip;
+pub mod csg;
 pub mod draw;
 pub mod fragment;
 pub mod frame;
@@ -130,7 +131,7 @@ pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
 /// Three lifetimes, kept apart: the worker [`Threads`] are shared (and
 /// outlive any scene); the scene's preparation — everything that depends
 /// on neither the camera nor the picture size (pictures and mipmaps,
-/// projected-shadow polygons, shadow maps) — is made once, in
+/// projected-shadow polygons, shadow maps, the booleans) — is made once, in
 /// [`Renderer::new`] or [`Renderer::set_scene`], and reused by every
 /// frame; the picture size is the frame's own ([`Renderer::render`]), so
 /// a window resize redraws without preparing anything again. The scene is
@@ -144,6 +145,8 @@ pub struct Renderer<S: Borrow<Scene>> {
     textures: texture::SceneTextures,
     /// Projected-shadow polygons or shadow maps, made once.
     shadows: shadow::SceneShadows,
+    /// The booleans, compiled once (`csg`).
+    csg: csg::SceneCsg,
     /// How many times shadow maps were rendered, over every scene.
     map_builds: usize,
     /// Tile buffers reused from frame to frame.
@@ -160,6 +163,7 @@ impl<S: Borrow<Scene>> Renderer<S> {
             threads,
             textures: Default::default(),
             shadows: Default::default(),
+            csg: Default::default(),
             map_builds: 0,
             tiles: framebuffer::TilePool::default(),
             memory: Default::default(),
@@ -185,6 +189,7 @@ impl<S: Borrow<Scene>> Renderer<S> {
         });
         self.map_builds += shadows.map_builds;
         (self.textures, self.shadows) = (textures, shadows);
+        self.csg = csg::SceneCsg::new(scene);
     }
 
     /// The scene drawn.
@@ -227,6 +232,7 @@ impl<S: Borrow<Scene>> Renderer<S> {
         draw::Prepared {
             textures: &self.textures,
             shadows: &self.shadows,
+            csg: &self.csg,
             tiles: &self.tiles,
             memory: &self.memory,
         }
@@ -282,6 +288,7 @@ impl<S: Borrow<Scene>> Renderer<S> {
             picture.pixel(x, y),
             captured,
             frame_shadows.as_ref(),
+            &self.csg,
         ))
     }
 }
