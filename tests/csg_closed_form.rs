@@ -226,15 +226,14 @@ fn probe_names_the_leaf_and_its_boolean() {
          push translate 0 0 1 scale 1.2 1.2 1.2 sphere pop",
     );
     let scene = tiler_sdl::parse_str(&text, "bowl.sdl", std::path::Path::new(".")).expect("scene");
-    let options = RenderOptions {
-        width: SIDE,
-        height: SIDE,
-        threads: 1,
-    };
-    let renderer = tiler_render::Renderer::new(&scene, options).expect("renderer");
-    let camera = renderer.scene_camera();
+    let size = (SIDE, SIDE);
+    let threads = tiler_render::Threads::new(1).expect("threads");
+    let renderer = tiler_render::Renderer::new(&scene, threads);
+    let camera = renderer.scene_camera(size);
     // The bowl's floor, at the center: the sphere, subtracted, from inside.
-    let p = renderer.probe(&camera, SIDE / 2, SIDE / 2).expect("probe");
+    let p = renderer
+        .probe(&camera, size, (SIDE / 2, SIDE / 2))
+        .expect("probe");
     let text_report = p.to_text();
     let hit = p.hit.expect("a surface");
     assert_eq!(hit.shape_name, "sphere");
@@ -257,7 +256,7 @@ fn probe_names_the_leaf_and_its_boolean() {
         "{text_report}"
     );
     // The cube's face at (0.91, 0.89), outside the bowl: the left operand.
-    let p = renderer.probe(&camera, 145, 55).expect("probe");
+    let p = renderer.probe(&camera, size, (145, 55)).expect("probe");
     let b = p.hit.expect("a surface").boolean.expect("a leaf");
     assert!(
         b.contains("the left operand") && !b.contains("subtracted"),
