@@ -32,7 +32,7 @@
 //! one frame's eye space.
 
 use glam::{DMat4, DVec3, Mat4, Vec3, Vec4};
-use tiler_scene::{Camera, Light, Projection, Scene};
+use tiler_scene::{Camera, Light, Projection, Scene, Shape};
 
 use crate::assembly::{assemble, screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
 use crate::binning::Grid;
@@ -147,14 +147,39 @@ pub fn light_cameras(scene: &Scene, light: &Light) -> Vec<(DMat4, bool, f64, f64
         .collect()
 }
 
-/// One shape as the depth-only pass draws it: positions in the light's
-/// clip space, no varyings, no facing (every face casts).
-struct DepthDraw<'a> {
+/// One shape as a depth-only pass draws it: positions in the light's clip
+/// space, no varyings; `facing` [`Facing::Ignored`] for a plain shape
+/// (every face casts), [`Facing::Both`] for a leaf of a boolean (whose
+/// resolve needs to know which faces enter the solid, `csg::depth`).
+pub(crate) struct DepthDraw<'a> {
     positions: Vec<Vec4>,
     screen: Vec<ScreenVertex>,
     triangles: &'a [[u32; 3]],
+    facing: Facing,
     /// No varyings.
     layout: Layout,
+}
+
+impl<'a> DepthDraw<'a> {
+    /// `shape` seen through `clip_from_world` in a `size`×`size` map.
+    pub(crate) fn new(
+        shape: &'a Shape,
+        clip_from_world: DMat4,
+        size: u32,
+        facing: Facing,
+    ) -> DepthDraw<'a> {
+        let m = (clip_from_world * shape.world_from_object.as_dmat4()).as_mat4();
+        let positions: Vec<Vec4> = shape.mesh.positions.iter().map(|&p| m * p).collect();
+        let mut screen = Vec::new();
+        screen_vertices(positions.len(), |i| positions[i], (size, size), &mut screen);
+        DepthDraw {
+            positions,
+            screen,
+            triangles: &shape.mesh.triangles,
+            facing,
+            layout: Layout::default(),
+        }
+    }
 }
 
 impl Primitives for DepthDraw<'_> {
@@ -173,7 +198,7 @@ impl Primitives for DepthDraw<'_> {
     }
 
     fn facing(&self) -> Facing {
-        Facing::Ignored
+        self.facing
     }
 
     fn wire(&self) -> bool {
@@ -185,12 +210,24 @@ impl Primitives for DepthDraw<'_> {
     }
 
     #[inline]
-    fn corners(&self, _: u32, _: u32, tri: [u32; 3], _: bool) -> (PrimInfo, [ClipVertex; 3]) {
+    fn corners(
+        &self,
+        draw: u32,
+        triangle: u32,
+        tri: [u32; 3],
+        back: bool,
+    ) -> (PrimInfo, [ClipVertex; 3]) {
         let cv = tri.map(|i| ClipVertex {
             pos: self.positions[i as usize],
             var: [0.0; MAX_VARYINGS],
         });
-        (PrimInfo::default(), cv)
+        let info = PrimInfo {
+            draw,
+            triangle,
+            back,
+            flat: [0.0; 3],
+        };
+        (info, cv)
     }
 }
 
@@ -211,18 +248,7 @@ pub fn render_depth(
         .iter()
         .enumerate()
         .filter(|(i, _)| csg.leaf(*i).is_none())
-        .map(|(_, s)| {
-            let m = (clip_from_world * s.world_from_object.as_dmat4()).as_mat4();
-            let positions: Vec<Vec4> = s.mesh.positions.iter().map(|&p| m * p).collect();
-            let mut screen = Vec::new();
-            screen_vertices(positions.len(), |i| positions[i], (size, size), &mut screen);
-            DepthDraw {
-                positions,
-                screen,
-                triangles: &s.mesh.triangles,
-                layout: Layout::default(),
-            }
-        })
+        .map(|(_, s)| DepthDraw::new(s, clip_from_world, size, Facing::Ignored))
         .collect();
     assemble(&draws, (size, size), chunks);
     let grid = Grid::new(size, size);
