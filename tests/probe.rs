@@ -215,3 +215,29 @@ fn probe_adds_up_with_env_and_bump_maps_and_textured_shadows() {
         );
     }
 }
+
+/// The probe sees the same fragment whatever the waves of the frame: a
+/// scene of many assembly chunks with projected shadows (the stencil kept
+/// from wave to wave), probed at pixels across the picture with waves of
+/// one chunk and with the default.
+#[test]
+fn probe_is_the_same_whatever_the_waves() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/bench/projected.sdl");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let scene = tiler_sdl::parse_str(&text, "projected.sdl", path.parent().unwrap()).unwrap();
+    let size = (160, 120);
+    let whole = Renderer::new(&scene, Threads::new(2).unwrap());
+    let mut waved = Renderer::new(&scene, Threads::new(2).unwrap());
+    waved.set_wave(1);
+    let camera = whole.scene_camera(size);
+    let mut surfaces = 0;
+    for y in (3..size.1).step_by(13) {
+        for x in (5..size.0).step_by(17) {
+            let a = whole.probe(&camera, size, (x, y)).unwrap();
+            let b = waved.probe(&camera, size, (x, y)).unwrap();
+            assert_eq!(a, b, "pixel ({x}, {y})");
+            surfaces += a.hit.is_some() as usize;
+        }
+    }
+    assert!(surfaces > 20, "only {surfaces} pixels showed a surface");
+}

@@ -165,9 +165,10 @@ fn to_window(v: &ClipVertex, width: u32, height: u32) -> WinVertex {
 }
 
 /// The chunks of every draw, in submission order: (draw, triangle range).
-fn jobs(counts: impl Iterator<Item = usize>) -> Vec<(usize, Range<usize>)> {
+pub fn jobs<P: Primitives>(draws: &[P]) -> Vec<(usize, Range<usize>)> {
     let mut jobs = Vec::new();
-    for (d, n) in counts.enumerate() {
+    for (d, draw) in draws.iter().enumerate() {
+        let n = draw.triangles().len();
         let mut start = 0;
         while start < n {
             let end = (start + CHUNK).min(n);
@@ -178,22 +179,28 @@ fn jobs(counts: impl Iterator<Item = usize>) -> Vec<(usize, Range<usize>)> {
     jobs
 }
 
-/// Assembles every draw into `chunks` (resized to the number of chunks;
-/// their buffers reused) for a `width`×`height` target. Must run inside
-/// the renderer's thread pool.
-pub fn assemble<P: Primitives>(draws: &[P], (width, height): (u32, u32), chunks: &mut Vec<Chunk>) {
-    let jobs = jobs(draws.iter().map(|d| d.triangles().len()));
+/// Assembles the chunks `jobs` (from [`jobs`]) of `draws` into the first
+/// `jobs.len()` of `chunks` (grown if needed, never shrunk: their buffers
+/// are reused by the next wave and the next frame), each binned, for a
+/// `width`×`height` target; returns them. Must run inside the renderer's
+/// thread pool.
+pub fn assemble<'c, P: Primitives>(
+    draws: &[P],
+    jobs: &[(usize, Range<usize>)],
+    (width, height): (u32, u32),
+    chunks: &'c mut Vec<Chunk>,
+) -> &'c [Chunk] {
     let grid = Grid::new(width, height);
     if chunks.len() < jobs.len() {
         chunks.resize_with(jobs.len(), Chunk::default);
     }
-    chunks.truncate(jobs.len());
+    let chunks = &mut chunks[..jobs.len()];
     chunks
         .par_iter_mut()
         .zip(jobs)
         .for_each(|(chunk, (d, range))| {
             chunk.clear(grid);
-            assemble_chunk(d as u32, &draws[d], range, (width, height), chunk);
+            assemble_chunk(*d as u32, &draws[*d], range.clone(), (width, height), chunk);
             for (i, t) in chunk.tris.iter().enumerate() {
                 chunk.tri_bins.insert(i as u32, t.bbox);
             }
@@ -203,6 +210,7 @@ pub fn assemble<P: Primitives>(draws: &[P], (width, height): (u32, u32), chunks:
             chunk.tri_bins.finish();
             chunk.line_bins.finish();
         });
+    chunks
 }
 
 fn assemble_chunk<P: Primitives>(

@@ -16,8 +16,7 @@
 use glam::{Mat4, Vec4};
 use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
 
-use crate::assembly::{assemble, screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
-use crate::binning::Grid;
+use crate::assembly::{screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
 use crate::clip::ClipVertex;
 use crate::csg::{mirrors, resolve::tri_id, CsgTile, Leaf, SceneCsg};
 use crate::fragment::{FragmentShadow, FragmentState, Program};
@@ -29,7 +28,7 @@ use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{ambient_only, FrameShadows, SceneShadows, VertexTerms};
 use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
-use crate::tiles::{busy, for_each_tile, lines_of, tris_of};
+use crate::tiles::{draw_waves, lines_of, tris_of, WaveChunks};
 use crate::varyings::{Layout, MAX_VARYINGS};
 use crate::vertex::{transform_vertices_into, EyeVertex, VertexLighting};
 
@@ -74,7 +73,7 @@ fn layout_for(shade_model: ShadeModel) -> Layout {
 /// page fault) per frame once the first frame has grown them.
 #[derive(Default)]
 pub struct FrameMemory {
-    chunks: Vec<Chunk>,
+    chunks: WaveChunks,
     vertices: Vec<Vec<EyeVertex>>,
     screens: Vec<Vec<ScreenVertex>>,
 }
@@ -274,6 +273,8 @@ pub struct Prepared<'a> {
     pub tiles: &'a TilePool,
     /// The frame's buffers, kept from frame to frame.
     pub memory: &'a std::sync::Mutex<FrameMemory>,
+    /// Assembly chunks per wave (`tiles::draw_waves`).
+    pub wave: usize,
 }
 
 /// Renders one frame; with `probe`, also records which fragment finally
@@ -335,25 +336,24 @@ pub fn draw_frame(
         d.shadow_of = Some(p.id);
         draws.push(d);
     }
-    let mut chunks = std::mem::take(&mut memory.chunks);
-    assemble(&draws, size, &mut chunks);
     let bg = scene.settings.background;
     let pass = ColorPass {
         draws: &draws,
-        chunks: &chunks,
-        grid: Grid::new(width, height),
         stencil: shadows.stencil(),
         clear: [to_unorm8(bg.x), to_unorm8(bg.y), to_unorm8(bg.z)],
         tile_pool: prepared.tiles,
         size: (width, height),
+        // A boolean's tile needs all of its leaves at once.
+        wave: if csg.any() { usize::MAX } else { prepared.wave },
         csg: csg.any().then(|| {
             let clip_from_world = frame.clip_from_eye.as_dmat4() * frame.eye_from_world.as_dmat4();
             (csg, mirrors(clip_from_world))
         }),
     };
+    let mut chunks = std::mem::take(&mut memory.chunks);
     let (rgb, captured) = match probe {
-        None => (pass.run(|_| NoProbe).0, None),
-        Some(pixel) => pass.probed(pixel),
+        None => (pass.run(&mut chunks, |_| NoProbe).0, None),
+        Some(pixel) => pass.probed(&mut chunks, pixel),
     };
     memory.chunks = chunks;
     // Kept in reverse, so that the next frame's `pop`s give each draw the
@@ -368,32 +368,64 @@ pub fn draw_frame(
     (rgb, captured)
 }
 
-/// Stages 5 and 6 of the color pass.
+/// Stages 3 to 6 of the color pass.
 struct ColorPass<'a> {
     draws: &'a [Draw<'a>],
-    chunks: &'a [Chunk],
-    grid: Grid,
     stencil: bool,
     clear: [u8; 3],
     tile_pool: &'a TilePool,
     size: (u32, u32),
+    /// Assembly chunks per wave.
+    wave: usize,
     /// The scene's booleans and whether the projection mirrors.
     csg: Option<(&'a SceneCsg, bool)>,
 }
 
+/// What a tile keeps from wave to wave besides its buffers.
+struct TileState<O> {
+    stencil: Option<StencilTile>,
+    observer: O,
+}
+
 impl ColorPass<'_> {
+    /// The picture, drawn in waves (`tiles::draw_waves`) into `chunks`,
+    /// and what each tile's observer saw.
     fn run<O: Observer>(
         &self,
+        chunks: &mut WaveChunks,
         observer: impl Fn(&TileBuffer) -> O + Sync,
     ) -> (Vec<u8>, Vec<Option<O>>) {
-        let busy = |k| busy(self.chunks, k);
-        let body = |k, tile: &mut TileBuffer| {
-            let mut o = observer(tile);
-            self.tile(k, tile, &mut o);
-            o
+        let open = |tile: &mut TileBuffer| TileState {
+            stencil: self.stencil.then(|| StencilTile::new(tile)),
+            observer: observer(tile),
         };
-        let tiles = for_each_tile(self.grid, self.size, self.tile_pool, self.clear, busy, body);
-        let (buffers, observed): (Vec<TileBuffer>, Vec<Option<O>>) = tiles.into_iter().unzip();
+        let body = |k, tile: &mut TileBuffer, state: &mut TileState<O>, chunks: &[Chunk]| {
+            self.tile(k, tile, state, chunks)
+        };
+        let tiles = draw_waves(
+            self.draws,
+            self.size,
+            chunks,
+            self.tile_pool,
+            self.clear,
+            self.wave,
+            open,
+            body,
+        );
+        let (mut buffers, states): (Vec<TileBuffer>, Vec<Option<TileState<O>>>) =
+            tiles.into_iter().unzip();
+        let observed = buffers
+            .iter_mut()
+            .zip(states)
+            .map(|(tile, state)| {
+                state.map(|s| {
+                    if let Some(stencil) = s.stencil {
+                        stencil.close(tile);
+                    }
+                    s.observer
+                })
+            })
+            .collect();
         let rgb = assemble_picture(self.size, &buffers);
         self.tile_pool.give_back(buffers);
         (rgb, observed)
@@ -401,73 +433,76 @@ impl ColorPass<'_> {
 
     /// The frame with the fragment that finally colored `(px, py)`, and
     /// for a textured one what its fragment program computed there.
-    fn probed(&self, (px, py): (u32, u32)) -> (Vec<u8>, Option<Captured>) {
-        let (rgb, watches) = self.run(|tile| Watch {
+    fn probed(&self, chunks: &mut WaveChunks, (px, py): (u32, u32)) -> (Vec<u8>, Option<Captured>) {
+        let (rgb, watches) = self.run(chunks, |tile| Watch {
             at: (px >= tile.x0
                 && py >= tile.y0
                 && px < tile.x0 + tile.width
                 && py < tile.y0 + tile.height)
                 .then(|| ((py - tile.y0) * tile.width + (px - tile.x0)) as usize),
+            pixel: (px, py),
             draws: self.draws,
             captured: None,
         });
-        let mut captured = watches.into_iter().flatten().find_map(|w| w.captured);
-        if let Some(c) = &mut captured {
-            if let Some((d, Some((chunk, i)))) = c.shown_by {
-                let chunk = &self.chunks[chunk as usize];
-                let t = &chunk.tris[i as usize];
-                if let Some(tx) = &self.draws[d as usize].texturing {
-                    c.texture = Some(tx.explain(&t.info, t, &chunk.planes, px, py));
-                }
-            }
-        }
+        let captured = watches.into_iter().flatten().find_map(|w| w.captured);
         (rgb, captured)
     }
 
-    /// Tile `k`: its triangles, then its wire edges, in submission order;
-    /// under projected shadows, the shadow polygons last through the stencil.
-    fn tile<O: Observer>(&self, k: usize, tile: &mut TileBuffer, o: &mut O) {
-        let mut stencil = self.stencil.then(|| StencilTile::new(tile));
+    /// Tile `k` in one wave (`chunks`): its triangles, then its wire edges,
+    /// in submission order; under projected shadows, the shadow polygons
+    /// last through the stencil (they are the frame's last draws).
+    fn tile<O: Observer>(
+        &self,
+        k: usize,
+        tile: &mut TileBuffer,
+        state: &mut TileState<O>,
+        chunks: &[Chunk],
+    ) {
+        let TileState {
+            stencil,
+            observer: o,
+        } = state;
         let mut csg = self.csg.map(|(csg, mirror)| {
-            let leaves = tris_of(self.chunks, k).filter_map(|(at, t, _)| {
+            let leaves = tris_of(chunks, k).filter_map(|(at, t, _)| {
                 let leaf = self.draws[t.info.draw as usize].csg?;
                 Some((tri_id(at), t, leaf))
             });
             CsgTile::new(tile, leaves, &csg.booleans, mirror)
         });
-        for (at, t, planes) in tris_of(self.chunks, k) {
+        for (at, t, planes) in tris_of(chunks, k) {
             let d = &self.draws[t.info.draw as usize];
             let gate = csg.as_mut().filter(|_| d.csg.is_some());
             let fill = |tile: &mut TileBuffer| match gate {
                 None => fill_one(tile, t, d, planes),
                 Some(g) => g.gated(tile, tri_id(at), |tile| fill_one(tile, t, d, planes)),
             };
-            match (&mut stencil, d.shadow_of) {
-                (None, _) => o.fill(tile, &t.info, Some(at), fill),
+            match (&mut *stencil, d.shadow_of) {
+                (None, _) => o.fill(tile, &t.info, Some((t, planes)), fill),
                 (Some(s), None) => s.record(tile, d.stencil_id, |tile| {
-                    o.fill(tile, &t.info, Some(at), fill)
+                    o.fill(tile, &t.info, Some((t, planes)), fill)
                 }),
                 (Some(_), Some(_)) => {} // after the lines
             }
         }
-        for l in lines_of(self.chunks, k) {
+        for l in lines_of(chunks, k) {
             let d = &self.draws[l.info.draw as usize];
             let fill = |tile: &mut TileBuffer| line_one(tile, l, d);
-            match &mut stencil {
+            match &mut *stencil {
                 None => o.fill(tile, &l.info, None, fill),
                 Some(s) => s.record(tile, d.stencil_id, |tile| o.fill(tile, &l.info, None, fill)),
             }
         }
-        if let Some(mut s) = stencil {
-            for (at, t, planes) in tris_of(self.chunks, k) {
+        if let Some(s) = stencil {
+            for (_, t, planes) in tris_of(chunks, k) {
                 let d = &self.draws[t.info.draw as usize];
                 if let Some(id) = d.shadow_of {
                     s.stenciled(tile, t.bbox, id, |tile| {
-                        o.fill(tile, &t.info, Some(at), |tile| fill_one(tile, t, d, planes))
+                        o.fill(tile, &t.info, Some((t, planes)), |tile| {
+                            fill_one(tile, t, d, planes)
+                        })
                     });
                 }
             }
-            s.close(tile);
         }
     }
 }
@@ -476,13 +511,13 @@ impl ColorPass<'_> {
 /// (and compiles to nothing); the probe's notes the fragment that lowered
 /// the depth at its pixel.
 trait Observer: Send {
-    /// Runs `fill` (primitive `info`; `at` its chunk and index, None for a
-    /// wire edge) on `tile`.
+    /// Runs `fill` (primitive `info`; `tri` the rasterized triangle and
+    /// its chunk's planes, None for a wire edge) on `tile`.
     fn fill<F: FnOnce(&mut TileBuffer)>(
         &mut self,
         tile: &mut TileBuffer,
         info: &PrimInfo,
-        at: Option<(u32, u32)>,
+        tri: Option<(&RasterTri, &[Plane])>,
         fill: F,
     );
 }
@@ -495,7 +530,7 @@ impl Observer for NoProbe {
         &mut self,
         tile: &mut TileBuffer,
         _: &PrimInfo,
-        _: Option<(u32, u32)>,
+        _: Option<(&RasterTri, &[Plane])>,
         fill: F,
     ) {
         fill(tile)
@@ -506,6 +541,7 @@ impl Observer for NoProbe {
 /// when it lowered the depth (it passed `GL_LESS`).
 struct Watch<'a> {
     at: Option<usize>,
+    pixel: (u32, u32),
     draws: &'a [Draw<'a>],
     captured: Option<Captured>,
 }
@@ -515,7 +551,7 @@ impl Observer for Watch<'_> {
         &mut self,
         tile: &mut TileBuffer,
         info: &PrimInfo,
-        at: Option<(u32, u32)>,
+        tri: Option<(&RasterTri, &[Plane])>,
         fill: F,
     ) {
         let before = self.at.map(|i| tile.depth[i]);
@@ -526,11 +562,18 @@ impl Observer for Watch<'_> {
         if tile.depth[i] == b {
             return;
         }
-        let shown_by = Some((info.draw, at));
+        // What a textured fragment program computed here, while the
+        // triangle's wave is at hand.
+        let d = &self.draws[info.draw as usize];
+        let (px, py) = self.pixel;
+        let texture = tri.and_then(|(t, planes)| {
+            let tx = d.texturing.as_ref()?;
+            Some(tx.explain(&t.info, t, planes, px, py))
+        });
         match &mut self.captured {
-            Some(c) if self.draws[info.draw as usize].shadow_of.is_some() => {
+            Some(c) if d.shadow_of.is_some() => {
                 c.projected_shadow = true;
-                c.shown_by = shown_by;
+                c.texture = texture;
             }
             _ => {
                 self.captured = Some(Captured {
@@ -538,8 +581,7 @@ impl Observer for Watch<'_> {
                     triangle: info.triangle,
                     back: info.back,
                     projected_shadow: false,
-                    shown_by,
-                    texture: None,
+                    texture,
                 })
             }
         }

@@ -153,6 +153,8 @@ pub struct Renderer<S: Borrow<Scene>> {
     tiles: framebuffer::TilePool,
     /// The buffers of a frame, reused by the next.
     memory: std::sync::Mutex<draw::FrameMemory>,
+    /// Assembly chunks per wave ([`Renderer::set_wave`]).
+    wave: usize,
 }
 
 impl<S: Borrow<Scene>> Renderer<S> {
@@ -167,6 +169,7 @@ impl<S: Borrow<Scene>> Renderer<S> {
             map_builds: 0,
             tiles: framebuffer::TilePool::default(),
             memory: Default::default(),
+            wave: tiles::WAVE,
         };
         r.prepare();
         r
@@ -190,6 +193,14 @@ impl<S: Borrow<Scene>> Renderer<S> {
         self.map_builds += shadows.map_builds;
         (self.textures, self.shadows) = (textures, shadows);
         self.csg = csg::SceneCsg::new(scene);
+    }
+
+    /// Draws frames in waves of `chunks` assembly chunks of 4096 triangles
+    /// (at least 1; by default 64): the memory a frame's primitives and
+    /// their bins take is bounded by a wave. The picture is the same bytes
+    /// whatever the wave (frames with booleans are drawn in one wave).
+    pub fn set_wave(&mut self, chunks: usize) {
+        self.wave = chunks.max(1);
     }
 
     /// The scene drawn.
@@ -235,6 +246,7 @@ impl<S: Borrow<Scene>> Renderer<S> {
             csg: &self.csg,
             tiles: &self.tiles,
             memory: &self.memory,
+            wave: self.wave,
         }
     }
 

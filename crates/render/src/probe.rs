@@ -32,9 +32,6 @@ pub struct Captured {
     pub back: bool,
     /// A projected-shadow polygon was drawn over it.
     pub projected_shadow: bool,
-    /// The draw and the rasterized triangle (its assembly chunk and its
-    /// index there; None for a wire edge) that finally colored the pixel.
-    pub shown_by: Option<(u32, Option<(u32, u32)>)>,
     /// For a textured draw, what its fragment program computed there.
     pub texture: Option<FragParts>,
 }

@@ -6,41 +6,109 @@
 
 use rayon::prelude::*;
 
-use crate::assembly::Chunk;
+use crate::assembly::{assemble, jobs, Chunk, Primitives};
 use crate::binning::Grid;
 use crate::framebuffer::{TileBuffer, TilePool};
 use crate::raster::line::RasterLine;
 use crate::raster::{Plane, RasterTri, TILE_SIZE};
 
-/// Runs `body` on every tile of a `width`×`height` target that `busy`
-/// says some primitive touches, in parallel, each on a cleared buffer from
-/// `pool`; the other tiles stay blank (`TileBuffer::blank`: not cleared,
-/// not drawn). The buffers come back in tile order (row by row), with what
-/// `body` returned.
-pub fn for_each_tile<R, F>(
-    grid: Grid,
+/// Chunks assembled (and binned) at a time: a frame is drawn in waves of
+/// at most this many chunks — assemble a wave, fill every tile it touches,
+/// go on with the next — so the memory of the primitives and their bins is
+/// bounded by a wave, not by the scene. Each tile keeps its buffers (and
+/// the caller's state for it) from wave to wave and visits the waves in
+/// order, so the picture does not depend on where the waves are cut.
+pub const WAVE: usize = 64;
+
+/// The chunks of two waves: the one being filled and the next, being
+/// assembled meanwhile. Their buffers are kept from wave to wave and from
+/// frame to frame.
+#[derive(Default)]
+pub struct WaveChunks {
+    now: Vec<Chunk>,
+    next: Vec<Chunk>,
+}
+
+/// The frame's tiles: `draws` assembled ([`assemble`]) wave by wave into
+/// `chunks` (their memory reused), and `body` run, in parallel, on every
+/// tile that some primitive of the wave touches, with that wave's chunks
+/// and the tile's state. A tile touched for the first time gets a cleared
+/// buffer from `pool` and the state `open` makes for it; a tile never
+/// touched stays blank (`TileBuffer::blank`: not cleared, not drawn).
+/// A wave holds `wave` chunks (`usize::MAX`: every chunk in one wave, what
+/// a boolean's tile needs: all of its leaves at once). The buffers come back in tile order
+/// (row by row), with their states.
+#[allow(clippy::too_many_arguments)]
+pub fn draw_waves<P, S>(
+    draws: &[P],
     (width, height): (u32, u32),
+    chunks: &mut WaveChunks,
     pool: &TilePool,
     clear: [u8; 3],
-    busy: impl Fn(usize) -> bool + Sync,
-    body: F,
-) -> Vec<(TileBuffer, Option<R>)>
+    wave: usize,
+    open: impl Fn(&mut TileBuffer) -> S + Sync,
+    body: impl Fn(usize, &mut TileBuffer, &mut S, &[Chunk]) + Sync,
+) -> Vec<(TileBuffer, Option<S>)>
 where
-    R: Send,
-    F: Fn(usize, &mut TileBuffer) -> R + Sync,
+    P: Primitives,
+    S: Send,
 {
-    (0..grid.len())
-        .into_par_iter()
-        .map(|k| {
-            let (tx, ty) = (k as u32 % grid.tiles_x, k as u32 / grid.tiles_x);
-            let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
-            let (w, h) = (TILE_SIZE.min(width - x0), TILE_SIZE.min(height - y0));
-            if !busy(k) {
-                return (TileBuffer::blank(x0, y0, w, h, clear), None);
+    let grid = Grid::new(width, height);
+    let place = |k: usize| {
+        let (tx, ty) = (k as u32 % grid.tiles_x, k as u32 / grid.tiles_x);
+        let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
+        (
+            x0,
+            y0,
+            TILE_SIZE.min(width - x0),
+            TILE_SIZE.min(height - y0),
+        )
+    };
+    let jobs = jobs(draws);
+    let wave = wave.clamp(1, jobs.len().max(1));
+    let mut tiles: Vec<Option<(TileBuffer, S)>> = (0..grid.len()).map(|_| None).collect();
+    let waves: Vec<_> = jobs.chunks(wave).collect();
+    let WaveChunks { now, next } = chunks;
+    if let Some(first) = waves.first() {
+        assemble(draws, first, (width, height), now);
+    }
+    for (w, jobs) in waves.iter().enumerate() {
+        let chunks = &now[..jobs.len()];
+        // The tiles filled with this wave while the next is assembled: the
+        // fill of a wave is unbalanced (its triangles, in submission
+        // order, often cover a few tiles), the assembly fills the gaps.
+        rayon::join(
+            || {
+                tiles.par_iter_mut().enumerate().for_each(|(k, slot)| {
+                    if !busy(chunks, k) {
+                        return;
+                    }
+                    let (tile, state) = slot.get_or_insert_with(|| {
+                        let (x0, y0, w, h) = place(k);
+                        let mut tile = pool.take(x0, y0, w, h, clear);
+                        let state = open(&mut tile);
+                        (tile, state)
+                    });
+                    body(k, tile, state, chunks);
+                })
+            },
+            || {
+                if let Some(jobs) = waves.get(w + 1) {
+                    assemble(draws, jobs, (width, height), next);
+                }
+            },
+        );
+        std::mem::swap(now, next);
+    }
+    tiles
+        .into_iter()
+        .enumerate()
+        .map(|(k, slot)| match slot {
+            Some((tile, state)) => (tile, Some(state)),
+            None => {
+                let (x0, y0, w, h) = place(k);
+                (TileBuffer::blank(x0, y0, w, h, clear), None)
             }
-            let mut tile = pool.take(x0, y0, w, h, clear);
-            let r = body(k, &mut tile);
-            (tile, Some(r))
         })
         .collect()
 }
@@ -57,18 +125,19 @@ pub fn tris_of(
     tile: usize,
 ) -> impl Iterator<Item = ((u32, u32), &RasterTri, &[Plane])> {
     chunks.iter().enumerate().flat_map(move |(c, chunk)| {
-        let list = chunk.tri_bins.tile(tile);
-        list.iter().enumerate().map(move |(j, &i)| {
+        let mut list = chunk.tri_bins.tile(tile);
+        std::iter::from_fn(move || {
+            let i = list.next()?;
             // The records of a big frame are far from cache: ask for the
             // one a few places ahead while this one is filled.
-            if let Some(&ahead) = list.get(j + PREFETCH_AHEAD) {
+            if let Some(ahead) = list.ahead(PREFETCH_AHEAD - 1) {
                 crate::simd::prefetch(&chunk.tris[ahead as usize]);
             }
-            (
+            Some((
                 (c as u32, i),
                 &chunk.tris[i as usize],
                 chunk.planes.as_slice(),
-            )
+            ))
         })
     })
 }
@@ -77,7 +146,7 @@ pub fn tris_of(
 pub fn busy(chunks: &[Chunk], tile: usize) -> bool {
     chunks
         .iter()
-        .any(|c| !c.tri_bins.tile(tile).is_empty() || !c.line_bins.tile(tile).is_empty())
+        .any(|c| !c.tri_bins.is_empty_at(tile) || !c.line_bins.is_empty_at(tile))
 }
 
 /// Tile `tile`'s wire edges in submission order.
@@ -87,7 +156,6 @@ pub fn lines_of(chunks: &[Chunk], tile: usize) -> impl Iterator<Item = &RasterLi
         chunk
             .line_bins
             .tile(tile)
-            .iter()
-            .map(move |&i| &chunk.lines[i as usize])
+            .map(move |i| &chunk.lines[i as usize])
     })
 }

@@ -7,12 +7,11 @@
 use glam::DMat4;
 use tiler_scene::Scene;
 
-use crate::assembly::{assemble, Chunk, Facing};
-use crate::binning::Grid;
+use crate::assembly::Facing;
 use crate::csg::{mirrors, Leaf, SceneCsg};
 use crate::framebuffer::TilePool;
 use crate::shadow::buffer::DepthDraw;
-use crate::tiles::{busy, for_each_tile, tris_of};
+use crate::tiles::{draw_waves, tris_of, WaveChunks};
 
 use super::resolve::with_resolver;
 
@@ -41,18 +40,25 @@ pub fn render_booleans_depth(
             Some((DepthDraw::new(s, clip_from_world, size, Facing::Both), leaf))
         })
         .unzip();
-    let mut chunks: Vec<Chunk> = Vec::new();
-    assemble(&draws, (size, size), &mut chunks);
-    let grid = Grid::new(size, size);
+    let mut chunks = WaveChunks::default();
     let mirror = mirrors(clip_from_world);
-    let busy = |k| busy(&chunks, k);
-    let filled = for_each_tile(grid, (size, size), tiles, [0; 3], busy, |k, tile| {
-        with_resolver(|r| {
-            let tris = tris_of(&chunks, k).map(|(_, t, _)| (t, leaves[t.info.draw as usize]));
-            r.resolve(tile, tris, &csg.booleans, mirror);
-            r.winners.iter().map(|w| (w.pixel, w.z)).collect::<Vec<_>>()
-        })
-    });
+    // One wave: a boolean's tile resolves all of its leaves at once.
+    let filled = draw_waves(
+        &draws,
+        (size, size),
+        &mut chunks,
+        tiles,
+        [0; 3],
+        usize::MAX,
+        |_| Vec::new(),
+        |k, tile, won, chunks| {
+            with_resolver(|r| {
+                let tris = tris_of(chunks, k).map(|(_, t, _)| (t, leaves[t.info.draw as usize]));
+                r.resolve(tile, tris, &csg.booleans, mirror);
+                won.extend(r.winners.iter().map(|w| (w.pixel, w.z)));
+            })
+        },
+    );
     for (t, won) in &filled {
         let Some(won) = won else { continue };
         for &(p, z) in won {

@@ -34,15 +34,14 @@
 use glam::{DMat4, DVec3, Mat4, Vec3, Vec4};
 use tiler_scene::{Camera, Light, Projection, Scene, Shape};
 
-use crate::assembly::{assemble, screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
-use crate::binning::Grid;
+use crate::assembly::{screen_vertices, Facing, Primitives, ScreenVertex};
 use crate::clip::ClipVertex;
 use crate::csg::depth::render_booleans_depth;
 use crate::csg::SceneCsg;
 use crate::framebuffer::TilePool;
 use crate::raster::tile::fill_triangle;
 use crate::raster::PrimInfo;
-use crate::tiles::{busy, for_each_tile, tris_of};
+use crate::tiles::{draw_waves, tris_of, WaveChunks, WAVE};
 use crate::varyings::{Layout, MAX_VARYINGS};
 
 /// A spotlight wider than this gets six maps.
@@ -240,7 +239,7 @@ pub fn render_depth(
     csg: &SceneCsg,
     clip_from_world: DMat4,
     size: u32,
-    chunks: &mut Vec<Chunk>,
+    chunks: &mut WaveChunks,
     tiles: &TilePool,
 ) -> Vec<f32> {
     let draws: Vec<DepthDraw> = scene
@@ -250,15 +249,21 @@ pub fn render_depth(
         .filter(|(i, _)| csg.leaf(*i).is_none())
         .map(|(_, s)| DepthDraw::new(s, clip_from_world, size, Facing::Ignored))
         .collect();
-    assemble(&draws, (size, size), chunks);
-    let grid = Grid::new(size, size);
     let layout = Layout::default();
-    let busy = |k| busy(chunks, k);
-    let filled = for_each_tile(grid, (size, size), tiles, [0; 3], busy, |k, tile| {
-        for (_, t, planes) in tris_of(chunks, k) {
-            fill_triangle(tile, t, planes, &layout, |_, _, _, _| [0; 3]);
-        }
-    });
+    let filled = draw_waves(
+        &draws,
+        (size, size),
+        chunks,
+        tiles,
+        [0; 3],
+        WAVE,
+        |_| (),
+        |k, tile, _, chunks| {
+            for (_, t, planes) in tris_of(chunks, k) {
+                fill_triangle(tile, t, planes, &layout, |_, _, _, _| [0; 3]);
+            }
+        },
+    );
     let mut depth = vec![1.0f32; (size * size) as usize];
     for (t, _) in filled.iter().filter(|(t, _)| t.blank.is_none()) {
         for row in 0..t.height {
@@ -277,7 +282,7 @@ impl ShadowBuffers {
     /// Renders every light's maps. Must run inside the renderer's pool.
     pub fn build(scene: &Scene) -> ShadowBuffers {
         let size = scene.settings.shadow_buffer_size.clamp(1, 8192);
-        let mut chunks = Vec::new();
+        let mut chunks = WaveChunks::default();
         let tiles = TilePool::default();
         let csg = SceneCsg::new(scene);
         let lights = scene
