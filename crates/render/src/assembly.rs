@@ -254,7 +254,8 @@ fn assemble_chunk<P: Primitives>(
         let (info, cv) = draw.corners(draw_index, (first + ti) as u32, *tri, back);
         if wire {
             for k in 0..3 {
-                if let Some((a, b)) = clip_line(cv[k], cv[(k + 1) % 3], nvar) {
+                if let Some((a, b)) = clip_line(cv[k], cv[(k + 1) % 3], nvar, layout.screen_linear)
+                {
                     let (a, b) = (to_window(&a, width, height), to_window(&b, width, height));
                     out.lines.extend(RasterLine::new(a, b, width, height, info));
                 }
@@ -272,7 +273,7 @@ fn assemble_chunk<P: Primitives>(
             ));
             continue;
         }
-        let poly = clip_triangle(cv, any, nvar);
+        let poly = clip_triangle(cv, any, nvar, layout.screen_linear);
         if poly.len < 3
             || poly.v[..poly.len]
                 .iter()
