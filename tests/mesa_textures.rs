@@ -2,7 +2,8 @@
 //! (replace, modulate with a highlight, nearest/linear/mipmap on a plane to
 //! the horizon, repeat and clamp, a photograph on a cube, sphere maps under
 //! Gouraud and Phong, envMap with reflectivity 0.5, Hill's makePixmap /
-//! texture n / parameters, procedural pictures, perspectiveCorrect T and F,
+//! texture n / parameters, procedural pictures, perspectiveCorrect T and F (F
+//! also on a square the left plane cuts),
 //! bump maps) is read with `tiler_sdl`, rendered with `tiler_render` on 2
 //! threads and compared with the committed llvmpipe picture
 //! `tests/ref/textures/NAME.png` (`scripts/make-refs.sh textures`).
