@@ -85,3 +85,39 @@ fn bump_meets_the_full_bar_against_softpipe() {
         d.frac_gt8
     );
 }
+
+/// `perspectiveCorrect F` on the `plane` (`plane_F.sdl`, not in the
+/// manifest): its triangles reach points at infinity and pass behind the
+/// eye, so the clipper cuts them by every plane, near included, and the new
+/// corners must carry the whole triangle's screen-linear (s, t, q). Mesa
+/// draws the rows above 130 (at 256×192) and leaves the rest black (its
+/// `noperspective` clipping divides by w, which fails behind the eye): those
+/// rows meet the full bar (the clip-space interpolation the clipper did
+/// before gave 17.6 dB there). `tests/ref/textures/plane_F.png` is
+/// `glref plane_F.sdl --size 256x192`.
+#[test]
+fn perspective_false_on_the_plane_meets_the_bar_where_mesa_draws() {
+    let (w, h, rows) = (256u32, 192u32, 128u32);
+    let picture = render("plane_F.sdl", w, h).unwrap();
+    let path = common::tests_dir().join("ref/textures/plane_F.png");
+    let mesa = common::read_png(&path).unwrap();
+    // Mesa's broken part: black from row 130 down (should glref ever draw
+    // it, this test is to compare the whole picture).
+    let row_bytes = (w * 3) as usize;
+    assert!(mesa.rgb[130 * row_bytes..].iter().all(|&c| c == 0));
+    assert!(mesa.rgb[..rows as usize * row_bytes]
+        .chunks_exact(3)
+        .all(|p| p != [0, 0, 0]));
+    let top = |p: &Picture| Picture {
+        width: w,
+        height: rows,
+        rgb: p.rgb[..rows as usize * row_bytes].to_vec(),
+    };
+    let d = common::compare(&top(&picture), &top(&mesa)).unwrap();
+    assert!(
+        d.psnr_db >= 45.0 && d.frac_gt8 <= 0.001,
+        "plane_F, rows 0..{rows}: {:.2} dB, frac_gt8 {:.6}",
+        d.psnr_db,
+        d.frac_gt8
+    );
+}
