@@ -26,7 +26,7 @@ use crate::framebuffer::{assemble_picture, to_unorm8, TileBuffer, TilePool};
 use crate::probe::Captured;
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::{Plane, PrimInfo, RasterTri};
-use crate::shadow::{ambient_only, FrameShadows, SceneShadows, VertexTerms};
+use crate::shadow::{ambient_only, CameraCache, FrameShadows, SceneShadows, VertexTerms};
 use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
 use crate::tiles::{busy, for_each_tile, lines_of, tris_of};
@@ -270,6 +270,9 @@ impl Primitives for Draw<'_> {
 pub struct Prepared<'a> {
     pub textures: &'a SceneTextures,
     pub shadows: &'a SceneShadows,
+    /// The maps or polygons of the lights that move with the camera, kept
+    /// for the last camera.
+    pub camera: &'a CameraCache,
     pub csg: &'a SceneCsg,
     pub tiles: &'a TilePool,
     /// The frame's buffers, kept from frame to frame.
@@ -294,10 +297,14 @@ pub fn draw_frame(
     let frame = FrameState::new(scene, camera);
     let none = ShapeTextures::default();
     let ambient = ambient_only(&frame.lighting);
+    let camera_shadows = prepared.camera.get(scene, shadows, csg, camera);
+    let projected = camera_shadows
+        .as_deref()
+        .map_or(&shadows.projected, |c| &c.projected);
     let frame_shadows = shadows
         .buffers
         .as_ref()
-        .map(|b| b.for_frame(camera.eye_from_world().inverse()));
+        .map(|b| b.for_frame(camera_shadows.as_deref(), camera.eye_from_world().inverse()));
     let tex = |i: usize| textures.shapes.get(i).unwrap_or(&none);
     let mut memory = prepared
         .memory
@@ -305,7 +312,7 @@ pub fn draw_frame(
         .map(|mut m| std::mem::take(&mut *m))
         .unwrap_or_default();
     let size = (width, height);
-    let mut draws: Vec<Draw> = Vec::with_capacity(scene.shapes.len() + shadows.projected.len());
+    let mut draws: Vec<Draw> = Vec::with_capacity(scene.shapes.len() + projected.len());
     for (i, s) in scene.shapes.iter().enumerate() {
         let input = DrawInput {
             scene,
@@ -322,7 +329,7 @@ pub fn draw_frame(
     }
     // Projected shadows: each receiver's polygons, drawn with the receiver's
     // state under the lights' ambient terms only, after everything else.
-    for p in &shadows.projected {
+    for p in projected {
         let input = DrawInput {
             scene,
             frame: &frame,
@@ -342,7 +349,7 @@ pub fn draw_frame(
         draws: &draws,
         chunks: &chunks,
         grid: Grid::new(width, height),
-        stencil: shadows.stencil(),
+        stencil: !projected.is_empty(),
         clear: [to_unorm8(bg.x), to_unorm8(bg.y), to_unorm8(bg.z)],
         tile_pool: prepared.tiles,
         size: (width, height),

@@ -1,7 +1,9 @@
 //! The frame-level passes around draw.rs's main pass, for shadows:
 //!
 //! 1. shadow buffers — depth maps from each light (`shadow::buffer`), made
-//!    once per [`crate::Renderer`], carried into each frame's eye space;
+//!    once per [`crate::Renderer`] (a light that moves with the camera: once
+//!    per place the camera puts it, `shadow::CameraCache`), carried into
+//!    each frame's eye space;
 //! 2. the main pass (draw.rs) — under `shadows projected` it also keeps,
 //!    per pixel, the id of the receiver that is the visible surface there
 //!    (0: none), as glref's stencil buffer does (`GL_REPLACE` on depth pass);

@@ -133,8 +133,10 @@ pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
 /// on neither the camera nor the picture size (pictures and mipmaps,
 /// projected-shadow polygons, shadow maps, the booleans) — is made once, in
 /// [`Renderer::new`] or [`Renderer::set_scene`], and reused by every
-/// frame; the picture size is the frame's own ([`Renderer::render`]), so
-/// a window resize redraws without preparing anything again. The scene is
+/// frame (the shadows of a light that moves with the camera are made from
+/// the frame's camera and kept while it stays); the picture size is the
+/// frame's own ([`Renderer::render`]), so a window resize redraws without
+/// preparing anything again. The scene is
 /// owned (`Renderer<Scene>`), shared (`Renderer<Arc<Scene>>`) or borrowed
 /// (`Renderer<&Scene>`). The tile buffers and the frame's buffers are kept
 /// from frame to frame, whatever the scene.
@@ -145,6 +147,8 @@ pub struct Renderer<S: Borrow<Scene>> {
     textures: texture::SceneTextures,
     /// Projected-shadow polygons or shadow maps, made once.
     shadows: shadow::SceneShadows,
+    /// Those of the lights that move with the camera, for the last camera.
+    camera_shadows: shadow::CameraCache,
     /// The booleans, compiled once (`csg`).
     csg: csg::SceneCsg,
     /// How many times shadow maps were rendered, over every scene.
@@ -163,6 +167,7 @@ impl<S: Borrow<Scene>> Renderer<S> {
             threads,
             textures: Default::default(),
             shadows: Default::default(),
+            camera_shadows: Default::default(),
             csg: Default::default(),
             map_builds: 0,
             tiles: framebuffer::TilePool::default(),
@@ -189,6 +194,7 @@ impl<S: Borrow<Scene>> Renderer<S> {
         });
         self.map_builds += shadows.map_builds;
         (self.textures, self.shadows) = (textures, shadows);
+        self.camera_shadows.clear();
         self.csg = csg::SceneCsg::new(scene);
     }
 
@@ -207,31 +213,51 @@ impl<S: Borrow<Scene>> Renderer<S> {
         &self.threads
     }
 
-    /// How many times this renderer rendered shadow maps (`shadows
-    /// buffer`): once per scene prepared, however many frames follow, at
-    /// whatever sizes.
+    /// How many times this renderer rendered the shadow maps of the lights
+    /// fixed in the world (`shadows buffer`): once per scene prepared,
+    /// however many frames follow, at whatever sizes.
     pub fn shadow_map_builds(&self) -> usize {
         self.map_builds
     }
 
-    /// How many shadow maps the scene has (six per point light).
-    pub fn shadow_maps(&self) -> usize {
-        self.shadows.buffers.as_ref().map_or(0, |b| b.map_count())
+    /// How many times this renderer made the shadows (maps or projected
+    /// polygons) of the lights that move with the camera (`cameraLight`):
+    /// once per frame whose camera puts them elsewhere than the frame
+    /// before did (a fixed camera, a resize: none).
+    pub fn camera_shadow_builds(&self) -> usize {
+        self.camera_shadows.builds()
     }
 
-    /// How many projected-shadow triangles are drawn per frame.
+    /// How many shadow maps a frame tests (six per point light, a
+    /// `cameraLight`'s included).
+    pub fn shadow_maps(&self) -> usize {
+        self.shadows.map_count(self.scene())
+    }
+
+    /// How many projected-shadow triangles are drawn per frame (with a
+    /// `cameraLight`, in the last frame drawn; before any, those of the
+    /// other lights).
     pub fn shadow_triangles(&self) -> usize {
-        self.shadows
-            .projected
-            .iter()
-            .map(|p| p.shape.mesh.triangles.len())
-            .sum()
+        let triangles =
+            |p: &[shadow::ProjectedShadow]| p.iter().map(|p| p.shape.mesh.triangles.len()).sum();
+        match self.camera_shadows.kept() {
+            Some(c) => triangles(&c.projected),
+            None if self.shadows.camera_lights => self
+                .shadows
+                .parts
+                .iter()
+                .flat_map(|p| p.lights.iter().flatten())
+                .map(|m| m.triangles.len())
+                .sum(),
+            None => triangles(&self.shadows.projected),
+        }
     }
 
     fn prepared(&self) -> draw::Prepared<'_> {
         draw::Prepared {
             textures: &self.textures,
             shadows: &self.shadows,
+            camera: &self.camera_shadows,
             csg: &self.csg,
             tiles: &self.tiles,
             memory: &self.memory,
@@ -274,11 +300,16 @@ impl<S: Borrow<Scene>> Renderer<S> {
             .threads
             .install(|| draw::draw_frame(scene, &prepared, camera, size, Some((x, y))));
         let picture = Picture { width, height, rgb };
+        // The frame just drawn kept the maps of its camera's lights.
+        let (cache, shadows, csg) = (&self.camera_shadows, &self.shadows, &self.csg);
+        let camera_shadows = self
+            .threads
+            .install(|| cache.get(scene, shadows, csg, camera));
         let frame_shadows = self
             .shadows
             .buffers
             .as_ref()
-            .map(|b| b.for_frame(camera.eye_from_world().inverse()));
+            .map(|b| b.for_frame(camera_shadows.as_deref(), camera.eye_from_world().inverse()));
         Ok(probe::explain(
             scene,
             camera,

@@ -27,9 +27,12 @@
 //! point's depth), so that a surface tilted up to ~63° from the light does
 //! not shadow itself through the wider kernel.
 //!
-//! The maps depend on the scene only, never on the camera: [`ShadowBuffers`]
-//! is built once per [`crate::Renderer`]; [`FrameShadows`] carries them into
-//! one frame's eye space.
+//! The maps of a light fixed in the world depend on the scene only, never on
+//! the camera: [`ShadowBuffers`] is built once per [`crate::Renderer`]. A
+//! light that moves with the camera (`cameraLight`) is mapped from its
+//! world place for the frame's camera, the same way; its maps
+//! ([`CameraShadows`]) are made again only when that place changes.
+//! [`FrameShadows`] carries both into one frame's eye space.
 
 use glam::{DMat4, DVec3, Mat4, Vec3, Vec4};
 use tiler_scene::{Camera, Light, Projection, Scene, Shape};
@@ -44,6 +47,8 @@ use crate::raster::tile::fill_triangle;
 use crate::raster::PrimInfo;
 use crate::tiles::{busy, for_each_tile, tris_of};
 use crate::varyings::{Layout, MAX_VARYINGS};
+
+use super::{CameraShadows, LightPlace};
 
 /// A spotlight wider than this gets six maps.
 pub const MAX_SPOT_CUTOFF: f32 = 80.0;
@@ -67,8 +72,8 @@ pub struct ShadowMap {
     pub depth: Vec<f32>,
 }
 
-/// The maps of every light (None: a light that moves with the camera,
-/// which casts no visible shadow and is never shadowed).
+/// The maps of every light fixed in the world (None: a light that moves
+/// with the camera, whose maps [`CameraShadows`] makes per camera).
 #[derive(Clone, Debug)]
 pub struct ShadowBuffers {
     pub lights: Vec<Option<Vec<ShadowMap>>>,
@@ -85,12 +90,17 @@ fn any_up(d: DVec3) -> DVec3 {
     }
 }
 
-/// The light cameras of one light: (clip_from_world, ortho, near, far,
-/// width of the view at unit distance (perspective) or in all (ortho)).
-pub fn light_cameras(scene: &Scene, light: &Light) -> Vec<(DMat4, bool, f64, f64, f64)> {
+/// The light cameras of one light at its world `place`: (clip_from_world,
+/// ortho, near, far, width of the view at unit distance (perspective) or in
+/// all (ortho)).
+pub fn light_cameras(
+    scene: &Scene,
+    light: &Light,
+    place: LightPlace,
+) -> Vec<(DMat4, bool, f64, f64, f64)> {
     let (c, r) = scene.bounding_sphere();
     let r = r * 1.01 + 1e-6;
-    let p = light.position.as_dvec4();
+    let p = place.position;
     // Hill's Camera::set (gluLookAt) and gluPerspective / glOrtho.
     let matrix = |eye: DVec3, dir: DVec3, projection: Projection| {
         let cam = Camera::looking_at(eye, eye + dir, any_up(dir), projection);
@@ -129,7 +139,7 @@ pub fn light_cameras(scene: &Scene, light: &Light) -> Vec<(DMat4, bool, f64, f64
         .collect()
     } else {
         vec![(
-            light.spot_direction.as_dvec3().normalize_or_zero(),
+            place.spot_direction.normalize_or_zero(),
             2.0 * light.spot_cutoff as f64,
         )]
     };
@@ -273,10 +283,53 @@ pub fn render_depth(
     depth
 }
 
+/// How many maps a light gets (as [`light_cameras`] makes them): one for a
+/// directional light or a spotlight of at most [`MAX_SPOT_CUTOFF`], six
+/// otherwise.
+pub fn light_map_count(light: &Light) -> usize {
+    let omni = !light.is_spot() || light.spot_cutoff > MAX_SPOT_CUTOFF;
+    if light.is_directional() || !omni {
+        1
+    } else {
+        6
+    }
+}
+
+/// Renders the maps of one light at its world `place`, `size`×`size`.
+pub fn light_maps(
+    scene: &Scene,
+    csg: &SceneCsg,
+    light: &Light,
+    place: LightPlace,
+    size: u32,
+    chunks: &mut Vec<Chunk>,
+    tiles: &TilePool,
+) -> Vec<ShadowMap> {
+    light_cameras(scene, light, place)
+        .into_iter()
+        .map(|(clip_from_world, ortho, near, far, width)| ShadowMap {
+            clip_from_world,
+            ortho,
+            near,
+            far,
+            texel: width / size as f64,
+            size,
+            depth: render_depth(scene, csg, clip_from_world, size, chunks, tiles),
+        })
+        .collect()
+}
+
+/// The size of every map of a scene.
+pub fn map_size(scene: &Scene) -> u32 {
+    scene.settings.shadow_buffer_size.clamp(1, 8192)
+}
+
 impl ShadowBuffers {
-    /// Renders every light's maps. Must run inside the renderer's pool.
+    /// Renders the maps of every light fixed in the world (those of a
+    /// light that moves with the camera are made per camera,
+    /// [`CameraShadows`]). Must run inside the renderer's pool.
     pub fn build(scene: &Scene) -> ShadowBuffers {
-        let size = scene.settings.shadow_buffer_size.clamp(1, 8192);
+        let size = map_size(scene);
         let mut chunks = Vec::new();
         let tiles = TilePool::default();
         let csg = SceneCsg::new(scene);
@@ -284,27 +337,8 @@ impl ShadowBuffers {
             .lights
             .iter()
             .map(|light| {
-                (!light.moves_with_camera).then(|| {
-                    light_cameras(scene, light)
-                        .into_iter()
-                        .map(|(clip_from_world, ortho, near, far, width)| ShadowMap {
-                            clip_from_world,
-                            ortho,
-                            near,
-                            far,
-                            texel: width / size as f64,
-                            size,
-                            depth: render_depth(
-                                scene,
-                                &csg,
-                                clip_from_world,
-                                size,
-                                &mut chunks,
-                                &tiles,
-                            ),
-                        })
-                        .collect()
-                })
+                LightPlace::fixed(light)
+                    .map(|place| light_maps(scene, &csg, light, place, size, &mut chunks, &tiles))
             })
             .collect();
         ShadowBuffers {
@@ -314,31 +348,39 @@ impl ShadowBuffers {
         }
     }
 
-    /// How many depth maps there are.
+    /// How many depth maps there are (those of the lights fixed in the
+    /// world).
     pub fn map_count(&self) -> usize {
         self.lights.iter().flatten().map(Vec::len).sum()
     }
 
-    /// The maps carried into the eye space of a frame.
-    pub fn for_frame(&self, world_from_eye: DMat4) -> FrameShadows<'_> {
+    /// The maps carried into the eye space of a frame: those of the lights
+    /// fixed in the world, and those `camera` made for this frame's camera
+    /// of the lights that move with it.
+    pub fn for_frame<'a>(
+        &'a self,
+        camera: Option<&'a CameraShadows>,
+        world_from_eye: DMat4,
+    ) -> FrameShadows<'a> {
+        let frame_map = |m: &'a ShadowMap| FrameMap {
+            clip_from_eye: (m.clip_from_world * world_from_eye).as_mat4(),
+            ortho: m.ortho,
+            near: m.near as f32,
+            far: m.far as f32,
+            texel: m.texel as f32,
+            size: m.size as i32,
+            depth: &m.depth,
+        };
         FrameShadows {
             lights: self
                 .lights
                 .iter()
-                .map(|maps| {
-                    maps.as_ref().map(|maps| {
-                        maps.iter()
-                            .map(|m| FrameMap {
-                                clip_from_eye: (m.clip_from_world * world_from_eye).as_mat4(),
-                                ortho: m.ortho,
-                                near: m.near as f32,
-                                far: m.far as f32,
-                                texel: m.texel as f32,
-                                size: m.size as i32,
-                                depth: &m.depth,
-                            })
-                            .collect()
-                    })
+                .enumerate()
+                .map(|(i, maps)| {
+                    let maps = maps
+                        .as_ref()
+                        .or_else(|| camera.and_then(|c| c.maps.get(i)?.as_ref()));
+                    maps.map(|maps| maps.iter().map(frame_map).collect())
                 })
                 .collect(),
             bias: self.bias,

@@ -4,28 +4,209 @@
 //! lighting equation by its shadow test.
 //!
 //! What does not depend on the camera — the projected polygons, the depth
-//! maps — is built once in [`SceneShadows::new`] (from `Renderer::new`) and
-//! reused by every frame.
+//! maps of the lights fixed in the world — is built once in
+//! [`SceneShadows::new`] (from `Renderer::new`) and reused by every frame.
+//! A light that moves with the camera (`cameraLight`) casts from its world
+//! place for the frame's camera ([`LightPlace::for_camera`]): its maps and
+//! polygons ([`CameraShadows`]) are made when that place changes and kept
+//! for the frames after ([`CameraCache`]).
 
 pub mod buffer;
 pub mod projected;
 
-use glam::{Vec3, Vec4};
-use rayon::prelude::*;
-use tiler_scene::{MaterialPair, Scene, Shadows};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
+use glam::{DMat4, DVec3, DVec4, Vec3, Vec4};
+use rayon::prelude::*;
+use tiler_scene::{Camera, Light, MaterialPair, Scene, Shadows};
+
+use crate::csg::SceneCsg;
+use crate::framebuffer::TilePool;
 use crate::lighting::{clamp_color, point, sum, Gate, LightTerms};
 use crate::state::LightingState;
 use crate::vertex::EyeVertex;
 
-pub use buffer::{FrameShadows, ShadowBuffers};
-pub use projected::ProjectedShadow;
+pub use buffer::{FrameShadows, ShadowBuffers, ShadowMap};
+pub use projected::{ProjectedShadow, ReceiverParts};
+
+/// Where a light shines from in world coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightPlace {
+    /// (x, y, z, 1) a local source, (x, y, z, 0) the direction the light
+    /// arrives from.
+    pub position: DVec4,
+    /// `GL_SPOT_DIRECTION`.
+    pub spot_direction: DVec3,
+}
+
+impl LightPlace {
+    /// A light fixed in the world: where the scene puts it. None for a
+    /// light that moves with the camera.
+    pub fn fixed(light: &Light) -> Option<LightPlace> {
+        (!light.moves_with_camera).then(|| LightPlace {
+            position: light.position.as_dvec4(),
+            spot_direction: light.spot_direction.as_dvec3(),
+        })
+    }
+
+    /// A light that moves with the camera, for a frame through `camera`:
+    /// its eye coordinates carried to the world by the camera's frame, a
+    /// point (x, y, z) to eye + x·u + y·v + z·n (so that the light at the
+    /// eye is exactly at the eye). A light fixed in the world stays put.
+    pub fn for_camera(light: &Light, camera: &Camera) -> LightPlace {
+        if let Some(place) = LightPlace::fixed(light) {
+            return place;
+        }
+        let world_from_eye = DMat4::from_cols(
+            camera.u.extend(0.0),
+            camera.v.extend(0.0),
+            camera.n.extend(0.0),
+            camera.eye.extend(1.0),
+        );
+        LightPlace {
+            position: world_from_eye * light.position.as_dvec4(),
+            spot_direction: world_from_eye.transform_vector3(light.spot_direction.as_dvec3()),
+        }
+    }
+}
+
+/// The shadows of the lights that move with the camera for one camera.
+#[derive(Clone, Debug)]
+pub struct CameraShadows {
+    /// Per light of the scene: the world place of a light that moves with
+    /// the camera (None for the others), what these were made for.
+    pub places: Vec<Option<LightPlace>>,
+    /// `shadows buffer`: per light, the maps of a light that moves with the
+    /// camera (None for the others).
+    pub maps: Vec<Option<Vec<ShadowMap>>>,
+    /// `shadows projected`: every receiver's polygons, every light's (in
+    /// the scene's order: the lights fixed in the world made once,
+    /// [`ReceiverParts`]).
+    pub projected: Vec<ProjectedShadow>,
+}
+
+impl CameraShadows {
+    /// The world places of the lights that move with the camera, for a
+    /// frame through `camera` (None for the others).
+    pub fn places(scene: &Scene, camera: &Camera) -> Vec<Option<LightPlace>> {
+        scene
+            .lights
+            .iter()
+            .map(|l| {
+                l.moves_with_camera
+                    .then(|| LightPlace::for_camera(l, camera))
+            })
+            .collect()
+    }
+
+    /// Makes the maps or polygons of the lights at `places` (from
+    /// [`CameraShadows::places`]). Must run inside the renderer's pool.
+    pub fn new(
+        scene: &Scene,
+        shadows: &SceneShadows,
+        csg: &SceneCsg,
+        places: Vec<Option<LightPlace>>,
+    ) -> CameraShadows {
+        let maps = match scene.settings.shadows {
+            Shadows::Buffer => {
+                let size = buffer::map_size(scene);
+                let mut chunks = Vec::new();
+                let tiles = TilePool::default();
+                scene
+                    .lights
+                    .iter()
+                    .zip(&places)
+                    .map(|(light, place)| {
+                        place.map(|place| {
+                            buffer::light_maps(scene, csg, light, place, size, &mut chunks, &tiles)
+                        })
+                    })
+                    .collect()
+            }
+            _ => Vec::new(),
+        };
+        let projected = shadows
+            .parts
+            .iter()
+            .filter_map(|p| p.for_places(scene, &places))
+            .collect();
+        CameraShadows {
+            places,
+            maps,
+            projected,
+        }
+    }
+}
+
+/// The [`CameraShadows`] of the last camera a renderer drew through, kept
+/// for the frames after while the lights that move with the camera stay
+/// where they are (a fixed camera, a resize).
+#[derive(Debug, Default)]
+pub struct CameraCache {
+    kept: Mutex<Option<Arc<CameraShadows>>>,
+    builds: AtomicUsize,
+}
+
+impl CameraCache {
+    /// The shadows of the lights that move with the camera for a frame
+    /// through `camera`: the kept ones when made for the same places, else
+    /// new ones (kept in their stead). None when the scene has no such
+    /// light or no shadows. Must run inside the renderer's pool.
+    pub fn get(
+        &self,
+        scene: &Scene,
+        shadows: &SceneShadows,
+        csg: &SceneCsg,
+        camera: &Camera,
+    ) -> Option<Arc<CameraShadows>> {
+        if !shadows.camera_lights {
+            return None;
+        }
+        let places = CameraShadows::places(scene, camera);
+        if let Some(kept) = self.kept().filter(|k| k.places == places) {
+            return Some(kept);
+        }
+        // Made with the lock released: frames drawn at once from two
+        // threads wait for no one (at worst both make them).
+        let made = Arc::new(CameraShadows::new(scene, shadows, csg, places));
+        self.builds.fetch_add(1, Ordering::Relaxed);
+        if let Ok(mut kept) = self.kept.lock() {
+            *kept = Some(made.clone());
+        }
+        Some(made)
+    }
+
+    /// The shadows last made or used, if any.
+    pub fn kept(&self) -> Option<Arc<CameraShadows>> {
+        self.kept.lock().ok().and_then(|k| k.clone())
+    }
+
+    /// How many times [`CameraCache::get`] made new ones.
+    pub fn builds(&self) -> usize {
+        self.builds.load(Ordering::Relaxed)
+    }
+
+    /// Forgets the kept ones (a new scene).
+    pub fn clear(&self) {
+        if let Ok(mut kept) = self.kept.lock() {
+            *kept = None;
+        }
+    }
+}
 
 /// A scene's camera-independent shadow data.
 #[derive(Clone, Debug, Default)]
 pub struct SceneShadows {
-    /// `shadows projected`: every receiver's shadow polygons.
+    /// `shadows projected`: every receiver's shadow polygons (empty when a
+    /// light moves with the camera: [`SceneShadows::parts`] instead).
     pub projected: Vec<ProjectedShadow>,
+    /// `shadows projected` with a light that moves with the camera: the
+    /// polygons of the others, per receiver and light.
+    pub parts: Vec<ReceiverParts>,
+    /// Shadows on, and a light that moves with the camera: each frame
+    /// takes that light's maps or polygons from a [`CameraCache`].
+    pub camera_lights: bool,
     /// `shadows projected`: the stencil value each shape writes (receivers
     /// 1, 2, …; others 0); empty otherwise.
     pub receiver_ids: Vec<u32>,
@@ -39,8 +220,16 @@ impl SceneShadows {
     /// Builds what the scene's `shadows` statement asks for. Must run inside
     /// the renderer's thread pool.
     pub fn new(scene: &Scene) -> SceneShadows {
+        let camera_lights = scene.settings.shadows != Shadows::None
+            && scene.lights.iter().any(|l| l.moves_with_camera);
         match scene.settings.shadows {
             Shadows::None => SceneShadows::default(),
+            Shadows::Projected if camera_lights => SceneShadows {
+                parts: ReceiverParts::build(scene),
+                receiver_ids: projected::receiver_ids(scene),
+                camera_lights,
+                ..SceneShadows::default()
+            },
             Shadows::Projected => SceneShadows {
                 projected: projected::build(scene),
                 receiver_ids: projected::receiver_ids(scene),
@@ -49,14 +238,24 @@ impl SceneShadows {
             Shadows::Buffer => SceneShadows {
                 buffers: Some(ShadowBuffers::build(scene)),
                 map_builds: 1,
+                camera_lights,
                 ..SceneShadows::default()
             },
         }
     }
 
-    /// Whether the main pass writes receiver ids (a stencil).
-    pub fn stencil(&self) -> bool {
-        !self.projected.is_empty()
+    /// How many depth maps a frame tests: those of the lights fixed in the
+    /// world and those of the lights that move with the camera.
+    pub fn map_count(&self, scene: &Scene) -> usize {
+        self.buffers.as_ref().map_or(0, |b| {
+            b.map_count()
+                + scene
+                    .lights
+                    .iter()
+                    .filter(|l| l.moves_with_camera)
+                    .map(buffer::light_map_count)
+                    .sum::<usize>()
+        })
     }
 }
 

@@ -15,12 +15,16 @@
 //! and the polygons are kept in the receiver's object space with the
 //! receiver's normal and its texture coordinates continued affinely, so
 //! that they are drawn like the receiver itself (its material, texture and
-//! CT). Built once per scene, in f64, in glref's order.
+//! CT). Built once per scene, in f64, in glref's order; those of a light
+//! that moves with the camera (`cameraLight`) once per camera, from the
+//! light's world place for that camera ([`ReceiverParts`]).
 
 use std::sync::Arc;
 
 use glam::{DMat4, DVec2, DVec3, Vec2, Vec3};
 use tiler_scene::{Mesh, Scene, Shape};
+
+use super::LightPlace;
 
 /// The plane of a receiver.
 #[derive(Clone, Copy, Debug)]
@@ -147,34 +151,44 @@ impl Projector {
     }
 }
 
-/// The shadow polygons of every caster on one receiver, in the receiver's
-/// object space, as a mesh drawn with the receiver's state. None when the
-/// receiver has no plane.
-pub fn shadow_mesh(scene: &Scene, receiver: &Shape) -> Option<Mesh> {
-    let plane = receiver_plane(receiver)?;
-    let (_, radius) = scene.bounding_sphere();
-    let eps = 1e-5 * (2.0 * radius + 1e-9);
-    let mut mesh = Mesh::default();
-    let ln = plane.ln.as_vec3();
-    // A boolean casts as its leaves that are not subtracted (docs/csg.md).
-    let subtracted = crate::csg::subtracted(scene);
-    for light in &scene.lights {
-        // A light that moves with the camera projects from the eye: its
-        // shadows lie exactly behind the casters, never visible.
-        if light.moves_with_camera {
-            continue;
-        }
+/// What every light's polygons on one receiver share.
+struct Casting<'a> {
+    scene: &'a Scene,
+    plane: ReceiverPlane,
+    eps: f64,
+    /// A boolean casts as its leaves that are not subtracted (docs/csg.md).
+    subtracted: Vec<bool>,
+}
+
+impl<'a> Casting<'a> {
+    /// None when the receiver has no plane.
+    fn new(scene: &'a Scene, receiver: &Shape) -> Option<Casting<'a>> {
+        let plane = receiver_plane(receiver)?;
+        let (_, radius) = scene.bounding_sphere();
+        Some(Casting {
+            scene,
+            plane,
+            eps: 1e-5 * (2.0 * radius + 1e-9),
+            subtracted: crate::csg::subtracted(scene),
+        })
+    }
+
+    /// Appends the polygons of every caster from the light at `place` to
+    /// `mesh`.
+    fn cast(&self, place: LightPlace, mesh: &mut Mesh) {
+        let (scene, plane, eps) = (self.scene, &self.plane, self.eps);
+        let ln = plane.ln.as_vec3();
         let mut n = plane.n;
-        let p = light.position.as_dvec4();
+        let p = place.position;
         let projector = if p.w == 0.0 {
             let Some(d) = p.truncate().try_normalize() else {
-                continue;
+                return;
             };
             if n.dot(d) < 0.0 {
                 n = -n;
             }
             if n.dot(d) < 1e-6 {
-                continue; // grazing the plane
+                return; // grazing the plane
             }
             Projector::Directional(d)
         } else {
@@ -183,7 +197,7 @@ pub fn shadow_mesh(scene: &Scene, receiver: &Shape) -> Option<Mesh> {
                 n = -n;
             }
             if n.dot(s - plane.a) < eps * 10.0 {
-                continue; // the light on the plane
+                return; // the light on the plane
             }
             Projector::Point(s)
         };
@@ -192,7 +206,7 @@ pub fn shadow_mesh(scene: &Scene, receiver: &Shape) -> Option<Mesh> {
             .shapes
             .iter()
             .enumerate()
-            .filter(|(i, s)| !s.shadow_receiver && !s.is_plane && !subtracted[*i])
+            .filter(|(i, s)| !s.shadow_receiver && !s.is_plane && !self.subtracted[*i])
         {
             let m = caster.world_from_object.as_dmat4();
             let cm = &caster.mesh;
@@ -247,7 +261,31 @@ pub fn shadow_mesh(scene: &Scene, receiver: &Shape) -> Option<Mesh> {
             }
         }
     }
+}
+
+/// The shadow polygons of every caster on one receiver, in the receiver's
+/// object space, as a mesh drawn with the receiver's state: those of each
+/// light at its world place in `places` (one per light of the scene, in
+/// the scene's order; None: that light casts nothing). None when the
+/// receiver has no plane.
+pub fn shadow_mesh(scene: &Scene, receiver: &Shape, places: &[Option<LightPlace>]) -> Option<Mesh> {
+    let casting = Casting::new(scene, receiver)?;
+    let mut mesh = Mesh::default();
+    for place in places.iter().flatten() {
+        casting.cast(*place, &mut mesh);
+    }
     Some(mesh)
+}
+
+/// Appends `part` (polygons of [`Casting::cast`], three vertices a
+/// triangle) to `mesh`.
+fn append(mesh: &mut Mesh, part: &Mesh) {
+    let base = mesh.positions.len() as u32;
+    mesh.positions.extend_from_slice(&part.positions);
+    mesh.normals.extend_from_slice(&part.normals);
+    mesh.texcoords.extend_from_slice(&part.texcoords);
+    mesh.triangles
+        .extend(part.triangles.iter().map(|t| t.map(|i| i + base)));
 }
 
 /// One receiver's shadow polygons, ready to draw: the receiver's own state
@@ -262,8 +300,10 @@ pub struct ProjectedShadow {
 }
 
 /// Every receiver's shadow polygons (receivers with no plane or no
-/// shadow are left out).
+/// shadow are left out), from the lights fixed in the world (a light that
+/// moves with the camera is cast per camera: [`ReceiverParts`]).
 pub fn build(scene: &Scene) -> Vec<ProjectedShadow> {
+    let places: Vec<Option<LightPlace>> = scene.lights.iter().map(LightPlace::fixed).collect();
     let ids = receiver_ids(scene);
     scene
         .shapes
@@ -271,7 +311,7 @@ pub fn build(scene: &Scene) -> Vec<ProjectedShadow> {
         .enumerate()
         .filter(|(_, s)| s.shadow_receiver)
         .filter_map(|(i, s)| {
-            let mesh = shadow_mesh(scene, s)?;
+            let mesh = shadow_mesh(scene, s, &places)?;
             (!mesh.triangles.is_empty()).then(|| ProjectedShadow {
                 receiver: i,
                 id: ids[i],
@@ -283,6 +323,82 @@ pub fn build(scene: &Scene) -> Vec<ProjectedShadow> {
             })
         })
         .collect()
+}
+
+/// One receiver of a scene with a light that moves with the camera: the
+/// polygons of each light fixed in the world, made once; those of the
+/// others are cast for each camera ([`ReceiverParts::for_places`]).
+#[derive(Clone, Debug)]
+pub struct ReceiverParts {
+    /// The receiver's index in `scene.shapes`.
+    pub receiver: usize,
+    /// The receiver's stencil value.
+    pub id: u32,
+    /// Per light of the scene: its polygons, or None for a light that
+    /// moves with the camera.
+    pub lights: Vec<Option<Mesh>>,
+}
+
+impl ReceiverParts {
+    /// Every receiver's fixed parts (receivers with no plane are left out).
+    pub fn build(scene: &Scene) -> Vec<ReceiverParts> {
+        let ids = receiver_ids(scene);
+        scene
+            .shapes
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.shadow_receiver)
+            .filter_map(|(i, s)| {
+                let casting = Casting::new(scene, s)?;
+                let lights = scene
+                    .lights
+                    .iter()
+                    .map(|l| {
+                        LightPlace::fixed(l).map(|place| {
+                            let mut mesh = Mesh::default();
+                            casting.cast(place, &mut mesh);
+                            mesh
+                        })
+                    })
+                    .collect();
+                Some(ReceiverParts {
+                    receiver: i,
+                    id: ids[i],
+                    lights,
+                })
+            })
+            .collect()
+    }
+
+    /// The receiver's polygons with the lights that move with the camera at
+    /// their world `places` for one camera (one per light; None for the
+    /// lights fixed in the world), every light's in the scene's order, as
+    /// [`build`] makes them. None when there are none.
+    pub fn for_places(
+        &self,
+        scene: &Scene,
+        places: &[Option<LightPlace>],
+    ) -> Option<ProjectedShadow> {
+        let receiver = scene.shapes.get(self.receiver)?;
+        let casting = Casting::new(scene, receiver)?;
+        let mut mesh = Mesh::default();
+        for (part, place) in self.lights.iter().zip(places) {
+            match (part, place) {
+                (Some(part), _) => append(&mut mesh, part),
+                (None, Some(place)) => casting.cast(*place, &mut mesh),
+                (None, None) => {}
+            }
+        }
+        (!mesh.triangles.is_empty()).then(|| ProjectedShadow {
+            receiver: self.receiver,
+            id: self.id,
+            shape: Shape {
+                mesh: Arc::new(mesh),
+                is_plane: false,
+                ..receiver.clone()
+            },
+        })
+    }
 }
 
 /// The stencil value each shape writes where it is the visible surface:
