@@ -164,10 +164,21 @@ fn shadow_maps_are_counted_per_light() {
         &Limits::default()
     )
     .is_ok());
-    // a narrow spotlight has one map, a camera light none
-    let spot = "shadows buffer shadowBufferSize 8192 light 1 2 3 1 1 1 spot 0 0 -1 30 1 \
-                cameraLight 1 1 1 cube";
+    // a narrow spotlight has one map
+    let spot = "shadows buffer shadowBufferSize 8192 light 1 2 3 1 1 1 spot 0 0 -1 30 1 cube";
     assert!(read_with(spot, &Limits::default()).is_ok());
+    // a camera light has six, as a point light (a narrow one, one)
+    let camera = "shadows buffer shadowBufferSize 2048 light 1 2 3 1 1 1 \
+                  cameraLight 1 1 1 cube";
+    assert!(read_with(camera, &Limits::default()).is_ok());
+    let e = error_with(&format!("{camera} cameraLight 1 1 1"), &Limits::default());
+    assert!(e.message.contains("18 depth maps"), "{e}");
+    let narrow = format!("{camera} cameraLight 1 1 1 spot 0 0 -1 30 1");
+    assert!(read_with(&narrow, &Limits::default()).is_ok());
+    let two = format!("{narrow} cameraLight 1 1 1 spot 0 0 -1 30 1");
+    assert!(read_with(&two, &Limits::default()).is_ok());
+    let e = error_with(&format!("{narrow} cameraLight 1 1 1"), &Limits::default());
+    assert!(e.message.contains("19 depth maps"), "{e}");
     // the default size, eight point lights: 48 maps of 1024² is fine
     let eight = format!("shadows buffer {} cube", point.repeat(8));
     assert!(read_with(&eight, &Limits::default()).is_ok());

@@ -58,12 +58,11 @@ impl Reader<'_> {
 }
 
 /// How many shadow-buffer depth maps a light gets (as the renderer makes
-/// them): none for a light that moves with the camera, one for a
-/// directional light or a spotlight of at most 80°, six otherwise.
+/// them): one for a directional light or a spotlight of at most 80°, six
+/// otherwise (a `cameraLight` too: its maps are made from its place for
+/// the frame's camera).
 fn shadow_map_count(light: &Light) -> u64 {
-    if light.moves_with_camera {
-        0
-    } else if light.is_directional() || (light.is_spot() && light.spot_cutoff <= 80.0) {
+    if light.is_directional() || (light.is_spot() && light.spot_cutoff <= 80.0) {
         1
     } else {
         6
