@@ -115,6 +115,39 @@ fn probe_adds_up_with_shadow_buffers() {
     }
 }
 
+/// A `cameraLight` under shadow buffers: the probe tests it in the maps the
+/// frame made from the eye (made once for the one camera) and adds up to
+/// the pixel; it reports the light's visibility at every point.
+#[test]
+fn probe_adds_up_with_a_camera_light_under_shadow_buffers() {
+    let source = format!("{LIT}\ncameraLight .4 .4 .3\n");
+    for shading in ["phong", "gouraud", "flat"] {
+        let extra = format!("shading {shading}\nshadows buffer\nshadowBufferSize 512");
+        let hits = check(&source, &extra, (96, 72), 3);
+        assert!(hits > 300, "{shading}: only {hits} pixels hit");
+        let text = format!("{source}\n{extra}\n");
+        let scene = tiler_sdl::parse_str(&text, "t.sdl", Path::new(".")).unwrap();
+        let r = Renderer::new(&scene, Threads::new(1).unwrap());
+        let camera = r.scene_camera((96, 72));
+        for (x, y) in [(48, 36), (20, 60), (70, 50)] {
+            let p = r.probe(&camera, (96, 72), (x, y)).unwrap();
+            let hit = p.hit.expect("a surface");
+            let light = hit.lit[0].lights.iter().find(|l| l.index == 2);
+            assert!(light.is_some_and(|l| l.visibility.is_some()), "{x},{y}");
+        }
+        assert_eq!(
+            r.camera_shadow_builds(),
+            1,
+            "one camera: its maps made once"
+        );
+        assert_eq!(
+            r.shadow_maps(),
+            6 + 1 + 6,
+            "a point light, a narrow spotlight, the camera light"
+        );
+    }
+}
+
 #[test]
 fn probe_sees_projected_shadows() {
     let scene = "
