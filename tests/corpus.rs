@@ -17,9 +17,6 @@ enum Expect {
     /// line, column, pieces the message must contain, whether notes (the
     /// `use` chain) must be given.
     Fails(u32, u32, &'static [&'static str], bool),
-    /// CSG beyond `union`: rendering it is right (the format asks for the
-    /// exact boolean); refusing it is right too, if the message says so.
-    RendersOrRefuses(u32, u32, &'static [&'static str]),
 }
 
 fn expectation(name: &str) -> Option<Expect> {
@@ -42,7 +39,9 @@ fn expectation(name: &str) -> Option<Expect> {
             Fails(0, 0, &["unknown statement 'extrude'"], true)
         }
         "testscene2.dat" => Fails(9, 1, &["'texture': missing", "at end of file"], false),
-        "synthetic/booleans.sdl" => RendersOrRefuses(8, 1, &["'intersection'"]),
+        // Drawn as the exact booleans (glref's README lists it as refused:
+        // glref has no CSG).
+        "synthetic/booleans.sdl" => Renders,
         _ => return None,
     })
 }
@@ -201,10 +200,6 @@ fn corpus_renders_or_fails_as_expected() {
                     }
                 }),
             },
-            Expect::RendersOrRefuses(line, col, pieces) => match tiler_sdl::load_file(&path) {
-                Ok(_) => render_file(&path).map_err(|e| format!("{name}: {e}")),
-                Err(err) => check_error(name, &err, line, col, pieces),
-            },
         };
         if let Err(msg) = outcome {
             failures.push(msg);
@@ -218,8 +213,8 @@ type Expected = (u32, u32, &'static str);
 
 /// What a lenient read of each corpus file must say: one warning for each
 /// thing skipped, as `(line, column, piece of the message)` (line 0: about
-/// the whole file), in file order; `None` for a file whose warnings may also
-/// be none (the booleans, once the renderer draws them).
+/// the whole file), in file order; with `true`, the warnings may also be
+/// none.
 fn lenient_warnings(name: &str) -> Option<(&'static [Expected], bool)> {
     const MESH: &str = "cannot open mesh file";
     Some(match name {
@@ -253,7 +248,7 @@ fn lenient_warnings(name: &str) -> Option<(&'static [Expected], bool)> {
         "stacked_cubes.dat" => (&[(177, 2, "unknown statement 'extrude'")], false),
         "stacked_cubes2.dat" => (&[(207, 2, "unknown statement 'extrude'")], false),
         "testscene2.dat" => (&[(9, 1, "'texture': missing")], false),
-        "synthetic/booleans.sdl" => (&[(8, 1, "'intersection'"), (13, 1, "'difference'")], true),
+        "synthetic/booleans.sdl" => (&[], false),
         "synthetic/tokenizer-edges.sdl" => (&[(0, 0, "no light source")], false),
         _ => return None,
     })
