@@ -64,7 +64,7 @@ struct GouraudScratch {
     frags: Frags,
     w: [f32; QUEUE],
     color: [[f32; QUEUE]; 3],
-    bytes: [[u8; QUEUE]; 3],
+    bytes: [Rgbx; QUEUE],
 }
 
 thread_local! {
@@ -73,7 +73,7 @@ thread_local! {
             frags: Frags::new(),
             w: [0.0; QUEUE],
             color: [[0.0; QUEUE]; 3],
-            bytes: [[0; QUEUE]; 3],
+            bytes: [0; QUEUE],
         }));
 }
 
@@ -140,7 +140,7 @@ struct PhongScratch {
     var: [[f32; QUEUE]; MAX_VARYINGS],
     pts: SoaPoints<QUEUE>,
     light: SoaLight<QUEUE>,
-    bytes: [[u8; QUEUE]; 3],
+    bytes: [Rgbx; QUEUE],
 }
 
 thread_local! {
@@ -155,7 +155,7 @@ thread_local! {
                 m: [[0.0; QUEUE]; 3],
             },
             light: SoaLight::new(),
-            bytes: [[0; QUEUE]; 3],
+            bytes: [0; QUEUE],
         }));
 }
 

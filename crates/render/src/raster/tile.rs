@@ -568,22 +568,30 @@ impl Frags {
         }
     }
 
-    /// Converts each fragment's color (`to_unorm8`, which clamps) and
-    /// writes it at the fragment's pixel (`bytes`: working space).
+    /// Converts each fragment's color (`to_unorm8`, which clamps), packs
+    /// it ([`pack`], lane-wise over whole groups) and writes it at the
+    /// fragment's pixel (`packed`: working space).
     #[inline(always)]
     pub fn write_colors(
         &self,
         color: &[[f32; QUEUE]; 3],
-        bytes: &mut [[u8; QUEUE]; 3],
+        packed: &mut [Rgbx; QUEUE],
         colors: &mut [Rgbx],
     ) {
-        for c in 0..3 {
-            for k in 0..self.n {
-                bytes[c][k] = to_unorm8_fast(color[c][k]);
-            }
+        let n = self.lanes;
+        let [r, g, b] = color;
+        for (((p, &r), &g), &b) in packed[..n]
+            .iter_mut()
+            .zip(&r[..n])
+            .zip(&g[..n])
+            .zip(&b[..n])
+        {
+            *p = to_unorm8_fast(r) as u32
+                | (to_unorm8_fast(g) as u32) << 8
+                | (to_unorm8_fast(b) as u32) << 16;
         }
-        for k in 0..self.n {
-            colors[self.at[k] as usize] = pack([bytes[0][k], bytes[1][k], bytes[2][k]]);
+        for (&at, &p) in self.at[..self.n].iter().zip(&packed[..self.n]) {
+            colors[at as usize] = p;
         }
     }
 

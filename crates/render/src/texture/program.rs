@@ -263,7 +263,7 @@ struct QueueScratch {
     secondary: [Q; 3],
     color: [Q; 3],
     lambda: Q,
-    bytes: [[u8; QUEUE]; 3],
+    bytes: [Rgbx; QUEUE],
     sample: SampleScratch,
     pts: SoaPoints<QUEUE>,
     light: SoaLight<QUEUE>,
@@ -283,7 +283,7 @@ impl QueueScratch {
             secondary: [[0.0; QUEUE]; 3],
             color: [[0.0; QUEUE]; 3],
             lambda: [0.0; QUEUE],
-            bytes: [[0; QUEUE]; 3],
+            bytes: [0; QUEUE],
             sample: SampleScratch::new(),
             pts: SoaPoints {
                 n: 0,
