@@ -9,9 +9,13 @@ use tiler_scene::{MaterialPair, ShadeModel};
 
 use crate::framebuffer::to_unorm8;
 use crate::framebuffer::{pack, Rgbx, TileBuffer};
+use crate::lanes::LANES;
 use crate::lanes::{normalize_or_zero1, shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::{clamp_color, shade, sum};
-use crate::raster::tile::{fill_triangle, fill_triangle_flat, fill_triangle_queued, Frags, QUEUE};
+use crate::raster::tile::{
+    fill_triangle, fill_triangle_flat, fill_triangle_queued, fill_triangle_split, pack_unorm8,
+    plane_at, Frags, Group, QUEUE,
+};
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{FrameShadows, VertexTerms};
 use crate::state::LightingState;
@@ -93,10 +97,36 @@ fn fill_gouraud_body(
         color,
         bytes,
     } = scratch;
-    fill_triangle_queued(
+    let base = t.planes as usize + at;
+    let linear = |c: usize| layout.screen_linear & (1 << (at + c)) != 0;
+    fill_triangle_split(
         tile,
         t,
         frags,
+        #[inline(always)]
+        |g: &Group, out: &mut [Rgbx; LANES]| {
+            // As the queue's path below, lane by lane.
+            let mut w = [0.0; LANES];
+            for (w, &x) in w.iter_mut().zip(&g.fx) {
+                *w = 1.0 / plane_at(&t.inv_w, x, g.fy);
+            }
+            let mut c = [[0.0; LANES]; 3];
+            for (ch, c) in c.iter_mut().enumerate() {
+                let p = &planes[base + ch];
+                for (c, &x) in c.iter_mut().zip(&g.fx) {
+                    *c = plane_at(p, x, g.fy);
+                }
+                if !linear(ch) {
+                    for (c, &w) in c.iter_mut().zip(&w) {
+                        *c *= w;
+                    }
+                }
+            }
+            let [r, gr, b] = &c;
+            for (((o, &r), &gr), &b) in out.iter_mut().zip(r).zip(gr).zip(b) {
+                *o = pack_unorm8(r, gr, b);
+            }
+        },
         #[inline(always)]
         |f: &Frags, colors: &mut [Rgbx]| {
             f.w(t, w);

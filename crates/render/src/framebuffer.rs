@@ -125,7 +125,17 @@ pub fn to_unorm8(c: f32) -> u8 {
 /// input).
 #[inline(always)]
 pub fn to_unorm8_fast(c: f32) -> u8 {
-    let x = if c >= 0.0 { c.min(1.0) } else { 0.0 };
+    // Comparisons and selects (not `min`, whose NaN rule keeps short
+    // lanes of eight from vectorizing); for c ≥ 0 the same as c.min(1.0).
+    let x = if c >= 0.0 {
+        if c < 1.0 {
+            c
+        } else {
+            1.0
+        }
+    } else {
+        0.0
+    };
     ((x * 255.0 + 0.5).floor() + 8_388_608.0).to_bits() as u8
 }
 

@@ -537,12 +537,12 @@ impl Frags {
         match w {
             None => {
                 for ((o, &x), &y) in out[..n].iter_mut().zip(fx).zip(fy) {
-                    *o = plane.a + plane.dx * x + plane.dy * y;
+                    *o = plane_at(plane, x, y);
                 }
             }
             Some(w) => {
                 for (((o, &x), &y), &w) in out[..n].iter_mut().zip(fx).zip(fy).zip(&w[..n]) {
-                    *o = (plane.a + plane.dx * x + plane.dy * y) * w;
+                    *o = plane_at(plane, x, y) * w;
                 }
             }
         }
@@ -601,7 +601,7 @@ impl Frags {
         let n = self.lanes;
         let iw = tri.inv_w;
         for ((o, &x), &y) in out[..n].iter_mut().zip(&self.fx[..n]).zip(&self.fy[..n]) {
-            *o = 1.0 / (iw.a + iw.dx * x + iw.dy * y);
+            *o = 1.0 / plane_at(&iw, x, y);
         }
     }
 }
@@ -639,6 +639,68 @@ pub fn fill_triangle_queued<F>(
         shade(frags, &mut colors);
     }
     tile.color = colors;
+}
+
+/// As [`fill_triangle_queued`], but a group whose eight fragments all
+/// passed is shaded at once by `whole` (its pixels are `g.i..g.i + LANES`
+/// of the tile, in a row) instead of going through the queue: no copy of
+/// its fragments and no scattered writes. `whole` must compute what
+/// `shade` would for the same fragments (the same operations on the same
+/// `fx`, `fy`), so the picture does not depend on which path a fragment
+/// took.
+#[inline(always)]
+pub fn fill_triangle_split<W, F>(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    frags: &mut Frags,
+    mut whole: W,
+    mut shade: F,
+) where
+    W: FnMut(&Group, &mut [Rgbx; LANES]),
+    F: FnMut(&Frags, &mut [Rgbx]),
+{
+    frags.n = 0;
+    let mut colors = std::mem::take(&mut tile.color);
+    walk_groups(
+        tile,
+        tri,
+        #[inline(always)]
+        |g| {
+            if g.pass == (1 << LANES) - 1 {
+                if let Some(out) = colors
+                    .get_mut(g.i..g.i + LANES)
+                    .and_then(|c| <&mut [Rgbx; LANES]>::try_from(c).ok())
+                {
+                    whole(g, out);
+                    return;
+                }
+            }
+            frags.push(g);
+            if frags.n > QUEUE - LANES {
+                frags.pad();
+                shade(frags, &mut colors);
+                frags.n = 0;
+            }
+        },
+    );
+    if frags.n > 0 {
+        frags.pad();
+        shade(frags, &mut colors);
+    }
+    tile.color = colors;
+}
+
+/// A [`Plane`] at offsets (x, y): `a + dx·x + dy·y`, the one order of
+/// operations every path of the fragment stage uses.
+#[inline(always)]
+pub fn plane_at(p: &Plane, x: f32, y: f32) -> f32 {
+    p.a + p.dx * x + p.dy * y
+}
+
+/// Packs one fragment's color as [`Frags::write_colors`] does.
+#[inline(always)]
+pub fn pack_unorm8(r: f32, g: f32, b: f32) -> Rgbx {
+    to_unorm8_fast(r) as u32 | (to_unorm8_fast(g) as u32) << 8 | (to_unorm8_fast(b) as u32) << 16
 }
 
 /// Fills `tri` into `tile` in one color (flat shading: no varying).
