@@ -577,13 +577,20 @@ impl Frags {
         bytes: &mut [[u8; QUEUE]; 3],
         colors: &mut [Rgbx],
     ) {
+        // Converted and packed on whole groups (vectorized, no
+        // remainder), stored for the real fragments.
+        let lanes = self.lanes.max(self.n);
         for c in 0..3 {
-            for k in 0..self.n {
+            for k in 0..lanes {
                 bytes[c][k] = to_unorm8_fast(color[c][k]);
             }
         }
+        let mut packed = [0 as Rgbx; QUEUE];
+        for k in 0..lanes {
+            packed[k] = pack([bytes[0][k], bytes[1][k], bytes[2][k]]);
+        }
         for k in 0..self.n {
-            colors[self.at[k] as usize] = pack([bytes[0][k], bytes[1][k], bytes[2][k]]);
+            colors[self.at[k] as usize] = packed[k];
         }
     }
 

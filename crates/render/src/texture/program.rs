@@ -42,7 +42,8 @@ use crate::lanes::{normalize_or_zero1, shade_separate_lanes, shade_soa_body, Soa
 use crate::lighting::{clamp_channel, clamp_color, shade_separate, sum};
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::tile::{
-    fill_triangle, fill_triangle_batched, fill_triangle_queued, interpolate, Frags, BATCH, QUEUE,
+    fill_triangle, fill_triangle_batched, fill_triangle_queued, interpolate, Frags, BATCH, LANES,
+    QUEUE,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{FrameShadows, VertexTerms};
@@ -195,6 +196,16 @@ fn interpolate_st(
     } else {
         Vec2::ZERO
     }
+}
+
+/// a/q, or 0 where q = 0 — as `if q != 0.0 { a / q } else { 0.0 }`,
+/// written so that the division is not a branch (it vectorizes): a/q
+/// where q ≠ 0, +0 (the bits masked off) where q = 0.
+#[inline(always)]
+fn div_or_zero(a: f32, q: f32) -> f32 {
+    let ok = q != 0.0;
+    let x = a / if ok { q } else { 1.0 };
+    f32::from_bits(x.to_bits() & if ok { u32::MAX } else { 0 })
 }
 
 /// (x, y, z)/w with w = 1, or the point at infinity (w = 0) as it is.
@@ -557,11 +568,17 @@ impl<'a> TexDraw<'a> {
         } = sc;
         f.varyings(tri, planes, layout, w, var);
         if let Some(at) = layout.texcoord {
-            for k in 0..n {
-                let q = var[at + 2][k];
-                let ok = q != 0.0;
-                s[k] = if ok { var[at][k] / q } else { 0.0 };
-                t[k] = if ok { var[at + 1][k] / q } else { 0.0 };
+            // The rows taken once (no bounds check in the loop), the queue
+            // in groups of LANES: vectorized at that width, no remainder.
+            let (vs, vt, vq) = (&var[at], &var[at + 1], &var[at + 2]);
+            for g in (0..n).step_by(LANES) {
+                let r = g..g + LANES;
+                let (vs, vt, vq) = (&vs[r.clone()], &vt[r.clone()], &vq[r.clone()]);
+                let (s, t) = (&mut s[r.clone()], &mut t[r]);
+                for k in 0..LANES {
+                    s[k] = div_or_zero(vs[k], vq[k]);
+                    t[k] = div_or_zero(vt[k], vq[k]);
+                }
             }
         }
         if self.per_pixel {
@@ -774,11 +791,7 @@ impl<'a> TexDraw<'a> {
             let v0 = if l0 { p0.at(fx, fy) } else { p0.at(fx, fy) * w };
             let v1 = if l1 { p1.at(fx, fy) } else { p1.at(fx, fy) * w };
             let v2 = if l2 { p2.at(fx, fy) } else { p2.at(fx, fy) * w };
-            let ok = v2 != 0.0;
-            (
-                if ok { v0 / v2 } else { 0.0 },
-                if ok { v1 / v2 } else { 0.0 },
-            )
+            (div_or_zero(v0, v2), div_or_zero(v1, v2))
         };
         let level = &tex.levels[0];
         let (sw, sh) = (level.width as f32, level.height as f32);
@@ -797,8 +810,14 @@ impl<'a> TexDraw<'a> {
             let (uy, vy) = ((s01 - s00) * sw, (t01 - t00) * sh);
             rho[k] = (ux * ux + vx * vx).sqrt().max((uy * uy + vy * vy).sqrt());
         }
+        // The two pixels of a quad's row are neighbours in the queue, with
+        // the same ρ: the same λ, without a second `log2`.
         for k in 0..f.lanes {
-            out[k] = rho[k].log2();
+            out[k] = if k > 0 && rho[k] == rho[k - 1] {
+                out[k - 1]
+            } else {
+                rho[k].log2()
+            };
         }
     }
 
