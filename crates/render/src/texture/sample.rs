@@ -322,25 +322,37 @@ pub fn trilinear_queue<W: Wrap>(
         mix,
         next,
     } = sc;
+    // Without a branch (it vectorizes), as [`trilinear`]: λ ≤ 0 or NaN
+    // level 0; ⌊λ⌋ at or past the last level the last; else ⌊λ⌋ and
+    // ⌊λ⌋ + 1 mixed by λ − ⌊λ⌋. ⌊λ⌋ ≥ 0 is exact as an index up to 2³⁰
+    // (clamped there: still past the last level, as `as usize` saturates).
     for k in 0..n {
         let l = lambda[k];
-        (lo[k], frac[k], mix[k]) = (0, 0.0, false);
-        if l.is_nan() || l <= 0.0 {
-            continue;
-        }
+        let minified = l > 0.0;
         let d = l.floor();
-        if d as usize >= last {
-            lo[k] = last as u32;
+        let di = to_index(d) as u32;
+        let inside = minified && (di as usize) < last;
+        lo[k] = if inside {
+            di
+        } else if minified {
+            last as u32
         } else {
-            lo[k] = d as u32;
-            frac[k] = l - d;
-            mix[k] = true;
-        }
+            0
+        };
+        frac[k] = if inside { l - d } else { 0.0 };
+        mix[k] = inside;
+    }
+    // The levels' sizes in a table a level index (≤ last) reads without
+    // a bounds check (a u32 size halves at most 32 times: ≤ 33 levels).
+    debug_assert!(levels.len() <= 64);
+    let (mut lw, mut lh) = ([1i32; 64], [1i32; 64]);
+    for (i, l) in levels.iter().take(64).enumerate() {
+        (lw[i], lh[i]) = (l.width as i32, l.height as i32);
     }
     let dims = |lv: &[u32; QUEUE], w: &mut [i32; QUEUE], h: &mut [i32; QUEUE]| {
         for k in 0..n {
-            let l = &levels[lv[k] as usize];
-            (w[k], h[k]) = (l.width as i32, l.height as i32);
+            let i = lv[k] as usize % 64;
+            (w[k], h[k]) = (lw[i], lh[i]);
         }
     };
     dims(lo, w, h);
