@@ -586,9 +586,7 @@ impl Frags {
             .zip(&g[..n])
             .zip(&b[..n])
         {
-            *p = to_unorm8_fast(r) as u32
-                | (to_unorm8_fast(g) as u32) << 8
-                | (to_unorm8_fast(b) as u32) << 16;
+            *p = pack_unorm8(r, g, b);
         }
         for (&at, &p) in self.at[..self.n].iter().zip(&packed[..self.n]) {
             colors[at as usize] = p;
