@@ -609,34 +609,11 @@ impl Frags {
 /// the end), writing `colors[at]`. Inlined whole into its caller, which is
 /// compiled for a `simd` variant (`simd::dispatch_generic!`).
 #[inline(always)]
-pub fn fill_triangle_queued<F>(
-    tile: &mut TileBuffer,
-    tri: &RasterTri,
-    frags: &mut Frags,
-    mut shade: F,
-) where
+pub fn fill_triangle_queued<F>(tile: &mut TileBuffer, tri: &RasterTri, frags: &mut Frags, shade: F)
+where
     F: FnMut(&Frags, &mut [Rgbx]),
 {
-    frags.n = 0;
-    let mut colors = std::mem::take(&mut tile.color);
-    walk_groups(
-        tile,
-        tri,
-        #[inline(always)]
-        |g| {
-            frags.push(g);
-            if frags.n > QUEUE - LANES {
-                frags.pad();
-                shade(frags, &mut colors);
-                frags.n = 0;
-            }
-        },
-    );
-    if frags.n > 0 {
-        frags.pad();
-        shade(frags, &mut colors);
-    }
-    tile.color = colors;
+    fill_through_queue::<false, _, _>(tile, tri, frags, |_, _| {}, shade);
 }
 
 /// As [`fill_triangle_queued`], but a group whose eight fragments all
@@ -648,6 +625,22 @@ pub fn fill_triangle_queued<F>(
 /// took.
 #[inline(always)]
 pub fn fill_triangle_split<W, F>(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    frags: &mut Frags,
+    whole: W,
+    shade: F,
+) where
+    W: FnMut(&Group, &mut [Rgbx; LANES]),
+    F: FnMut(&Frags, &mut [Rgbx]),
+{
+    fill_through_queue::<true, _, _>(tile, tri, frags, whole, shade);
+}
+
+/// The walk and the queue of both fills above (`SPLIT`: whole groups to
+/// `whole`).
+#[inline(always)]
+fn fill_through_queue<const SPLIT: bool, W, F>(
     tile: &mut TileBuffer,
     tri: &RasterTri,
     frags: &mut Frags,
@@ -664,7 +657,7 @@ pub fn fill_triangle_split<W, F>(
         tri,
         #[inline(always)]
         |g| {
-            if g.pass == (1 << LANES) - 1 {
+            if SPLIT && g.pass == (1 << LANES) - 1 {
                 if let Some(out) = colors
                     .get_mut(g.i..g.i + LANES)
                     .and_then(|c| <&mut [Rgbx; LANES]>::try_from(c).ok())
