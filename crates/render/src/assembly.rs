@@ -140,7 +140,7 @@ pub fn screen_vertices(
 }
 
 /// Perspective division and the viewport: image x, y (y down), window z, 1/w.
-#[inline]
+#[inline(always)]
 pub fn window_position(pos_clip: Vec4, width: u32, height: u32) -> (f32, f32, f32, f32) {
     let inv_w = 1.0 / pos_clip.w;
     let ndc = pos_clip.truncate() * inv_w;
@@ -152,7 +152,7 @@ pub fn window_position(pos_clip: Vec4, width: u32, height: u32) -> (f32, f32, f3
     )
 }
 
-#[inline]
+#[inline(always)]
 fn to_window(v: &ClipVertex, width: u32, height: u32) -> WinVertex {
     let (x, y, z, inv_w) = window_position(v.pos, width, height);
     WinVertex {
@@ -200,7 +200,7 @@ pub fn assemble<'c, P: Primitives>(
         .zip(jobs)
         .for_each(|(chunk, (d, range))| {
             chunk.clear(grid);
-            assemble_chunk(*d as u32, &draws[*d], range.clone(), (width, height), chunk);
+            assemble_chunk_isa(*d as u32, &draws[*d], range.clone(), (width, height), chunk);
             for (i, t) in chunk.tris.iter().enumerate() {
                 chunk.tri_bins.insert(i as u32, t.bbox);
             }
@@ -213,6 +213,19 @@ pub fn assemble<'c, P: Primitives>(
     chunks
 }
 
+crate::simd::dispatch_generic! {
+    /// [`assemble_chunk`] compiled for the `simd` variant in use (with
+    /// what it inlines: the facing, the bounds, the setup).
+    fn assemble_chunk_isa<P: Primitives>(
+        draw_index: u32,
+        draw: &P,
+        range: Range<usize>,
+        size: (u32, u32),
+        out: &mut Chunk,
+    ) = assemble_chunk;
+}
+
+#[inline(always)]
 fn assemble_chunk<P: Primitives>(
     draw_index: u32,
     draw: &P,

@@ -184,12 +184,12 @@ impl Primitives for Draw<'_> {
         &self.shape.mesh.triangles
     }
 
-    #[inline]
+    #[inline(always)]
     fn position(&self, vertex: u32) -> Vec4 {
         self.vertices[vertex as usize].pos_clip
     }
 
-    #[inline]
+    #[inline(always)]
     fn screen(&self, vertex: u32) -> ScreenVertex {
         self.screen[vertex as usize]
     }
@@ -211,6 +211,7 @@ impl Primitives for Draw<'_> {
         &self.fragment.layout
     }
 
+    #[inline(always)]
     fn corners(
         &self,
         draw: u32,

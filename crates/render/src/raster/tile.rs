@@ -315,6 +315,9 @@ fn walk_narrow<F: FnMut(&Group)>(
     (x0, y0, x1, y1): (i32, i32, i32, i32),
     group: &mut F,
 ) {
+    if tri.cover != 0 {
+        return walk_small(tile, tri, (x0, y0, x1, y1), group);
+    }
     let e = edges(&tri.x, &tri.y);
     let half = SUBPIXEL_ONE / 2;
     let (cx0, cy0) = (
@@ -345,6 +348,33 @@ fn walk_narrow<F: FnMut(&Group)>(
             }
         }
         let cover = cover & lanes;
+        if cover == 0 {
+            continue;
+        }
+        let fy = py as f32 + 0.5 - tri.ref_y;
+        let i = ((py as u32 - tile.y0) * tile.width + (x0 as u32 - tile.x0)) as usize;
+        visit::<true, F>(tile, tri, (i, n, cover), (x0, py), fx, fy, group);
+    }
+}
+
+/// [`walk_narrow`] for a triangle whose coverage setup found
+/// ([`RasterTri::cover`]): each row's lanes are the mask's bits there, so
+/// no edge function is evaluated; the same groups as `walk_narrow`'s.
+#[inline(always)]
+fn walk_small<F: FnMut(&Group)>(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    (x0, y0, x1, y1): (i32, i32, i32, i32),
+    group: &mut F,
+) {
+    let n = (x1 - x0 + 1) as usize;
+    let lanes = (1u32 << n) - 1;
+    // The tile's first column within the box (x0 ≥ the box's first).
+    let shift = (x0 - tri.bbox[0]) as u32;
+    let fx: [f32; LANES] = std::array::from_fn(|k| (x0 + k as i32) as f32 + 0.5 - tri.ref_x);
+    for py in y0..=y1 {
+        let r = (py - tri.bbox[1]) as u32;
+        let cover = (tri.cover as u32 >> (4 * r + shift)) & lanes;
         if cover == 0 {
             continue;
         }
@@ -758,7 +788,7 @@ pub fn fill_triangle_batched<F>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::raster::setup::pixel_center;
+    use crate::raster::setup::{bound_snapped, pixel_center};
 
     /// The edges of a random fixed-point triangle, oriented positively
     /// (None for zero area).
@@ -931,25 +961,34 @@ mod tests {
             ((seed >> 33) as i64) % m
         };
         let (tx, ty) = (64u32, 128u32);
+        let mut small = 0;
         for t in 0..4000 {
-            // Mostly narrow triangles (up to 12 pixels wide), some wide.
-            let w = if t % 4 == 0 { 80 * 256 } else { 12 * 256 };
+            // Mostly narrow triangles (up to 12 pixels wide), some wide,
+            // some within 4×4 pixels (their coverage found at setup).
+            let (w, h) = match t % 4 {
+                0 => (80 * 256, 40 * 256),
+                1 => (4 * 256, 4 * 256),
+                _ => (12 * 256, 40 * 256),
+            };
             let (ox, oy) = (60 * 256 + rnd(20 * 256), 124 * 256 + rnd(20 * 256));
             let mut x = [ox + rnd(w), ox + rnd(w), ox + rnd(w)];
-            let mut y = [oy + rnd(40 * 256), oy + rnd(40 * 256), oy + rnd(40 * 256)];
+            let mut y = [oy + rnd(h), oy + rnd(h), oy + rnd(h)];
             let Some(e) = oriented_edges(&mut x, &mut y) else {
                 continue;
             };
-            let bbox = [
-                (x.iter().min().unwrap() >> 8) as i32,
-                (y.iter().min().unwrap() >> 8) as i32,
-                (x.iter().max().unwrap() >> 8) as i32,
-                (y.iter().max().unwrap() >> 8) as i32,
-            ];
+            let (bbox, cover) = match bound_snapped(x, y, 4096, 4096) {
+                Some((_, _, bbox, cover)) => (bbox, cover),
+                // Covers no center: an empty box.
+                None => ([1, 1, 0, 0], 0),
+            };
+            if t % 4 == 1 && bbox[0] <= bbox[2] {
+                small += (cover != 0) as usize;
+            }
             let tri = RasterTri {
                 x,
                 y,
                 bbox,
+                cover,
                 ref_x: 0.0,
                 ref_y: 0.0,
                 z: Plane::default(),
@@ -977,5 +1016,6 @@ mod tests {
             want.sort_unstable();
             assert_eq!(got, want, "{x:?} {y:?}");
         }
+        assert!(small > 300, "{small} small boxes");
     }
 }
