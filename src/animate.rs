@@ -289,19 +289,21 @@ pub fn run(args: AnimateArgs) -> Result<()> {
     ) {
         bar.set_style(style);
     }
-    let render = |k: usize| -> Result<Picture> {
+    // Every frame into the one picture (its memory reused).
+    let mut picture = Picture::empty();
+    let render = |k: usize, picture: &mut Picture| -> Result<()> {
         let mut camera = flight.pose(k, count).apply(&scene_camera);
         if let Some((center, radius)) = depth {
             fit_depth_range(&mut camera, center, radius);
         }
         renderer
-            .render(&camera, size)
+            .render_into(&camera, size, picture)
             .with_context(|| format!("cannot render frame {k}"))
     };
     match &sink {
         Sink::Pattern(pattern) => {
             for k in range.first..=range.last {
-                let picture = render(k)?;
+                render(k, &mut picture)?;
                 let name = PathBuf::from(frame_name(pattern, k)?);
                 output::write_picture(&name, &picture)?;
                 bar.inc(1);
@@ -319,7 +321,8 @@ pub fn run(args: AnimateArgs) -> Result<()> {
         Sink::Gif(out) => {
             let mut gif = GifWriter::new(args.size, args.fps)?;
             for k in range.first..=range.last {
-                gif.add(&render(k)?)?;
+                render(k, &mut picture)?;
+                gif.add(&picture)?;
                 bar.inc(1);
             }
             let bytes = gif.finish()?;

@@ -271,19 +271,22 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
     let pool = Threads::new(threads).context("cannot prepare the scene")?;
     let renderer = Renderer::new(&scene, pool);
     let camera = renderer.scene_camera(size);
+    // Every frame into the same picture, as a window or an animation
+    // draws: its memory is reused, not allocated and faulted in again.
+    let mut picture = tiler_render::Picture::empty();
     renderer
-        .render(&camera, size)
+        .render_into(&camera, size, &mut picture)
         .context("cannot render the scene")?;
 
     let cpu_before = process_cpu_time();
     let mut times = Vec::with_capacity(args.frames);
     for _ in 0..args.frames {
         let start = Instant::now();
-        let picture = renderer
-            .render(&camera, size)
+        renderer
+            .render_into(&camera, size, &mut picture)
             .context("cannot render the scene")?;
         times.push(start.elapsed());
-        std::hint::black_box(picture);
+        std::hint::black_box(&picture);
     }
     let cpu_after = process_cpu_time();
 

@@ -202,14 +202,19 @@ impl Viewer {
         self.stale = false;
         let start = Instant::now();
         let camera = self.camera;
+        // Into the last picture's memory (a failed frame leaves it as it
+        // was: `render_into` checks before it draws).
+        let picture = self.picture.get_or_insert_with(Picture::empty);
         let result = self
             .renderer
-            .render(&camera, self.size)
+            .render_into(&camera, self.size, picture)
             .map_err(|e| e.to_string());
+        if picture.rgb.is_empty() {
+            self.picture = None;
+        }
         match result {
-            Ok(p) => {
+            Ok(()) => {
                 self.frame_time = Some(start.elapsed());
-                self.picture = Some(p);
                 self.current = true;
                 self.error = None;
                 Ok(())

@@ -21,14 +21,14 @@ use crate::clip::ClipVertex;
 use crate::csg::{mirrors, resolve::tri_id, CsgTile, Leaf, SceneCsg};
 use crate::fragment::{FragmentShadow, FragmentState, Program};
 use crate::frame::StencilTile;
-use crate::framebuffer::{assemble_picture, to_unorm8, TileBuffer, TilePool};
+use crate::framebuffer::{to_unorm8, TileBuffer, TilePool};
 use crate::probe::Captured;
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{ambient_only, CameraCache, FrameShadows, SceneShadows, VertexTerms};
 use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
-use crate::tiles::{draw_waves, lines_of, tris_of, WaveChunks};
+use crate::tiles::{draw_waves_into, lines_of, tris_of, WaveChunks};
 use crate::varyings::{Layout, MAX_VARYINGS};
 use crate::vertex::{transform_vertices_into, EyeVertex, VertexLighting};
 
@@ -280,15 +280,17 @@ pub struct Prepared<'a> {
     pub wave: usize,
 }
 
-/// Renders one frame; with `probe`, also records which fragment finally
-/// colored that pixel. Must run inside the renderer's thread pool.
+/// Renders one frame into `rgb` (`width × height` RGB bytes, top row
+/// first, every byte written); with `probe`, also records which fragment
+/// finally colored that pixel. Must run inside the renderer's thread pool.
 pub fn draw_frame(
     scene: &Scene,
     prepared: &Prepared,
     camera: &Camera,
     (width, height): (u32, u32),
     probe: Option<(u32, u32)>,
-) -> (Vec<u8>, Option<Captured>) {
+    rgb: &mut [u8],
+) -> Option<Captured> {
     let Prepared {
         textures,
         shadows,
@@ -358,9 +360,12 @@ pub fn draw_frame(
         }),
     };
     let mut chunks = std::mem::take(&mut memory.chunks);
-    let (rgb, captured) = match probe {
-        None => (pass.run(&mut chunks, |_| NoProbe).0, None),
-        Some(pixel) => pass.probed(&mut chunks, pixel),
+    let captured = match probe {
+        None => {
+            pass.run(&mut chunks, |_| NoProbe, rgb);
+            None
+        }
+        Some(pixel) => pass.probed(&mut chunks, pixel, rgb),
     };
     memory.chunks = chunks;
     // Kept in reverse, so that the next frame's `pop`s give each draw the
@@ -372,7 +377,7 @@ pub fn draw_frame(
     if let Ok(mut kept) = prepared.memory.lock() {
         *kept = memory;
     }
-    (rgb, captured)
+    captured
 }
 
 /// Stages 3 to 6 of the color pass.
@@ -395,13 +400,14 @@ struct TileState<O> {
 }
 
 impl ColorPass<'_> {
-    /// The picture, drawn in waves (`tiles::draw_waves`) into `chunks`,
-    /// and what each tile's observer saw.
+    /// The picture, drawn in waves (`tiles::draw_waves_into`) into
+    /// `chunks` and written into `rgb`, and what each tile's observer saw.
     fn run<O: Observer>(
         &self,
         chunks: &mut WaveChunks,
         observer: impl Fn(&TileBuffer) -> O + Sync,
-    ) -> (Vec<u8>, Vec<Option<O>>) {
+        rgb: &mut [u8],
+    ) -> Vec<Option<O>> {
         let open = |tile: &mut TileBuffer| TileState {
             stencil: self.stencil.then(|| StencilTile::new(tile)),
             observer: observer(tile),
@@ -409,7 +415,9 @@ impl ColorPass<'_> {
         let body = |k, tile: &mut TileBuffer, state: &mut TileState<O>, chunks: &[Chunk]| {
             self.tile(k, tile, state, chunks)
         };
-        let tiles = draw_waves(
+        // Each tile is written into the picture as its last wave ends:
+        // closing the stencil below changes no color.
+        let tiles = draw_waves_into(
             self.draws,
             self.size,
             chunks,
@@ -418,6 +426,7 @@ impl ColorPass<'_> {
             self.wave,
             open,
             body,
+            Some(rgb),
         );
         let (mut buffers, states): (Vec<TileBuffer>, Vec<Option<TileState<O>>>) =
             tiles.into_iter().unzip();
@@ -433,26 +442,33 @@ impl ColorPass<'_> {
                 })
             })
             .collect();
-        let rgb = assemble_picture(self.size, &buffers);
         self.tile_pool.give_back(buffers);
-        (rgb, observed)
+        observed
     }
 
     /// The frame with the fragment that finally colored `(px, py)`, and
     /// for a textured one what its fragment program computed there.
-    fn probed(&self, chunks: &mut WaveChunks, (px, py): (u32, u32)) -> (Vec<u8>, Option<Captured>) {
-        let (rgb, watches) = self.run(chunks, |tile| Watch {
-            at: (px >= tile.x0
-                && py >= tile.y0
-                && px < tile.x0 + tile.width
-                && py < tile.y0 + tile.height)
-                .then(|| ((py - tile.y0) * tile.width + (px - tile.x0)) as usize),
-            pixel: (px, py),
-            draws: self.draws,
-            captured: None,
-        });
-        let captured = watches.into_iter().flatten().find_map(|w| w.captured);
-        (rgb, captured)
+    fn probed(
+        &self,
+        chunks: &mut WaveChunks,
+        (px, py): (u32, u32),
+        rgb: &mut [u8],
+    ) -> Option<Captured> {
+        let watches = self.run(
+            chunks,
+            |tile| Watch {
+                at: (px >= tile.x0
+                    && py >= tile.y0
+                    && px < tile.x0 + tile.width
+                    && py < tile.y0 + tile.height)
+                    .then(|| ((py - tile.y0) * tile.width + (px - tile.x0)) as usize),
+                pixel: (px, py),
+                draws: self.draws,
+                captured: None,
+            },
+            rgb,
+        );
+        watches.into_iter().flatten().find_map(|w| w.captured)
     }
 
     /// Tile `k` in one wave (`chunks`): its triangles, then its wire edges,

@@ -74,9 +74,14 @@ impl TileBuffer {
         let n = (width * height) as usize;
         (self.x0, self.y0, self.width, self.height) = (x0, y0, width, height);
         self.blank = None;
-        self.color.clear();
+        // A buffer of the same size (every full tile) is overwritten in
+        // place: a vectorized fill, where `resize` after `clear` writes an
+        // element at a time.
+        self.color.truncate(n);
+        self.color.fill(pack(clear));
         self.color.resize(n, pack(clear));
-        self.depth.clear();
+        self.depth.truncate(n);
+        self.depth.fill(1.0);
         self.depth.resize(n, 1.0);
         self.ids.clear();
     }
@@ -139,51 +144,65 @@ pub fn to_unorm8_fast(c: f32) -> u8 {
     ((x * 255.0 + 0.5).floor() + 8_388_608.0).to_bits() as u8
 }
 
-/// Writes `n` packed pixels as RGB bytes into `out` (3·n bytes): four
-/// pixels at a time as three 4-byte words, then one by one.
-#[inline]
+/// Writes `n` packed pixels as RGB bytes into `out` (3·n bytes): byte
+/// shuffles for the SIMD variant in use (`simd::unpack_rgb`).
+#[cfg(test)]
 fn unpack_row(out: &mut [u8], src: &[Rgbx]) {
-    let mut quads = out.chunks_exact_mut(12);
-    let mut pixels = src.chunks_exact(4);
-    for (o, p) in (&mut quads).zip(&mut pixels) {
-        let (a, b, c, d) = (p[0] & 0xff_ffff, p[1] & 0xff_ffff, p[2] & 0xff_ffff, p[3]);
-        o[0..4].copy_from_slice(&(a | b << 24).to_le_bytes());
-        o[4..8].copy_from_slice(&(b >> 8 | c << 16).to_le_bytes());
-        o[8..12].copy_from_slice(&(c >> 16 | d << 8).to_le_bytes());
+    crate::simd::unpack_rgb(out, src)
+}
+
+/// The picture `rgb` (`width × height` RGB bytes, top row first) cut into
+/// each tile's rows: tile k's row r (of its `width · 3` bytes) at
+/// k · [`TILE_SIZE`] + r, tiles in tile order (row by row); a tile of the
+/// last band shorter than [`TILE_SIZE`] has empty rows after its own. Each
+/// tile can then be written on its own thread ([`write_tile`]).
+pub fn tile_rows(rgb: &mut [u8], (width, height): (u32, u32)) -> Vec<&mut [u8]> {
+    let ts = TILE_SIZE as usize;
+    let (tiles_x, tiles_y) = (
+        width.div_ceil(TILE_SIZE) as usize,
+        height.div_ceil(TILE_SIZE) as usize,
+    );
+    let mut rows: Vec<&mut [u8]> = Vec::new();
+    rows.resize_with(tiles_x * tiles_y * ts, Default::default);
+    let line = width as usize * 3;
+    for (y, pixels) in rgb.chunks_exact_mut(line).enumerate() {
+        let at = y / ts * tiles_x * ts + y % ts;
+        for (tx, piece) in pixels.chunks_mut(ts * 3).enumerate() {
+            rows[at + tx * ts] = piece;
+        }
     }
-    let rest = quads.into_remainder();
-    for (o, p) in rest.chunks_exact_mut(3).zip(pixels.remainder()) {
-        o.copy_from_slice(&p.to_le_bytes()[..3]);
+    rows
+}
+
+/// Writes a tile into its rows of the picture (`rows`, from
+/// [`tile_rows`]): its color as RGB bytes, or `clear` for a tile no
+/// primitive touched (`None`, or a [`TileBuffer::blank`] one).
+pub fn write_tile(rows: &mut [&mut [u8]], tile: Option<&TileBuffer>, clear: [u8; 3]) {
+    match tile.filter(|t| t.blank.is_none()) {
+        Some(t) => {
+            let w = t.width as usize;
+            let pixels = t.color.chunks_exact(w.max(1));
+            crate::simd::unpack_rgb_rows(rows.iter_mut().map(|r| &mut **r).zip(pixels));
+        }
+        None => {
+            let clear = tile.and_then(|t| t.blank).unwrap_or(clear);
+            let line: [u8; 3 * TILE_SIZE as usize] = std::array::from_fn(|i| clear[i % 3]);
+            for row in rows {
+                let n = row.len();
+                row.copy_from_slice(&line[..n]);
+            }
+        }
     }
 }
 
-/// Copies the tiles (in tile order, row by row) into one RGB picture, top
-/// row first: each band of tile rows in parallel.
-pub fn assemble_picture((width, height): (u32, u32), tiles: &[TileBuffer]) -> Vec<u8> {
-    let mut rgb = vec![0u8; (width * height * 3) as usize];
-    let tiles_x = width.div_ceil(TILE_SIZE) as usize;
-    let band = (width * 3 * TILE_SIZE) as usize;
-    rgb.par_chunks_mut(band)
-        .zip(tiles.par_chunks(tiles_x))
-        .for_each(|(out, row)| {
-            for t in row {
-                let w = t.width as usize;
-                if let Some(c) = t.blank {
-                    let line = [pack(c); TILE_SIZE as usize];
-                    for r in 0..t.height {
-                        let dst = ((r * width + t.x0) * 3) as usize;
-                        unpack_row(&mut out[dst..dst + 3 * w], &line[..w]);
-                    }
-                    continue;
-                }
-                for r in 0..t.height {
-                    let dst = ((r * width + t.x0) * 3) as usize;
-                    let src = (r * t.width) as usize;
-                    unpack_row(&mut out[dst..dst + 3 * w], &t.color[src..src + w]);
-                }
-            }
-        });
-    rgb
+/// Copies the tiles (in tile order, row by row) into the RGB picture
+/// `rgb` (`width × height · 3` bytes), top row first, each tile on its own
+/// thread.
+pub fn assemble_picture(size: (u32, u32), tiles: &[TileBuffer], rgb: &mut [u8]) {
+    let mut rows = tile_rows(rgb, size);
+    rows.par_chunks_mut(TILE_SIZE as usize)
+        .zip(tiles)
+        .for_each(|(rows, t)| write_tile(rows, Some(t), [0; 3]));
 }
 
 #[cfg(test)]
@@ -200,6 +219,43 @@ mod tests {
             unpack_row(&mut out, &src);
             let want: Vec<u8> = (0..3 * n as u8).collect();
             assert_eq!(out, want, "{n} pixels");
+        }
+    }
+
+    /// Tiles (some blank) of a picture whose sides are not whole tiles,
+    /// written through `tile_rows`, against the pixels read one by one.
+    #[test]
+    fn tiles_assemble_into_the_picture() {
+        let (width, height) = (2 * TILE_SIZE + 5, TILE_SIZE + 3);
+        let tiles_x = width.div_ceil(TILE_SIZE);
+        let tiles_y = height.div_ceil(TILE_SIZE);
+        let color = |x: u32, y: u32| [x as u8, y as u8, (x * 7 + y) as u8];
+        let clear = [9, 8, 7];
+        let tiles: Vec<TileBuffer> = (0..tiles_x * tiles_y)
+            .map(|k| {
+                let (x0, y0) = (k % tiles_x * TILE_SIZE, k / tiles_x * TILE_SIZE);
+                let (w, h) = (TILE_SIZE.min(width - x0), TILE_SIZE.min(height - y0));
+                if k % 2 == 1 {
+                    return TileBuffer::blank(x0, y0, w, h, clear);
+                }
+                let mut t = TileBuffer::new(x0, y0, w, h, [0; 3]);
+                for y in 0..h {
+                    for x in 0..w {
+                        t.color[(y * w + x) as usize] = pack(color(x0 + x, y0 + y)) | 0x5500_0000;
+                    }
+                }
+                t
+            })
+            .collect();
+        let mut rgb = vec![0xee; (width * height * 3) as usize];
+        assemble_picture((width, height), &tiles, &mut rgb);
+        for y in 0..height {
+            for x in 0..width {
+                let k = y / TILE_SIZE * tiles_x + x / TILE_SIZE;
+                let want = if k % 2 == 1 { clear } else { color(x, y) };
+                let i = ((y * width + x) * 3) as usize;
+                assert_eq!(rgb[i..i + 3], want, "{x},{y}");
+            }
         }
     }
 

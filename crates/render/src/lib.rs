@@ -61,6 +61,24 @@ pub struct Picture {
 }
 
 impl Picture {
+    /// An empty picture (0 × 0, no memory): something for
+    /// [`Renderer::render_into`] to grow.
+    pub fn empty() -> Picture {
+        Picture {
+            width: 0,
+            height: 0,
+            rgb: Vec::new(),
+        }
+    }
+
+    /// Makes this picture `width × height`, keeping its memory when it has
+    /// enough: the bytes are then what they were (a frame overwrites them
+    /// all), only new ones are zeroed.
+    fn resize(&mut self, width: u32, height: u32) {
+        (self.width, self.height) = (width, height);
+        self.rgb.resize((width * height * 3) as usize, 0);
+    }
+
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 3] {
         let i = ((y * self.width + x) * 3) as usize;
         [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
@@ -284,13 +302,31 @@ impl<S: Borrow<Scene>> Renderer<S> {
 
     /// Renders one `(width, height)` frame through `camera`.
     pub fn render(&self, camera: &Camera, size: (u32, u32)) -> Result<Picture, RenderError> {
+        let mut picture = Picture::empty();
+        self.render_into(camera, size, &mut picture)?;
+        Ok(picture)
+    }
+
+    /// Renders one `(width, height)` frame through `camera` into
+    /// `picture`, whatever it held, reusing its memory: frame after frame
+    /// into the same picture, nothing is allocated, zeroed or faulted in
+    /// (only a picture grown past its capacity allocates). The bytes are
+    /// those [`Renderer::render`] gives. On an error `picture` is left as
+    /// it was.
+    pub fn render_into(
+        &self,
+        camera: &Camera,
+        size: (u32, u32),
+        picture: &mut Picture,
+    ) -> Result<(), RenderError> {
         let (width, height) = size;
         check_size(width, height)?;
+        picture.resize(width, height);
         let (scene, prepared) = (self.scene(), self.prepared());
-        let (rgb, _) = self
-            .threads
-            .install(|| draw::draw_frame(scene, &prepared, camera, size, None));
-        Ok(Picture { width, height, rgb })
+        let rgb = &mut picture.rgb[..];
+        self.threads
+            .install(|| draw::draw_frame(scene, &prepared, camera, size, None, rgb));
+        Ok(())
     }
 
     /// Renders one `(width, height)` frame and takes the lighting equation
@@ -308,10 +344,12 @@ impl<S: Borrow<Scene>> Renderer<S> {
             return Err(RenderError::OutsidePicture(x, y, width, height));
         }
         let (scene, prepared) = (self.scene(), self.prepared());
-        let (rgb, captured) = self
+        let mut picture = Picture::empty();
+        picture.resize(width, height);
+        let rgb = &mut picture.rgb[..];
+        let captured = self
             .threads
-            .install(|| draw::draw_frame(scene, &prepared, camera, size, Some((x, y))));
-        let picture = Picture { width, height, rgb };
+            .install(|| draw::draw_frame(scene, &prepared, camera, size, Some((x, y)), rgb));
         // The frame just drawn kept the maps of its camera's lights.
         let (cache, shadows, csg) = (&self.camera_shadows, &self.shadows, &self.csg);
         let camera_shadows = self

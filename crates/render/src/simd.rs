@@ -154,6 +154,236 @@ pub fn prefetch<T>(value: &T) {
     let _ = value;
 }
 
+/// Writes the low three bytes of each pixel of `src` (red, green, blue:
+/// [`crate::framebuffer::Rgbx`]) to `out`, three bytes a pixel, one by one:
+/// the reference the shuffles of [`unpack_rgb`] are tested against, and
+/// their tails.
+#[inline]
+pub fn unpack_rgb_scalar(out: &mut [u8], src: &[u32]) {
+    for (o, p) in out.chunks_exact_mut(3).zip(src) {
+        o.copy_from_slice(&p.to_le_bytes()[..3]);
+    }
+}
+
+/// [`unpack_rgb_scalar`] by byte shuffles (`pshufb`), for the variant
+/// [`isa`] names: sixteen pixels to three 16-byte stores under the
+/// baseline (SSSE3 is part of x86-64-v2), eight pixels to 24 bytes under
+/// AVX2 (a shuffle within each half, a permutation of the halves' 12-byte
+/// pieces together) and AVX-512 (the same in 256-bit registers, written
+/// and, for the last pixels, read under a byte mask). Off x86-64, or in a
+/// build without SSSE3, the scalar loop. `out` holds 3·`src.len()` bytes
+/// (a shorter one gets that many pixels).
+#[inline]
+pub fn unpack_rgb(out: &mut [u8], src: &[u32]) {
+    unpack_rgb_rows(std::iter::once((out, src)))
+}
+
+/// [`unpack_rgb`] on each (output, pixels) pair of `rows`: the variant
+/// chosen once for all of them (a tile's rows).
+#[inline]
+pub fn unpack_rgb_rows<'a, 'b>(rows: impl Iterator<Item = (&'a mut [u8], &'b [u32])>) {
+    #[cfg(target_arch = "x86_64")]
+    match isa() {
+        // SAFETY: `isa()` names a variant only when `supported` found its
+        // features on this CPU.
+        Isa::Avx512 => return unsafe { unpack_rows_avx512(rows) },
+        // SAFETY: as above.
+        Isa::Avx2 => return unsafe { unpack_rows_avx2(rows) },
+        Isa::Baseline => {}
+    }
+    for (out, src) in rows {
+        let n = src.len().min(out.len() / 3);
+        unpack_rgb_baseline(&mut out[..3 * n], &src[..n]);
+    }
+}
+
+/// The AVX2 rows of [`unpack_rgb_rows`].
+///
+/// # Safety
+/// AVX2 must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn unpack_rows_avx2<'a, 'b>(rows: impl Iterator<Item = (&'a mut [u8], &'b [u32])>) {
+    for (out, src) in rows {
+        let n = src.len().min(out.len() / 3);
+        // SAFETY: AVX2 is this function's own requirement.
+        unsafe { unpack_rgb_avx2(&mut out[..3 * n], &src[..n]) }
+    }
+}
+
+/// The AVX-512 rows of [`unpack_rgb_rows`].
+///
+/// # Safety
+/// AVX-512 F, BW and VL must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512bw,avx512vl")]
+unsafe fn unpack_rows_avx512<'a, 'b>(rows: impl Iterator<Item = (&'a mut [u8], &'b [u32])>) {
+    for (out, src) in rows {
+        let n = src.len().min(out.len() / 3);
+        // SAFETY: the features are this function's own requirement.
+        unsafe { unpack_rgb_avx512(&mut out[..3 * n], &src[..n]) }
+    }
+}
+
+/// The byte shuffle of four pixels (one 128-bit lane) to their twelve
+/// color bytes, low first; the last four bytes zero (index with bit 7 set).
+#[cfg(target_arch = "x86_64")]
+const RGB_OF_4: [i8; 16] = [0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1];
+
+/// The baseline variant: SSSE3 where the build has it (x86-64-v2), else
+/// the scalar loop.
+#[inline]
+fn unpack_rgb_baseline(out: &mut [u8], src: &[u32]) {
+    #[cfg(all(target_arch = "x86_64", target_feature = "ssse3"))]
+    {
+        use std::arch::x86_64::*;
+        // Sixteen pixels a, b, c, d (four each) to 48 bytes: each output
+        // vector is two shuffles ORed, of the pixels whose bytes it holds.
+        //   out0 = a0..a11 b0..b3, out1 = b4..b11 c0..c7, out2 = c8..c11 d0..d11
+        // where aK is the K-th color byte of a's four pixels.
+        const fn shift(by: i32) -> [i8; 16] {
+            // RGB_OF_4's bytes moved `by` places up (negative: down), zero
+            // where nothing lands.
+            let mut m = [-1i8; 16];
+            let mut i = 0;
+            while i < 12 {
+                let to = i as i32 + by;
+                if to >= 0 && to < 16 {
+                    m[to as usize] = RGB_OF_4[i];
+                }
+                i += 1;
+            }
+            m
+        }
+        const MASKS: [[i8; 16]; 6] = [
+            shift(0),
+            shift(12),
+            shift(-4),
+            shift(8),
+            shift(-8),
+            shift(4),
+        ];
+        let mut i = 0;
+        let n = src.len();
+        // SAFETY: SSSE3 is enabled for the whole build (cfg above). Loads
+        // read src[i..i + 16] and stores write out[3i..3i + 48], in bounds
+        // since i + 16 <= n and out.len() == 3n; unaligned forms only.
+        unsafe {
+            let m: [__m128i; 6] = MASKS.map(|k| _mm_loadu_si128(k.as_ptr() as *const __m128i));
+            while i + 16 <= n {
+                let p = src.as_ptr().add(i) as *const __m128i;
+                let (a, b) = (_mm_loadu_si128(p), _mm_loadu_si128(p.add(1)));
+                let (c, d) = (_mm_loadu_si128(p.add(2)), _mm_loadu_si128(p.add(3)));
+                let o = out.as_mut_ptr().add(3 * i) as *mut __m128i;
+                let s = _mm_shuffle_epi8;
+                _mm_storeu_si128(o, _mm_or_si128(s(a, m[0]), s(b, m[1])));
+                _mm_storeu_si128(o.add(1), _mm_or_si128(s(b, m[2]), s(c, m[3])));
+                _mm_storeu_si128(o.add(2), _mm_or_si128(s(c, m[4]), s(d, m[5])));
+                i += 16;
+            }
+            // Four pixels at a time while a 16-byte store stays inside out
+            // (3·(n − i) ≥ 16).
+            while i + 6 <= n {
+                let v = _mm_loadu_si128(src.as_ptr().add(i) as *const __m128i);
+                let o = out.as_mut_ptr().add(3 * i) as *mut __m128i;
+                _mm_storeu_si128(o, _mm_shuffle_epi8(v, m[0]));
+                i += 4;
+            }
+        }
+        unpack_rgb_scalar(&mut out[3 * i..], &src[i..]);
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "ssse3")))]
+    unpack_rgb_scalar(out, src)
+}
+
+/// The permutation of the eight 4-byte words of two shuffled halves that
+/// puts their 12-byte pieces together in the low 24 bytes.
+#[cfg(target_arch = "x86_64")]
+const HALVES_TOGETHER: [i32; 8] = [0, 1, 2, 4, 5, 6, 3, 7];
+
+/// Eight pixels to their 24 color bytes, low in the register.
+///
+/// # Safety
+/// AVX2 must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn rgb_of_8(v: std::arch::x86_64::__m256i) -> std::arch::x86_64::__m256i {
+    use std::arch::x86_64::*;
+    let shuffle = _mm256_broadcastsi128_si256(_mm_loadu_si128(RGB_OF_4.as_ptr() as *const __m128i));
+    let together = _mm256_loadu_si256(HALVES_TOGETHER.as_ptr() as *const __m256i);
+    _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(v, shuffle), together)
+}
+
+/// The AVX2 variant of [`unpack_rgb`] (`out.len() == 3 · src.len()`).
+///
+/// # Safety
+/// AVX2 must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn unpack_rgb_avx2(out: &mut [u8], src: &[u32]) {
+    use std::arch::x86_64::*;
+    let n = src.len();
+    debug_assert_eq!(out.len(), 3 * n);
+    let mut i = 0;
+    // Six of the eight 4-byte words: the 24 color bytes of eight pixels.
+    let six = _mm256_setr_epi32(-1, -1, -1, -1, -1, -1, 0, 0);
+    // SAFETY: each load reads src[i..i + 8] (i + 8 <= n); a full store
+    // writes out[3i..3i + 32], in bounds while 3i + 32 <= 3n, i.e.
+    // i + 11 <= n; the masked store writes only out[3i..3i + 24]. AVX2 is
+    // enabled by this function's caller's check.
+    unsafe {
+        while i + 11 <= n {
+            let v = _mm256_loadu_si256(src.as_ptr().add(i) as *const __m256i);
+            _mm256_storeu_si256(out.as_mut_ptr().add(3 * i) as *mut __m256i, rgb_of_8(v));
+            i += 8;
+        }
+        if i + 8 <= n {
+            let v = _mm256_loadu_si256(src.as_ptr().add(i) as *const __m256i);
+            _mm256_maskstore_epi32(out.as_mut_ptr().add(3 * i) as *mut i32, six, rgb_of_8(v));
+            i += 8;
+        }
+    }
+    unpack_rgb_baseline(&mut out[3 * i..], &src[i..]);
+}
+
+/// The AVX-512 variant of [`unpack_rgb`] (`out.len() == 3 · src.len()`):
+/// the AVX2 shuffles in 256-bit registers, every store (and the last
+/// pixels' load) under a byte (word) mask, so no tail is left over.
+///
+/// # Safety
+/// AVX-512 F, BW and VL must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512bw,avx512vl")]
+#[inline]
+unsafe fn unpack_rgb_avx512(out: &mut [u8], src: &[u32]) {
+    use std::arch::x86_64::*;
+    let n = src.len();
+    debug_assert_eq!(out.len(), 3 * n);
+    let mut i = 0;
+    // SAFETY: each full load reads src[i..i + 8] (i + 8 <= n) and its
+    // store writes out[3i..3i + 24] under a 24-byte mask; the last load
+    // reads only the n − i < 8 pixels left (its mask), its store only
+    // their 3(n − i) bytes. Masked-off bytes are neither read nor written
+    // (nor fault). The features are the caller's check.
+    unsafe {
+        while i + 8 <= n {
+            let v = _mm256_loadu_si256(src.as_ptr().add(i) as *const __m256i);
+            let o = out.as_mut_ptr().add(3 * i) as *mut i8;
+            _mm256_mask_storeu_epi8(o, 0x00ff_ffff, rgb_of_8(v));
+            i += 8;
+        }
+        let left = n - i;
+        if left > 0 {
+            let p = src.as_ptr().add(i) as *const i32;
+            let v = _mm256_maskz_loadu_epi32((1u8 << left) - 1, p);
+            let o = out.as_mut_ptr().add(3 * i) as *mut i8;
+            _mm256_mask_storeu_epi8(o, (1u32 << (3 * left)) - 1, rgb_of_8(v));
+        }
+    }
+}
+
 /// Defines `$name` calling `$body` (an `#[inline(always)]` function with
 /// the same parameters) compiled for the variant [`isa`] names.
 macro_rules! dispatch {
@@ -236,5 +466,37 @@ mod tests {
         }
         assert_eq!(Isa::from_name("mmx"), None);
         assert!(available().contains(&Isa::Baseline));
+    }
+
+    #[test]
+    fn unpack_variants_equal_scalar() {
+        // xorshift64: random pixels (the high byte too, which must not
+        // show) and random bytes in out (which must all be overwritten).
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let before = isa();
+        for variant in available() {
+            assert!(force(variant));
+            for n in 0..=130usize {
+                for offset in [0usize, 1, 3, 5] {
+                    let src: Vec<u32> = (0..n + offset).map(|_| next() as u32).collect();
+                    let fill: Vec<u8> = (0..3 * n + 2 * offset + 7).map(|_| next() as u8).collect();
+                    let (mut want, mut got) = (fill.clone(), fill.clone());
+                    let range = 2 * offset..2 * offset + 3 * n;
+                    unpack_rgb_scalar(&mut want[range.clone()], &src[offset..]);
+                    unpack_rgb(&mut got[range.clone()], &src[offset..]);
+                    assert_eq!(got, want, "{variant:?}, {n} pixels, offset {offset}");
+                    for (k, p) in src[offset..].iter().enumerate() {
+                        assert_eq!(want[range.start + 3 * k..][..3], p.to_le_bytes()[..3]);
+                    }
+                }
+            }
+        }
+        force(before);
     }
 }

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 
 use crate::assembly::{assemble, jobs, Chunk, Primitives};
 use crate::binning::Grid;
-use crate::framebuffer::{TileBuffer, TilePool};
+use crate::framebuffer::{tile_rows, write_tile, TileBuffer, TilePool};
 use crate::raster::line::RasterLine;
 use crate::raster::{Plane, RasterTri, TILE_SIZE};
 
@@ -41,6 +41,30 @@ pub struct WaveChunks {
 #[allow(clippy::too_many_arguments)]
 pub fn draw_waves<P, S>(
     draws: &[P],
+    size: (u32, u32),
+    chunks: &mut WaveChunks,
+    pool: &TilePool,
+    clear: [u8; 3],
+    wave: usize,
+    open: impl Fn(&mut TileBuffer) -> S + Sync,
+    body: impl Fn(usize, &mut TileBuffer, &mut S, &[Chunk]) + Sync,
+) -> Vec<(TileBuffer, Option<S>)>
+where
+    P: Primitives,
+    S: Send,
+{
+    draw_waves_into(draws, size, chunks, pool, clear, wave, open, body, None)
+}
+
+/// [`draw_waves`], and with `picture` (`width × height` RGB bytes, top row
+/// first) each tile written into it as RGB (`framebuffer::write_tile`) by
+/// the thread that filled it, right after its part of the last wave (its
+/// color still in cache); a tile never touched is written as `clear`.
+/// The colors written are those of the buffers returned: a caller that
+/// changes a tile's color after the last wave must not pass a picture.
+#[allow(clippy::too_many_arguments)]
+pub fn draw_waves_into<P, S>(
+    draws: &[P],
     (width, height): (u32, u32),
     chunks: &mut WaveChunks,
     pool: &TilePool,
@@ -48,6 +72,7 @@ pub fn draw_waves<P, S>(
     wave: usize,
     open: impl Fn(&mut TileBuffer) -> S + Sync,
     body: impl Fn(usize, &mut TileBuffer, &mut S, &[Chunk]) + Sync,
+    mut picture: Option<&mut [u8]>,
 ) -> Vec<(TileBuffer, Option<S>)>
 where
     P: Primitives,
@@ -72,25 +97,45 @@ where
     if let Some(first) = waves.first() {
         assemble(draws, first, (width, height), now);
     }
+    let ts = TILE_SIZE as usize;
     for (w, jobs) in waves.iter().enumerate() {
         let chunks = &now[..jobs.len()];
+        let fill = |k: usize, slot: &mut Option<(TileBuffer, S)>| {
+            if !busy(chunks, k) {
+                return;
+            }
+            let (tile, state) = slot.get_or_insert_with(|| {
+                let (x0, y0, w, h) = place(k);
+                let mut tile = pool.take(x0, y0, w, h, clear);
+                let state = open(&mut tile);
+                (tile, state)
+            });
+            body(k, tile, state, chunks);
+        };
+        let out = match w + 1 == waves.len() {
+            true => picture.take(),
+            false => None,
+        };
         // The tiles filled with this wave while the next is assembled: the
         // fill of a wave is unbalanced (its triangles, in submission
         // order, often cover a few tiles), the assembly fills the gaps.
         rayon::join(
-            || {
-                tiles.par_iter_mut().enumerate().for_each(|(k, slot)| {
-                    if !busy(chunks, k) {
-                        return;
-                    }
-                    let (tile, state) = slot.get_or_insert_with(|| {
-                        let (x0, y0, w, h) = place(k);
-                        let mut tile = pool.take(x0, y0, w, h, clear);
-                        let state = open(&mut tile);
-                        (tile, state)
-                    });
-                    body(k, tile, state, chunks);
-                })
+            || match out {
+                None => tiles
+                    .par_iter_mut()
+                    .enumerate()
+                    .for_each(|(k, slot)| fill(k, slot)),
+                Some(out) => {
+                    let mut rows = tile_rows(out, (width, height));
+                    tiles
+                        .par_iter_mut()
+                        .zip(rows.par_chunks_mut(ts))
+                        .enumerate()
+                        .for_each(|(k, (slot, rows))| {
+                            fill(k, slot);
+                            write_tile(rows, slot.as_ref().map(|(t, _)| t), clear);
+                        })
+                }
             },
             || {
                 if let Some(jobs) = waves.get(w + 1) {
@@ -99,6 +144,12 @@ where
             },
         );
         std::mem::swap(now, next);
+    }
+    // No wave (nothing to draw): every tile is the background.
+    if let Some(out) = picture {
+        tile_rows(out, (width, height))
+            .par_chunks_mut(ts)
+            .for_each(|rows| write_tile(rows, None, clear));
     }
     tiles
         .into_iter()
