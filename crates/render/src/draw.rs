@@ -415,8 +415,10 @@ impl ColorPass<'_> {
         let body = |k, tile: &mut TileBuffer, state: &mut TileState<O>, chunks: &[Chunk]| {
             self.tile(k, tile, state, chunks)
         };
-        // Each tile is written into the picture as its last wave ends:
-        // closing the stencil below changes no color.
+        // Each tile is written into the picture as its last wave ends, and
+        // its buffer goes back to the pool: the tiles that come back are
+        // blank (closing their stencils below changes nothing that is
+        // kept), with their states.
         let tiles = draw_waves_into(
             self.draws,
             self.size,

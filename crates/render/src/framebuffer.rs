@@ -108,6 +108,17 @@ impl TilePool {
         }
     }
 
+    /// Puts one buffer back, for the next [`TilePool::take`] (on any
+    /// thread): the last one given back is the first taken, its memory
+    /// still in cache.
+    pub fn give_back_one(&self, tile: TileBuffer) {
+        if tile.blank.is_none() {
+            if let Ok(mut free) = self.free.lock() {
+                free.push(tile);
+            }
+        }
+    }
+
     pub fn give_back(&self, tiles: Vec<TileBuffer>) {
         if let Ok(mut free) = self.free.lock() {
             free.extend(tiles.into_iter().filter(|t| t.blank.is_none()));

@@ -60,8 +60,11 @@ where
 /// first) each tile written into it as RGB (`framebuffer::write_tile`) by
 /// the thread that filled it, right after its part of the last wave (its
 /// color still in cache); a tile never touched is written as `clear`.
-/// The colors written are those of the buffers returned: a caller that
-/// changes a tile's color after the last wave must not pass a picture.
+/// A tile written gives its buffer back to `pool` at once, so that the
+/// next tile that thread opens reuses memory still in cache (a frame of
+/// one wave clears and fills a few buffers, not one per tile): the caller
+/// gets [`TileBuffer::blank`] ones in their place, with the tiles'
+/// states. So a caller must not want the buffers after the last wave.
 #[allow(clippy::too_many_arguments)]
 pub fn draw_waves_into<P, S>(
     draws: &[P],
@@ -134,6 +137,11 @@ where
                         .for_each(|(k, (slot, rows))| {
                             fill(k, slot);
                             write_tile(rows, slot.as_ref().map(|(t, _)| t), clear);
+                            if let Some((tile, _)) = slot {
+                                let (x0, y0, w, h) = place(k);
+                                let blank = TileBuffer::blank(x0, y0, w, h, clear);
+                                pool.give_back_one(std::mem::replace(tile, blank));
+                            }
                         })
                 }
             },
