@@ -197,7 +197,16 @@ pub fn write_tile(rows: &mut [&mut [u8]], tile: Option<&TileBuffer>, clear: [u8;
         }
         None => {
             let clear = tile.and_then(|t| t.blank).unwrap_or(clear);
-            let line: [u8; 3 * TILE_SIZE as usize] = std::array::from_fn(|i| clear[i % 3]);
+            // One row of the background, by doubling (a byte at a time, the
+            // row cost a store and a division per byte per tile).
+            let mut line = [0u8; 3 * TILE_SIZE as usize];
+            line[..3].copy_from_slice(&clear);
+            let mut done = 3;
+            while done < line.len() {
+                let n = done.min(line.len() - done);
+                line.copy_within(..n, done);
+                done += n;
+            }
             for row in rows {
                 let n = row.len();
                 row.copy_from_slice(&line[..n]);

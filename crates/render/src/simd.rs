@@ -345,7 +345,9 @@ unsafe fn unpack_rgb_avx2(out: &mut [u8], src: &[u32]) {
             i += 8;
         }
     }
-    unpack_rgb_baseline(&mut out[3 * i..], &src[i..]);
+    if i < n {
+        unpack_rgb_baseline(&mut out[3 * i..], &src[i..]);
+    }
 }
 
 /// The AVX-512 variant of [`unpack_rgb`] (`out.len() == 3 · src.len()`):
