@@ -2,7 +2,7 @@
 //! render error, 2 usage error), size errors, the default output name, PPM
 //! output, and no partial picture after an error.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::{Path, PathBuf};

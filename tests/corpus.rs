@@ -6,7 +6,7 @@
 //! ("The corpus"): the same place (line:column) and the same message.
 //! A file added to the corpus without an entry here fails the test.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

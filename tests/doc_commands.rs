@@ -17,7 +17,7 @@
 //! be that line word for word, and tests/gallery.rs and tests/compare.rs
 //! re-render those.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

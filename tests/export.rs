@@ -2,7 +2,7 @@
 //! object per shape, normals by the CT's inverse transpose, the booleans as
 //! comments; the plane left out; errors as every command's.
 
-mod common;
+use crate::common;
 
 #[test]
 fn export_writes_world_triangles_and_the_booleans() {

@@ -8,7 +8,7 @@
 //! and leaves the input in `target/test-output/fuzz/`. docs/reliability.md
 //! says how to run the libFuzzer targets for longer.
 
-mod common;
+use crate::common;
 #[path = "../fuzz/harness.rs"]
 mod harness;
 

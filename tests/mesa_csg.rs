@@ -10,7 +10,7 @@
 //! pixels off by more than 8. On failure the picture and a heat map are
 //! written to `target/test-output/mesa_csg/`.
 
-mod common;
+use crate::common;
 
 #[test]
 fn booleans_match_the_kernel_drawn_by_mesa() {

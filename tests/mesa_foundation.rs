@@ -15,7 +15,7 @@
 //! to `target/test-output/mesa_foundation/NAME.tiler.png` and
 //! `NAME.heat.png`.
 
-mod common;
+use crate::common;
 
 const MIN_PSNR_DB: f64 = 45.0;
 const MAX_FRAC_GT8: f64 = 0.001;

@@ -16,7 +16,7 @@
 //! failure the picture and a heat map are written to
 //! `target/test-output/mesa_shadows/`.
 
-mod common;
+use crate::common;
 
 use tiler_render::{Renderer, Threads};
 

@@ -16,7 +16,7 @@
 //! full bar (`bump_meets_the_full_bar_against_softpipe`). On failure the tiler picture and a heat map are written to
 //! `target/test-output/mesa_textures/`.
 
-mod common;
+use crate::common;
 
 use tiler_render::Picture;
 

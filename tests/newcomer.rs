@@ -6,7 +6,7 @@
 //! `file:line:col: error:`), `render --set STATEMENT` and `--camera`, and
 //! their errors named by the option.
 
-mod common;
+use crate::common;
 
 use std::io::Write;
 use std::path::Path;

@@ -3,7 +3,7 @@
 //! on a signal), outputs that never damage anything (devices, FIFOs, the
 //! scene itself, a signal in the middle of a write).
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //! (tiles own disjoint pixels; within a tile triangles keep submission
 //! order). Runs the built binary, as a user would.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -6,7 +6,7 @@
 //!
 //! Needs `Xvfb`, `xdotool`, `xdpyinfo` and ImageMagick's `import`
 //! (`apt-get install -y --no-install-recommends xvfb xdotool imagemagick
-//! x11-utils`); run with `cargo test --release --test window`. Where they
+//! x11-utils`); run with `cargo test --release --test integration window::`. Where they
 //! are missing the flight is skipped with a message, unless
 //! `TILER_WINDOW_TEST=required` (`.ci/run` sets it), which fails instead.
 //! Without a display at all, `tiler view` says so in one line (tested
@@ -451,7 +451,7 @@ fn flying_the_teapot_in_a_window() {
 }
 
 /// `examples/gl_fly_teapot` (built beside the tests by `cargo test`, not
-/// by `cargo test --test window` alone), flown in its GLUT window
+/// by `cargo test --test integration window::` alone), flown in its GLUT window
 /// (`tiler_gl::glut`): each key is the unit's `myKeyboard`, the window
 /// shows `myDisplay`'s picture, Escape quits.
 #[test]

@@ -13,7 +13,7 @@
 //!   pixels of a shadow's edge where they are not.
 //! * Its maps and polygons follow the camera, and only it.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 

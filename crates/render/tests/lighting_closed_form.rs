@@ -1,6 +1,6 @@
 //! Closed-form checks of the lighting equation through the whole pipeline.
 
-mod common;
+use crate::common;
 
 use tiler_render::{render, RenderOptions};
 use tiler_scene::shapes::GenericShape;

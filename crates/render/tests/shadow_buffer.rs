@@ -6,7 +6,7 @@
 //! lights' diffuse and specular removed (a shadowed point keeps only the
 //! ambient terms), and from the geometry of the shadow.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 

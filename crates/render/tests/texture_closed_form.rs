@@ -3,7 +3,7 @@
 //! modulate of a uniform picture, the sharing of prepared pictures, and
 //! `perspectiveCorrect F` on a triangle crossing the near plane.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 
