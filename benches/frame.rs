@@ -3,7 +3,7 @@
 //! gouraud_1m.sdl`; `glref --frames` renders the same file for the
 //! comparison with Mesa) and a small scene where per-frame fixed costs show.
 //!
-//! `cargo bench --bench frame` (a few seconds per case; keep it short on a
+//! `cargo bench --features bench --bench frame` (a few seconds per case; keep it short on a
 //! shared machine). Sample counts are criterion's minimum.
 
 use criterion::{criterion_group, criterion_main, Criterion};

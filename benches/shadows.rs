@@ -9,7 +9,7 @@
 //!   shared thread pool) and one frame — what `glref --frames` does every frame,
 //!   which re-renders its maps each time.
 //!
-//! `cargo bench --bench shadows` (a few seconds per case; keep it short on
+//! `cargo bench --features bench --bench shadows` (a few seconds per case; keep it short on
 //! a shared machine). Sample counts are criterion's minimum.
 
 use criterion::{criterion_group, criterion_main, Criterion};

@@ -6,7 +6,7 @@
 //! `scripts/bench-vs-mesa.sh` runs the same scenes against Mesa's
 //! llvmpipe; this is the same work inside criterion.
 //!
-//! `cargo bench --bench suite` (criterion's minimum samples; minutes in all).
+//! `cargo bench --features bench --bench suite` (criterion's minimum samples; minutes in all).
 
 use std::path::PathBuf;
 

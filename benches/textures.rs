@@ -10,7 +10,7 @@
 //! Both are in `tests/scenes/bench/`, and `glref --frames` renders the same
 //! files for the comparison with Mesa (docs/benchmarks.md).
 //!
-//! `cargo bench --bench textures` (a few seconds per case; keep it short on
+//! `cargo bench --features bench --bench textures` (a few seconds per case; keep it short on
 //! a shared machine). Sample counts are criterion's minimum.
 
 use criterion::{criterion_group, criterion_main, Criterion};
