@@ -603,25 +603,39 @@ impl<'a> TexDraw<'a> {
                 (&mut *pts, &mut *light),
                 (primary, secondary),
             );
-        } else {
-            if let Some(at) = layout.env {
-                env_st[0][..n].copy_from_slice(&var[at][..n]);
-                env_st[1][..n].copy_from_slice(&var[at + 1][..n]);
-            }
-            let c_at = layout.color.unwrap_or(0);
-            for c in 0..3 {
-                primary[c][..n].copy_from_slice(&var[c_at + c][..n]);
-                match layout.specular {
-                    Some(at) => secondary[c][..n].copy_from_slice(&var[at + c][..n]),
-                    None => secondary[c][..n].fill(0.0),
-                }
-            }
         }
+        // The colors and the env map's coordinates: read where they are (the
+        // varyings' rows, or what the per-pixel equation wrote), not copied.
+        // Without a secondary color nothing is added: x + 0 differs from x
+        // only for x = −0, which gives the same byte.
+        let (prim, sec, env_rows): ([&Q; 3], Option<[&Q; 3]>, [&Q; 2]) = if self.per_pixel {
+            (
+                [&primary[0], &primary[1], &primary[2]],
+                Some([&secondary[0], &secondary[1], &secondary[2]]),
+                [&env_st[0], &env_st[1]],
+            )
+        } else {
+            let c_at = layout.color.unwrap_or(0);
+            let e_at = layout.env.unwrap_or(0);
+            (
+                [&var[c_at], &var[c_at + 1], &var[c_at + 2]],
+                layout
+                    .specular
+                    .map(|at| [&var[at], &var[at + 1], &var[at + 2]]),
+                [&var[e_at], &var[e_at + 1]],
+            )
+        };
         match self.texture {
             None => {
                 for c in 0..3 {
-                    for k in 0..n {
-                        color[c][k] = primary[c][k] + secondary[c][k];
+                    let (o, p) = (&mut color[c][..n], &prim[c][..n]);
+                    match sec {
+                        Some(sec) => {
+                            for ((o, &p), &q) in o.iter_mut().zip(p).zip(&sec[c][..n]) {
+                                *o = p + q;
+                            }
+                        }
+                        None => o.copy_from_slice(p),
                     }
                 }
             }
@@ -632,8 +646,18 @@ impl<'a> TexDraw<'a> {
                 S::sample_queue(tex, n, (s, t), lambda, sample, color);
                 if self.mode == TextureMode::Modulate {
                     for c in 0..3 {
-                        for k in 0..n {
-                            color[c][k] = color[c][k] * primary[c][k] + secondary[c][k];
+                        let (o, p) = (&mut color[c][..n], &prim[c][..n]);
+                        match sec {
+                            Some(sec) => {
+                                for ((o, &p), &q) in o.iter_mut().zip(p).zip(&sec[c][..n]) {
+                                    *o = *o * p + q;
+                                }
+                            }
+                            None => {
+                                for (o, &p) in o.iter_mut().zip(p) {
+                                    *o *= p;
+                                }
+                            }
                         }
                     }
                 }
@@ -641,7 +665,7 @@ impl<'a> TexDraw<'a> {
         }
         if let Some((env, k_env)) = self.env {
             // clamp_color, then Vec3::lerp toward the env map's color.
-            S::sample_queue(env, n, (&env_st[0], &env_st[1]), lambda, sample, tmp);
+            S::sample_queue(env, n, (env_rows[0], env_rows[1]), lambda, sample, tmp);
             for c in 0..3 {
                 for k in 0..n {
                     let v = clamp_channel(color[c][k]);
