@@ -41,10 +41,6 @@ pub struct RasterTri {
     pub y: [i64; 3],
     /// Pixels whose centers may be covered: min x, min y, max x, max y (inclusive).
     pub bbox: [i32; 4],
-    /// A box of at most [`SMALL_SIDE`]² centers: bit 4·r + c set when the
-    /// center of pixel (min x + c, min y + r) is covered, found once at
-    /// setup; 0 for a bigger box (or one whose edges need 64 bits).
-    pub cover: u16,
     pub ref_x: f32,
     pub ref_y: f32,
     pub z: Plane,
@@ -177,64 +173,24 @@ pub fn bound_snapped(mut x: [i64; 3], mut y: [i64; 3], width: u32, height: u32) 
     if min_x > max_x || min_y > max_y {
         return None;
     }
-    let bbox = [min_x as i32, min_y as i32, max_x as i32, max_y as i32];
-    let (w, h) = (max_x - min_x + 1, max_y - min_y + 1);
-    if w * h > 16 {
-        return Some((x, y, bbox, 0));
-    }
-    // A small box: its few centers tested exactly, once for every tile.
-    let e = edges(&x, &y);
-    if w <= SMALL_SIDE as i64 && h <= SMALL_SIDE as i64 {
-        if let Some(cover) = small_cover(&e, (min_x, min_y), (w as u32, h as u32)) {
-            return (cover != 0).then_some((x, y, bbox, cover));
-        }
-    }
-    let covered = (min_y..=max_y).any(|py| {
-        (min_x..=max_x).any(|px| {
-            let (cx, cy) = (pixel_center(px), pixel_center(py));
-            e.iter().all(|g| g.at(cx, cy) >= 0)
-        })
-    });
-    covered.then_some((x, y, bbox, 0))
-}
-
-/// The largest box side [`RasterTri::cover`] holds.
-pub const SMALL_SIDE: u32 = 4;
-
-/// The coverage mask of a box of `w`×`h` (both ≤ [`SMALL_SIDE`]) centers
-/// from pixel `(x0, y0)`: bit 4·r + c for center (x0 + c, y0 + r), set where
-/// every edge function is ≥ 0 there; None when some edge value in the box
-/// would not fit 32 bits (a long edge far outside the picture). The edges
-/// are evaluated once at the first center in 64 bits, then at the sixteen
-/// lanes of a 4×4 block as that value plus c and r whole pixels (a·256,
-/// b·256), in 32 bits: the same integers as evaluating each center.
-#[inline(always)]
-pub fn small_cover(e: &[Edge; 3], (x0, y0): (i64, i64), (w, h): (u32, u32)) -> Option<u16> {
-    let (cx, cy) = (pixel_center(x0), pixel_center(y0));
-    let mut start = [0i32; 3];
-    let mut right = [0i32; 3];
-    let mut down = [0i32; 3];
-    for j in 0..3 {
-        let (v, a, b) = (
-            e[j].at(cx, cy),
-            e[j].a * SUBPIXEL_ONE,
-            e[j].b * SUBPIXEL_ONE,
-        );
-        // Every value v + c·a + r·b (c, r ≤ 3) within ±2³¹ when these are.
-        if v.abs() >= 1 << 29 || a.abs() >= 1 << 27 || b.abs() >= 1 << 27 {
+    // A small box: test its few centers exactly.
+    if (max_x - min_x + 1) * (max_y - min_y + 1) <= 16 {
+        let e = edges(&x, &y);
+        let covered = (min_y..=max_y).any(|py| {
+            (min_x..=max_x).any(|px| {
+                let (cx, cy) = (pixel_center(px), pixel_center(py));
+                e.iter().all(|g| g.at(cx, cy) >= 0)
+            })
+        });
+        if !covered {
             return None;
         }
-        (start[j], right[j], down[j]) = (v as i32, a as i32, b as i32);
     }
-    let mut cover = 0u32;
-    for k in 0..16u32 {
-        let (c, r) = ((k % 4) as i32, (k / 4) as i32);
-        let v: [i32; 3] = std::array::from_fn(|j| start[j] + c * right[j] + r * down[j]);
-        // All three are ≥ 0 exactly when their OR has no sign bit.
-        let inside = (v[0] | v[1] | v[2]) >= 0 && (c as u32) < w && (r as u32) < h;
-        cover |= (inside as u32) << k;
-    }
-    Some(cover as u16)
+    Some((
+        x,
+        y,
+        [min_x as i32, min_y as i32, max_x as i32, max_y as i32],
+    ))
 }
 
 /// Sets up one triangle. Returns None when it covers no pixel center of
@@ -256,16 +212,16 @@ pub fn setup_triangle(
     setup_snapped(v, snapped, layout, info, arena)
 }
 
-/// The snapped, oriented corners, pixel box and small-box coverage
-/// ([`RasterTri::cover`]) of a triangle ([`snap_and_bound`]'s result).
-pub type Snapped = ([i64; 3], [i64; 3], [i32; 4], u16);
+/// The snapped, oriented corners and pixel box of a triangle
+/// ([`snap_and_bound`]'s result).
+pub type Snapped = ([i64; 3], [i64; 3], [i32; 4]);
 
 /// As [`setup_triangle`], the corners already snapped and bounded by
 /// [`snap_and_bound`] (or [`bound_snapped`]) from the same window positions.
 #[inline(always)]
 pub fn setup_snapped(
     v: [&WinVertex; 3],
-    (x, y, bbox, cover): Snapped,
+    (x, y, bbox): Snapped,
     layout: &Layout,
     info: PrimInfo,
     arena: &mut Vec<Plane>,
@@ -303,7 +259,6 @@ pub fn setup_snapped(
         x,
         y,
         bbox,
-        cover,
         ref_x: v[0].x,
         ref_y: v[0].y,
         z: plane(v[0].z as f64, v[1].z as f64, v[2].z as f64),

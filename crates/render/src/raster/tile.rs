@@ -315,9 +315,6 @@ fn walk_narrow<F: FnMut(&Group)>(
     (x0, y0, x1, y1): (i32, i32, i32, i32),
     group: &mut F,
 ) {
-    if tri.cover != 0 {
-        return walk_small(tile, tri, (x0, y0, x1, y1), group);
-    }
     let e = edges(&tri.x, &tri.y);
     let half = SUBPIXEL_ONE / 2;
     let (cx0, cy0) = (
@@ -348,33 +345,6 @@ fn walk_narrow<F: FnMut(&Group)>(
             }
         }
         let cover = cover & lanes;
-        if cover == 0 {
-            continue;
-        }
-        let fy = py as f32 + 0.5 - tri.ref_y;
-        let i = ((py as u32 - tile.y0) * tile.width + (x0 as u32 - tile.x0)) as usize;
-        visit::<true, F>(tile, tri, (i, n, cover), (x0, py), fx, fy, group);
-    }
-}
-
-/// [`walk_narrow`] for a triangle whose coverage setup found
-/// ([`RasterTri::cover`]): each row's lanes are the mask's bits there, so
-/// no edge function is evaluated; the same groups as `walk_narrow`'s.
-#[inline(always)]
-fn walk_small<F: FnMut(&Group)>(
-    tile: &mut TileBuffer,
-    tri: &RasterTri,
-    (x0, y0, x1, y1): (i32, i32, i32, i32),
-    group: &mut F,
-) {
-    let n = (x1 - x0 + 1) as usize;
-    let lanes = (1u32 << n) - 1;
-    // The tile's first column within the box (x0 ≥ the box's first).
-    let shift = (x0 - tri.bbox[0]) as u32;
-    let fx: [f32; LANES] = std::array::from_fn(|k| (x0 + k as i32) as f32 + 0.5 - tri.ref_x);
-    for py in y0..=y1 {
-        let r = (py - tri.bbox[1]) as u32;
-        let cover = (tri.cover as u32 >> (4 * r + shift)) & lanes;
         if cover == 0 {
             continue;
         }
@@ -964,7 +934,7 @@ mod tests {
         let mut small = 0;
         for t in 0..4000 {
             // Mostly narrow triangles (up to 12 pixels wide), some wide,
-            // some within 4×4 pixels (their coverage found at setup).
+            // some within 4×4 pixels.
             let (w, h) = match t % 4 {
                 0 => (80 * 256, 40 * 256),
                 1 => (4 * 256, 4 * 256),
@@ -976,19 +946,18 @@ mod tests {
             let Some(e) = oriented_edges(&mut x, &mut y) else {
                 continue;
             };
-            let (bbox, cover) = match bound_snapped(x, y, 4096, 4096) {
-                Some((_, _, bbox, cover)) => (bbox, cover),
+            let bbox = match bound_snapped(x, y, 4096, 4096) {
+                Some((_, _, bbox)) => bbox,
                 // Covers no center: an empty box.
-                None => ([1, 1, 0, 0], 0),
+                None => [1, 1, 0, 0],
             };
             if t % 4 == 1 && bbox[0] <= bbox[2] {
-                small += (cover != 0) as usize;
+                small += 1;
             }
             let tri = RasterTri {
                 x,
                 y,
                 bbox,
-                cover,
                 ref_x: 0.0,
                 ref_y: 0.0,
                 z: Plane::default(),
