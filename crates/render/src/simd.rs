@@ -9,11 +9,16 @@
 //! divisions and square roots, which IEEE 754 rounds exactly), and no
 //! kernel reduces across lanes, so every variant gives the same bits.
 //!
-//! The variant is chosen once per process: the best the CPU has, or the
-//! one `TILER_SIMD` names (`v2`, `avx2`, `avx512`; one the CPU lacks falls
-//! back to the best it has), so that tests can run every variant on any
-//! machine. [`force`] changes it inside a process (for tests that compare
-//! the variants).
+//! The variant is chosen once per process: AVX2 where the CPU has it (else
+//! the baseline), or the one `TILER_SIMD` names (`v2`, `avx2`, `avx512`;
+//! one the CPU lacks falls back to the default), so that tests can run
+//! every variant on any machine. AVX-512 is there when asked for, not by
+//! default: on the Xeons this was measured on, its build of the same
+//! kernels (512-bit registers, LLVM's gathers) was slower than AVX2's on
+//! every scene tried (interleaved, 1 thread, fastest frames: small 5.3 vs
+//! 6.8 ms, photo_shapes 9.1 vs 10.3, bump_env 12.6 vs 15.0, phong_8lights
+//! 153 vs 202). [`force`] changes it inside a process (for tests that
+//! compare the variants).
 
 #![allow(unsafe_code)]
 
@@ -82,8 +87,14 @@ pub fn available() -> Vec<Isa> {
         .collect()
 }
 
+/// The default variant: AVX2 if the CPU has it (see the module's note on
+/// AVX-512), else the baseline.
 fn best() -> Isa {
-    *available().last().unwrap_or(&Isa::Baseline)
+    if supported(Isa::Avx2) {
+        Isa::Avx2
+    } else {
+        Isa::Baseline
+    }
 }
 
 /// 0: not chosen yet.
