@@ -14,7 +14,7 @@ use crate::lanes::{normalize_or_zero1, shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::{clamp_color, shade, sum};
 use crate::raster::tile::{
     fill_triangle, fill_triangle_flat, fill_triangle_queued, fill_triangle_split, pack_unorm8,
-    plane_at, Frags, Group, QUEUE,
+    Frags, Group, QUEUE,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{FrameShadows, VertexTerms};
@@ -108,13 +108,13 @@ fn fill_gouraud_body(
             // As the queue's path below, lane by lane.
             let mut w = [0.0; LANES];
             for (w, &x) in w.iter_mut().zip(&g.fx) {
-                *w = 1.0 / plane_at(&t.inv_w, x, g.fy);
+                *w = 1.0 / t.inv_w.at(x, g.fy);
             }
             let mut c = [[0.0; LANES]; 3];
             for (ch, c) in c.iter_mut().enumerate() {
                 let p = &planes[base + ch];
                 for (c, &x) in c.iter_mut().zip(&g.fx) {
-                    *c = plane_at(p, x, g.fy);
+                    *c = p.at(x, g.fy);
                 }
                 if !linear(ch) {
                     for (c, &w) in c.iter_mut().zip(&w) {

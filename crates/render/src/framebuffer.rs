@@ -1,7 +1,6 @@
-//! Color and depth: one [`TileBuffer`] per screen tile while drawing, put
-//! together into the final RGB picture (top row first) at the end.
-
-use rayon::prelude::*;
+//! Color and depth: one [`TileBuffer`] per screen tile while drawing, each
+//! written into the RGB picture (top row first) by the thread that filled
+//! it ([`tile_rows`], [`write_tile`]).
 
 use crate::raster::TILE_SIZE;
 
@@ -155,13 +154,6 @@ pub fn to_unorm8_fast(c: f32) -> u8 {
     ((x * 255.0 + 0.5).floor() + 8_388_608.0).to_bits() as u8
 }
 
-/// Writes `n` packed pixels as RGB bytes into `out` (3·n bytes): byte
-/// shuffles for the SIMD variant in use (`simd::unpack_rgb`).
-#[cfg(test)]
-fn unpack_row(out: &mut [u8], src: &[Rgbx]) {
-    crate::simd::unpack_rgb(out, src)
-}
-
 /// The picture `rgb` (`width × height` RGB bytes, top row first) cut into
 /// each tile's rows: tile k's row r (of its `width · 3` bytes) at
 /// k · [`TILE_SIZE`] + r, tiles in tile order (row by row); a tile of the
@@ -215,19 +207,18 @@ pub fn write_tile(rows: &mut [&mut [u8]], tile: Option<&TileBuffer>, clear: [u8;
     }
 }
 
-/// Copies the tiles (in tile order, row by row) into the RGB picture
-/// `rgb` (`width × height · 3` bytes), top row first, each tile on its own
-/// thread.
-pub fn assemble_picture(size: (u32, u32), tiles: &[TileBuffer], rgb: &mut [u8]) {
-    let mut rows = tile_rows(rgb, size);
-    rows.par_chunks_mut(TILE_SIZE as usize)
-        .zip(tiles)
-        .for_each(|(rows, t)| write_tile(rows, Some(t), [0; 3]));
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The tiles (in tile order, row by row) written into the RGB picture
+    /// `rgb` through [`tile_rows`] and [`write_tile`], as the frame does.
+    fn assemble_picture(size: (u32, u32), tiles: &[TileBuffer], rgb: &mut [u8]) {
+        let mut rows = tile_rows(rgb, size);
+        for (rows, t) in rows.chunks_mut(TILE_SIZE as usize).zip(tiles) {
+            write_tile(rows, Some(t), [0; 3]);
+        }
+    }
 
     #[test]
     fn rows_unpack_to_rgb_bytes() {
@@ -236,7 +227,7 @@ mod tests {
                 .map(|i| pack([i as u8 * 3, i as u8 * 3 + 1, i as u8 * 3 + 2]) | 0xab00_0000)
                 .collect();
             let mut out = vec![0xee; 3 * n];
-            unpack_row(&mut out, &src);
+            crate::simd::unpack_rgb(&mut out, &src);
             let want: Vec<u8> = (0..3 * n as u8).collect();
             assert_eq!(out, want, "{n} pixels");
         }

@@ -167,7 +167,7 @@ pub fn prefetch<T>(value: &T) {
 
 /// Writes the low three bytes of each pixel of `src` (red, green, blue:
 /// [`crate::framebuffer::Rgbx`]) to `out`, three bytes a pixel, one by one:
-/// the reference the shuffles of [`unpack_rgb`] are tested against, and
+/// the reference the shuffles of `unpack_rgb` are tested against, and
 /// their tails.
 #[inline]
 pub fn unpack_rgb_scalar(out: &mut [u8], src: &[u32]) {
@@ -183,13 +183,14 @@ pub fn unpack_rgb_scalar(out: &mut [u8], src: &[u32]) {
 /// pieces together) and AVX-512 (the same in 256-bit registers, written
 /// and, for the last pixels, read under a byte mask). Off x86-64, or in a
 /// build without SSSE3, the scalar loop. `out` holds 3·`src.len()` bytes
-/// (a shorter one gets that many pixels).
-#[inline]
+/// (a shorter one gets that many pixels). One row: what the tests
+/// compare; the frame writes whole tiles with [`unpack_rgb_rows`].
+#[cfg(test)]
 pub fn unpack_rgb(out: &mut [u8], src: &[u32]) {
     unpack_rgb_rows(std::iter::once((out, src)))
 }
 
-/// [`unpack_rgb`] on each (output, pixels) pair of `rows`: the variant
+/// `unpack_rgb` on each (output, pixels) pair of `rows`: the variant
 /// chosen once for all of them (a tile's rows).
 #[inline]
 pub fn unpack_rgb_rows<'a, 'b>(rows: impl Iterator<Item = (&'a mut [u8], &'b [u32])>) {
@@ -326,7 +327,7 @@ unsafe fn rgb_of_8(v: std::arch::x86_64::__m256i) -> std::arch::x86_64::__m256i 
     _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(v, shuffle), together)
 }
 
-/// The AVX2 variant of [`unpack_rgb`] (`out.len() == 3 · src.len()`).
+/// The AVX2 variant of `unpack_rgb` (`out.len() == 3 · src.len()`).
 ///
 /// # Safety
 /// AVX2 must be available.
@@ -361,7 +362,7 @@ unsafe fn unpack_rgb_avx2(out: &mut [u8], src: &[u32]) {
     }
 }
 
-/// The AVX-512 variant of [`unpack_rgb`] (`out.len() == 3 · src.len()`):
+/// The AVX-512 variant of `unpack_rgb` (`out.len() == 3 · src.len()`):
 /// the AVX2 shuffles in 256-bit registers, every store (and the last
 /// pixels' load) under a byte (word) mask, so no tail is left over.
 ///

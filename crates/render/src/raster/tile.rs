@@ -14,7 +14,10 @@ use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 pub const TILE_SIZE: u32 = 64;
 
 impl Plane {
-    #[inline]
+    /// The plane at offsets (dx, dy) from its reference point:
+    /// `a + dx·dx + dy·dy` in that order, the one order of operations every
+    /// path of the fragment stage uses (so scalar and lane paths agree).
+    #[inline(always)]
     pub fn at(&self, dx: f32, dy: f32) -> f32 {
         self.a + self.dx * dx + self.dy * dy
     }
@@ -537,12 +540,12 @@ impl Frags {
         match w {
             None => {
                 for ((o, &x), &y) in out[..n].iter_mut().zip(fx).zip(fy) {
-                    *o = plane_at(plane, x, y);
+                    *o = plane.at(x, y);
                 }
             }
             Some(w) => {
                 for (((o, &x), &y), &w) in out[..n].iter_mut().zip(fx).zip(fy).zip(&w[..n]) {
-                    *o = plane_at(plane, x, y) * w;
+                    *o = plane.at(x, y) * w;
                 }
             }
         }
@@ -599,7 +602,7 @@ impl Frags {
         let n = self.lanes;
         let iw = tri.inv_w;
         for ((o, &x), &y) in out[..n].iter_mut().zip(&self.fx[..n]).zip(&self.fy[..n]) {
-            *o = 1.0 / plane_at(&iw, x, y);
+            *o = 1.0 / iw.at(x, y);
         }
     }
 }
@@ -679,13 +682,6 @@ fn fill_through_queue<const SPLIT: bool, W, F>(
         shade(frags, &mut colors);
     }
     tile.color = colors;
-}
-
-/// A [`Plane`] at offsets (x, y): `a + dx·x + dy·y`, the one order of
-/// operations every path of the fragment stage uses.
-#[inline(always)]
-pub fn plane_at(p: &Plane, x: f32, y: f32) -> f32 {
-    p.a + p.dx * x + p.dy * y
 }
 
 /// Packs one fragment's color as [`Frags::write_colors`] does.
