@@ -61,8 +61,8 @@ fn hashes_path() -> PathBuf {
 /// `NAME\tWxH` and all thread counts must agree. One renderer per thread
 /// count draws every size (as a window resize does), so the pictures also
 /// show that a renderer's preparation does not depend on the size. The
-/// renderer on 3 threads draws in waves of one assembly chunk (4096
-/// triangles) instead of 64, so every scene bigger than a chunk also shows
+/// renderer on 3 threads draws in waves of one assembly chunk (256 to
+/// 4096 triangles) instead of 64, so every scene bigger than a chunk also shows
 /// that the picture does not depend on where a frame's waves are cut.
 fn hash_scene(name: &str, scene: &tiler_scene::Scene, got: &mut BTreeMap<String, String>) {
     let mut first: [Option<u64>; SIZES.len()] = [None; SIZES.len()];

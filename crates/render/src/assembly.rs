@@ -1,5 +1,6 @@
-//! Stage 3, assembly: triangles in submission order, in fixed chunks of
-//! [`CHUNK`] (so the work split never depends on the thread count), each
+//! Stage 3, assembly: triangles in submission order, in chunks of
+//! [`MIN_CHUNK`] to [`CHUNK`] triangles, sized from the frame's triangle
+//! count (so the work split never depends on the thread count), each
 //! chunk on its own thread → facing from det[x y w] of the clip-space
 //! corners (CCW = front), culling, the cheap "covers no pixel center"
 //! rejection, the face side's varyings, Sutherland–Hodgman clipping
@@ -23,9 +24,23 @@ use crate::raster::setup::{bound_snapped, setup_snapped, snap};
 use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, WinVertex};
 use crate::varyings::Layout;
 
-/// Triangles per unit of parallel work (a fixed number, so that the work
-/// split does not depend on the thread count).
+/// Triangles per unit of parallel work, at most: a big frame's chunks.
 pub const CHUNK: usize = 4096;
+
+/// Triangles per unit of parallel work, at least.
+pub const MIN_CHUNK: usize = 256;
+
+/// A frame of `n` triangles is cut into about this many chunks (of
+/// [`MIN_CHUNK`] to [`CHUNK`] triangles): a small scene's few draws would
+/// otherwise be one or two chunks, one thread's work.
+const CHUNKS_PER_FRAME: usize = 16;
+
+/// The chunk size for a frame of `n` triangles: from the scene alone,
+/// never from the thread count (the picture does not depend on it either:
+/// tiles visit the chunks in order).
+pub fn chunk_size(n: usize) -> usize {
+    n.div_ceil(CHUNKS_PER_FRAME).clamp(MIN_CHUNK, CHUNK)
+}
 
 /// How a draw's triangles face.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -166,12 +181,14 @@ fn to_window(v: &ClipVertex, width: u32, height: u32) -> WinVertex {
 
 /// The chunks of every draw, in submission order: (draw, triangle range).
 pub fn jobs<P: Primitives>(draws: &[P]) -> Vec<(usize, Range<usize>)> {
+    let total = draws.iter().map(|d| d.triangles().len()).sum();
+    let chunk = chunk_size(total);
     let mut jobs = Vec::new();
     for (d, draw) in draws.iter().enumerate() {
         let n = draw.triangles().len();
         let mut start = 0;
         while start < n {
-            let end = (start + CHUNK).min(n);
+            let end = (start + chunk).min(n);
             jobs.push((d, start..end));
             start = end;
         }

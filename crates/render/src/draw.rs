@@ -14,6 +14,7 @@
 //! through the same functions with a depth-only draw.
 
 use glam::{Mat4, Vec4};
+use rayon::prelude::*;
 use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
 
 use crate::assembly::{screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
@@ -88,7 +89,14 @@ struct DrawInput<'a> {
     shadows: Option<&'a FrameShadows<'a>>,
 }
 
-fn prepare_draw<'a>(input: &DrawInput<'a>, shape: &'a Shape, memory: &mut FrameMemory) -> Draw<'a> {
+/// A draw's vertex buffers, kept from frame to frame.
+type VertexBuffers = (Vec<EyeVertex>, Vec<ScreenVertex>);
+
+fn prepare_draw<'a>(
+    input: &DrawInput<'a>,
+    shape: &'a Shape,
+    (mut vertices, mut screen): VertexBuffers,
+) -> Draw<'a> {
     let &DrawInput {
         scene,
         frame,
@@ -123,7 +131,6 @@ fn prepare_draw<'a>(input: &DrawInput<'a>, shape: &'a Shape, memory: &mut FrameM
         Some(t) => t.lit_per_vertex(),
         None => shade_model != ShadeModel::Phong && !shadow_terms,
     };
-    let mut vertices = memory.vertices.pop().unwrap_or_default();
     transform_vertices_into(
         &shape.mesh,
         eye_from_object,
@@ -131,7 +138,6 @@ fn prepare_draw<'a>(input: &DrawInput<'a>, shape: &'a Shape, memory: &mut FrameM
         per_vertex.then_some(&lighting),
         &mut vertices,
     );
-    let mut screen = memory.screens.pop().unwrap_or_default();
     screen_vertices(vertices.len(), |i| vertices[i].pos_clip, size, &mut screen);
     if let Some(t) = &mut texturing {
         t.light_vertices(&vertices);
@@ -316,36 +322,47 @@ pub fn draw_frame(
         .map(|mut m| std::mem::take(&mut *m))
         .unwrap_or_default();
     let size = (width, height);
-    let mut draws: Vec<Draw> = Vec::with_capacity(scene.shapes.len() + projected.len());
+    // The draws in submission order: the scene's shapes, then (projected
+    // shadows) each receiver's polygons, drawn with the receiver's state
+    // under the lights' ambient terms only, after everything else.
+    let input = |textures, lighting, shadows| DrawInput {
+        scene,
+        frame: &frame,
+        size,
+        textures,
+        lighting,
+        shadows,
+    };
+    let mut specs = Vec::with_capacity(scene.shapes.len() + projected.len());
     for (i, s) in scene.shapes.iter().enumerate() {
-        let input = DrawInput {
-            scene,
-            frame: &frame,
-            size,
-            textures: tex(i),
-            lighting: &frame.lighting,
-            shadows: frame_shadows.as_ref(),
-        };
-        let mut d = prepare_draw(&input, csg.shape(i, s), &mut memory);
-        d.stencil_id = shadows.receiver_ids.get(i).copied().unwrap_or(0);
-        d.csg = csg.leaf(i);
-        draws.push(d);
+        let lit = input(tex(i), &frame.lighting, frame_shadows.as_ref());
+        let id = shadows.receiver_ids.get(i).copied().unwrap_or(0);
+        specs.push((lit, csg.shape(i, s), id, csg.leaf(i), None));
     }
-    // Projected shadows: each receiver's polygons, drawn with the receiver's
-    // state under the lights' ambient terms only, after everything else.
     for p in projected {
-        let input = DrawInput {
-            scene,
-            frame: &frame,
-            size,
-            textures: tex(p.receiver),
-            lighting: &ambient,
-            shadows: None,
-        };
-        let mut d = prepare_draw(&input, &p.shape, &mut memory);
-        d.shadow_of = Some(p.id);
-        draws.push(d);
+        let lit = input(tex(p.receiver), &ambient, None);
+        specs.push((lit, &p.shape, 0, None, Some(p.id)));
     }
+    // Each draw gets the buffers it had last frame (kept in reverse).
+    let buffers: Vec<VertexBuffers> = (0..specs.len())
+        .map(|_| {
+            let v = memory.vertices.pop().unwrap_or_default();
+            (v, memory.screens.pop().unwrap_or_default())
+        })
+        .collect();
+    // The vertex stages of all draws at once (a big draw's own vertices
+    // are split further, `vertex`): the same work as one by one.
+    let draws: Vec<Draw> = specs
+        .into_par_iter()
+        .zip(buffers)
+        .map(|((input, shape, stencil_id, leaf, shadow_of), buffers)| {
+            let mut d = prepare_draw(&input, shape, buffers);
+            d.stencil_id = stencil_id;
+            d.csg = leaf;
+            d.shadow_of = shadow_of;
+            d
+        })
+        .collect();
     let bg = scene.settings.background;
     let pass = ColorPass {
         draws: &draws,
