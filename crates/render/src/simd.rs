@@ -8,6 +8,9 @@
 //! contracts a·b + c on its own) nor approximate reciprocals (only written
 //! divisions and square roots, which IEEE 754 rounds exactly), and no
 //! kernel reduces across lanes, so every variant gives the same bits.
+//! The one kernel written in intrinsics, [`depth_test8`] (the loop
+//! vectorizer made a branchy scalar test of it), uses SSE4.1 only, which
+//! every variant has.
 //!
 //! The variant is chosen once per process: AVX2 where the CPU has it (else
 //! the baseline), or the one `TILER_SIMD` names (`v2`, `avx2`, `avx512`;
@@ -163,6 +166,63 @@ pub fn prefetch<T>(value: &T) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = value;
+}
+
+/// The depth test of a group of 8 pixels: lane k (where bit k of `cover`
+/// is set, every lane unless `MASKED`) passes when `zs[k] < depth[k]`, and
+/// then `depth[k] = zs[k]`; returns the lanes that passed as bits. The
+/// same result as the scalar [`depth_test8_scalar`], bit for bit: lanes
+/// not covered compare +∞ (never less), and `minps(z, d)` is exactly
+/// `if z < d { z } else { d }` (NaN and equal values give d). In SSE4.1
+/// (the build's baseline), so every variant compiles the same
+/// instructions' results (AVX2 and AVX-512 fuse the two halves).
+#[inline(always)]
+pub fn depth_test8<const MASKED: bool>(depth: &mut [f32; 8], zs: &[f32; 8], cover: u32) -> u32 {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE4.1 is enabled for the whole build (the cfg above);
+        // the loads and stores are unaligned ones within the two arrays.
+        unsafe {
+            let dp = depth.as_mut_ptr();
+            let (d0, d1) = (_mm_loadu_ps(dp), _mm_loadu_ps(dp.add(4)));
+            let (mut z0, mut z1) = (_mm_loadu_ps(zs.as_ptr()), _mm_loadu_ps(zs.as_ptr().add(4)));
+            if MASKED {
+                let bits0 = _mm_setr_epi32(1, 2, 4, 8);
+                let bits1 = _mm_setr_epi32(16, 32, 64, 128);
+                let c = _mm_set1_epi32(cover as i32);
+                let m0 = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(c, bits0), bits0));
+                let m1 = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(c, bits1), bits1));
+                let inf = _mm_set1_ps(f32::INFINITY);
+                z0 = _mm_blendv_ps(inf, z0, m0);
+                z1 = _mm_blendv_ps(inf, z1, m1);
+            }
+            let p0 = _mm_movemask_ps(_mm_cmplt_ps(z0, d0)) as u32;
+            let p1 = _mm_movemask_ps(_mm_cmplt_ps(z1, d1)) as u32;
+            _mm_storeu_ps(dp, _mm_min_ps(z0, d0));
+            _mm_storeu_ps(dp.add(4), _mm_min_ps(z1, d1));
+            p0 | p1 << 4
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+    depth_test8_scalar::<MASKED>(depth, zs, cover)
+}
+
+/// [`depth_test8`] lane by lane: the definition.
+#[inline(always)]
+pub fn depth_test8_scalar<const MASKED: bool>(
+    depth: &mut [f32; 8],
+    zs: &[f32; 8],
+    cover: u32,
+) -> u32 {
+    let mut pass = 0u32;
+    for k in 0..8 {
+        if (!MASKED || (cover >> k) & 1 != 0) && zs[k] < depth[k] {
+            depth[k] = zs[k];
+            pass |= 1 << k;
+        }
+    }
+    pass
 }
 
 /// Writes the low three bytes of each pixel of `src` (red, green, blue:
@@ -480,6 +540,99 @@ mod tests {
         }
         assert_eq!(Isa::from_name("mmx"), None);
         assert!(available().contains(&Isa::Baseline));
+    }
+
+    /// [`depth_test8`] compiled under AVX2 / AVX-512 (inlined there, as in
+    /// the kernels).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn depth_avx2<const M: bool>(d: &mut [f32; 8], z: &[f32; 8], c: u32) -> u32 {
+        depth_test8::<M>(d, z, c)
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    fn depth_avx512<const M: bool>(d: &mut [f32; 8], z: &[f32; 8], c: u32) -> u32 {
+        depth_test8::<M>(d, z, c)
+    }
+
+    type DepthTest = fn(&mut [f32; 8], &[f32; 8], u32) -> u32;
+
+    #[test]
+    fn depth_test8_equals_the_scalar_test_bit_for_bit() {
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let special = [
+            0.0,
+            -0.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            0.5,
+            1.0,
+        ];
+        let value = |r: u64| -> f32 {
+            match r % 4 {
+                0 => special[(r >> 8) as usize % special.len()],
+                // Close values, often equal.
+                1 => ((r >> 8) % 4) as f32 * 0.25,
+                _ => f32::from_bits((r >> 16) as u32 & 0x3fff_ffff),
+            }
+        };
+        let check = |d: [f32; 8], z: [f32; 8], c: u32| {
+            let mut want = d;
+            let mut want_m = d;
+            let p = depth_test8_scalar::<false>(&mut want, &z, c);
+            let pm = depth_test8_scalar::<true>(&mut want_m, &z, c);
+            let bits = |a: &[f32; 8]| a.map(f32::to_bits);
+            let mut runs: Vec<(&str, DepthTest, bool)> = vec![
+                ("sse4.1", depth_test8::<false>, false),
+                ("sse4.1", depth_test8::<true>, true),
+            ];
+            #[cfg(target_arch = "x86_64")]
+            {
+                if supported(Isa::Avx2) {
+                    runs.push((
+                        "avx2",
+                        |d, z, c| unsafe { depth_avx2::<false>(d, z, c) },
+                        false,
+                    ));
+                    runs.push((
+                        "avx2",
+                        |d, z, c| unsafe { depth_avx2::<true>(d, z, c) },
+                        true,
+                    ));
+                }
+                if supported(Isa::Avx512) {
+                    runs.push((
+                        "avx512",
+                        |d, z, c| unsafe { depth_avx512::<false>(d, z, c) },
+                        false,
+                    ));
+                    runs.push((
+                        "avx512",
+                        |d, z, c| unsafe { depth_avx512::<true>(d, z, c) },
+                        true,
+                    ));
+                }
+            }
+            for (name, f, masked) in runs {
+                let mut got = d;
+                let pass = f(&mut got, &z, c);
+                let (wp, wd) = if masked { (pm, &want_m) } else { (p, &want) };
+                assert_eq!(pass, wp, "{name} masked={masked} {d:?} {z:?} {c:#x}");
+                assert_eq!(bits(&got), bits(wd), "{name} masked={masked} {d:?} {z:?}");
+            }
+        };
+        for _ in 0..20_000 {
+            let d: [f32; 8] = std::array::from_fn(|_| value(next()));
+            let z: [f32; 8] = std::array::from_fn(|_| value(next()));
+            check(d, z, next() as u32 & 0xff);
+        }
     }
 
     #[test]

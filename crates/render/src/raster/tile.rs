@@ -196,18 +196,13 @@ pub struct Group {
 /// `GL_LESS` on up to [`LANES`] pixels of a row (`MASKED`: only those of
 /// mask `cover`):
 /// where `zs[k]` is below `depth[k]` the depth is replaced; bit k of the
-/// result says so. A whole group is tested without branches (lanes
-/// compared, selected and packed into the mask together).
+/// result says so. A whole group is tested without branches
+/// ([`crate::simd::depth_test8`]: compared, kept by a min, packed by a
+/// movemask).
 #[inline(always)]
 fn depth_test<const MASKED: bool>(depth: &mut [f32], zs: &[f32; LANES], cover: u32) -> u32 {
     if let Ok(d) = <&mut [f32; LANES]>::try_from(&mut *depth) {
-        let mut pass = 0u32;
-        for k in 0..LANES {
-            let lower = (!MASKED || (cover >> k) & 1 != 0) && zs[k] < d[k];
-            d[k] = if lower { zs[k] } else { d[k] };
-            pass |= (lower as u32) << k;
-        }
-        return pass;
+        return crate::simd::depth_test8::<MASKED>(d, zs, cover);
     }
     let mut pass = 0u32;
     for (k, d) in depth.iter_mut().enumerate() {
