@@ -19,6 +19,7 @@
 //! that moves with the camera (`cameraLight`) once per camera, from the
 //! light's world place for that camera ([`ReceiverParts`]).
 
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use glam::{DMat4, DVec2, DVec3, Vec2, Vec3};
@@ -202,6 +203,7 @@ impl<'a> Casting<'a> {
             Projector::Point(s)
         };
         let d_a = n.dot(plane.a);
+        let mut shared: HashMap<[u32; 5], u32> = HashMap::new();
         for (_, caster) in scene
             .shapes
             .iter()
@@ -251,12 +253,19 @@ impl<'a> Casting<'a> {
                     < 0.0;
                 for j in 1..k - 1 {
                     let ids = if flip { [0, j + 1, j] } else { [0, j, j + 1] };
-                    let base = mesh.positions.len() as u32;
-                    for &id in &ids {
+                    let tri = ids.map(|id| {
                         let x = local[id];
-                        mesh.push_vertex(x.as_vec3(), ln, plane.st(x));
-                    }
-                    mesh.triangles.push([base, base + 1, base + 2]);
+                        let (pos, st) = (x.as_vec3(), plane.st(x));
+                        // One vertex for every corner of the same bits (the
+                        // casters' shared corners): the vertex stage then
+                        // transforms and lights each once, and gives each
+                        // corner what it gave it before.
+                        let key = [pos.x, pos.y, pos.z, st.x, st.y].map(f32::to_bits);
+                        *shared
+                            .entry(key)
+                            .or_insert_with(|| mesh.push_vertex(pos, ln, st))
+                    });
+                    mesh.triangles.push(tri);
                 }
             }
         }
@@ -277,8 +286,8 @@ pub fn shadow_mesh(scene: &Scene, receiver: &Shape, places: &[Option<LightPlace>
     Some(mesh)
 }
 
-/// Appends `part` (polygons of [`Casting::cast`], three vertices a
-/// triangle) to `mesh`.
+/// Appends `part` (polygons of [`Casting::cast`], corners of the same
+/// bits sharing one vertex) to `mesh`.
 fn append(mesh: &mut Mesh, part: &Mesh) {
     let base = mesh.positions.len() as u32;
     mesh.positions.extend_from_slice(&part.positions);
