@@ -144,6 +144,25 @@ pub fn to_i32_clamped(f: f32) -> i32 {
     unsafe { f.to_int_unchecked::<i32>() }
 }
 
+/// `out[k] = data[idx[k]]` as a little-endian `u32`, each index first
+/// clamped to the last element (in place: `idx[k]` becomes the index
+/// read). The clamp is a loop of its own, which vectorizes (`vpminud`),
+/// and the loads then need no bounds check. `data` must not be empty;
+/// `idx` and `out` have the same length.
+#[inline(always)]
+pub fn load_clamped(data: &[[u8; 4]], idx: &mut [u32], out: &mut [u32]) {
+    assert!(!data.is_empty() && idx.len() == out.len());
+    let last = (data.len() - 1).min(u32::MAX as usize) as u32;
+    for i in idx.iter_mut() {
+        *i = if *i < last { *i } else { last };
+    }
+    for (o, &i) in out.iter_mut().zip(idx.iter()) {
+        // SAFETY: i ≤ last = data.len() − 1 (clamped just above), so the
+        // index is in bounds.
+        *o = u32::from_le_bytes(*unsafe { data.get_unchecked(i as usize) });
+    }
+}
+
 /// Asks the CPU to bring the cache lines of `*value` (up to its first
 /// 128 bytes) toward the core, for a read soon after: a hint with no
 /// effect on any result (a no-op off x86-64).
@@ -480,6 +499,25 @@ mod tests {
         }
         assert_eq!(Isa::from_name("mmx"), None);
         assert!(available().contains(&Isa::Baseline));
+    }
+
+    #[test]
+    fn clamped_loads_read_the_clamped_index() {
+        let data: Vec<[u8; 4]> = (0..37u32)
+            .map(|i| (i * 0x0101_0107).to_le_bytes())
+            .collect();
+        let mut idx: Vec<u32> = (0..80)
+            .map(|i| i * 7 % 50)
+            .chain([u32::MAX, 36, 37])
+            .collect();
+        let want: Vec<u32> = idx
+            .iter()
+            .map(|&i| u32::from_le_bytes(data[(i as usize).min(36)]))
+            .collect();
+        let mut out = vec![0; idx.len()];
+        load_clamped(&data, &mut idx, &mut out);
+        assert_eq!(out, want);
+        assert!(idx.iter().all(|&i| i <= 36));
     }
 
     #[test]

@@ -490,27 +490,42 @@ impl Frags {
     #[inline(always)]
     fn push(&mut self, g: &Group) {
         let n = self.n;
+        // The rows' next LANES entries taken once each (one bounds check a
+        // row; the queue is shaded before it has fewer than LANES free).
+        let r = n..n + LANES;
+        let (Some(at), Some(px), Some(py), Some(fx), Some(fy)) = (
+            self.at.get_mut(r.clone()),
+            self.px.get_mut(r.clone()),
+            self.py.get_mut(r.clone()),
+            self.fx.get_mut(r.clone()),
+            self.fy.get_mut(r),
+        ) else {
+            unreachable!("a queue with fewer than LANES free entries");
+        };
         if g.pass == (1 << LANES) - 1 {
             // A whole group: eight fragments in a row, stored as lanes.
             for k in 0..LANES {
-                self.at[n + k] = (g.i + k) as u32;
-                self.px[n + k] = g.px + k as u32;
-                self.py[n + k] = g.py;
-                self.fx[n + k] = g.fx[k];
-                self.fy[n + k] = g.fy;
+                at[k] = (g.i + k) as u32;
+                px[k] = g.px + k as u32;
+                py[k] = g.py;
+                fx[k] = g.fx[k];
+                fy[k] = g.fy;
             }
             self.n = n + LANES;
             return;
         }
+        // At most LANES fragments: `c % LANES` is c, without a check.
+        let mut c = 0;
         for k in passing(g.pass) {
-            let n = self.n;
-            self.at[n] = (g.i + k) as u32;
-            self.px[n] = g.px + k as u32;
-            self.py[n] = g.py;
-            self.fx[n] = g.fx[k];
-            self.fy[n] = g.fy;
-            self.n = n + 1;
+            let (j, k) = (c % LANES, k % LANES);
+            at[j] = (g.i + k) as u32;
+            px[j] = g.px + k as u32;
+            py[j] = g.py;
+            fx[j] = g.fx[k];
+            fy[j] = g.fy;
+            c += 1;
         }
+        self.n = n + c;
     }
 
     /// Fills the entries up to a whole group with copies of the last
@@ -591,7 +606,25 @@ impl Frags {
         {
             *p = pack_unorm8(r, g, b);
         }
-        for (&at, &p) in self.at[..self.n].iter().zip(&packed[..self.n]) {
+        // The queue's pixels are in walk order (rows left to right, each
+        // pixel once), so a whole group of entries whose last pixel is
+        // LANES − 1 after its first is a row's run: written as one copy.
+        let whole = self.n / LANES * LANES;
+        for (at, p) in self.at[..whole]
+            .chunks_exact(LANES)
+            .zip(packed[..whole].chunks_exact(LANES))
+        {
+            let first = at[0] as usize;
+            match colors.get_mut(first..first + LANES) {
+                Some(out) if at[LANES - 1] as usize == first + LANES - 1 => out.copy_from_slice(p),
+                _ => {
+                    for (&at, &p) in at.iter().zip(p) {
+                        colors[at as usize] = p;
+                    }
+                }
+            }
+        }
+        for (&at, &p) in self.at[whole..self.n].iter().zip(&packed[whole..self.n]) {
             colors[at as usize] = p;
         }
     }
@@ -886,6 +919,47 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// Queued fragments' colors land at their pixels, whether a group of
+    /// entries is one row's run (copied whole) or not (scattered).
+    #[test]
+    fn queued_colors_are_written_at_their_pixels() {
+        let mut seed = 21u64;
+        let mut rnd = |m: u64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            (seed >> 33) % m
+        };
+        for _ in 0..2000 {
+            let mut f = Frags::new();
+            let mut i = rnd(20) as usize;
+            while f.n <= QUEUE - LANES && i + LANES <= 64 * 64 {
+                let pass = match rnd(3) {
+                    0 => 0xff,
+                    _ => rnd(256) as u32,
+                };
+                f.push(&Group {
+                    i,
+                    px: 0,
+                    py: 0,
+                    fx: [0.0; LANES],
+                    fy: 0.0,
+                    pass,
+                });
+                i += LANES + rnd(3) as usize * rnd(70) as usize;
+            }
+            f.pad();
+            let color: [[f32; QUEUE]; 3] = std::array::from_fn(|c| {
+                std::array::from_fn(|k| ((k * 3 + c) % 256) as f32 / 255.0)
+            });
+            let mut packed = [0; QUEUE];
+            let (mut got, mut want) = (vec![7; 64 * 64], vec![7; 64 * 64]);
+            f.write_colors(&color, &mut packed, &mut got);
+            for k in 0..f.n {
+                want[f.at[k] as usize] = pack_unorm8(color[0][k], color[1][k], color[2][k]);
+            }
+            assert_eq!(got, want);
         }
     }
 

@@ -222,7 +222,34 @@ fn channel(t: u32, c: u32) -> f32 {
     ((t >> (8 * c)) & 0xff) as f32 * (1.0 / 255.0)
 }
 
-/// [`bilinear`] at `n` fragments, fragment k on level `level(k)`; `dims`
+/// The level each queued fragment samples.
+#[derive(Clone, Copy)]
+enum Levels<'t> {
+    /// The same level for all.
+    One(&'t Level),
+    /// Fragment k on `levels[lv[k]]`.
+    PerFrag(&'t [Level], &'t [u32; QUEUE]),
+}
+
+impl<'t> Levels<'t> {
+    /// Fragment k (k < n) on `levels[lv[k]]`: [`Levels::One`] when that is
+    /// the same level for all.
+    #[inline(always)]
+    fn of(levels: &'t [Level], lv: &'t [u32; QUEUE], n: usize) -> Levels<'t> {
+        let first = lv[0];
+        let mut same = true;
+        for &l in &lv[..n] {
+            same &= l == first;
+        }
+        if same {
+            Levels::One(&levels[first as usize])
+        } else {
+            Levels::PerFrag(levels, lv)
+        }
+    }
+}
+
+/// [`bilinear`] at `n` fragments, fragment k on the level `level` names; `dims`
 /// holds each fragment's level size. The same bits as [`bilinear`].
 #[inline(always)]
 fn bilinear_queue<'t, W: Wrap>(
@@ -230,15 +257,26 @@ fn bilinear_queue<'t, W: Wrap>(
     s: &Q,
     t: &Q,
     dims: (&[i32; QUEUE], &[i32; QUEUE]),
-    level: impl Fn(usize) -> &'t Level,
+    level: Levels<'t>,
     (tp, texels): (&mut Taps, &mut [[u32; QUEUE]; 4]),
     out: &mut [Q; 3],
 ) {
     taps::<W>(n, s, t, dims.0, dims.1, tp);
-    for k in 0..n {
-        let l = level(k);
-        for tap in 0..4 {
-            texels[tap][k] = texel(l, tp.idx[tap][k]);
+    match level {
+        Levels::One(l) => {
+            // One level: each tap's row read by `load_clamped` (the same
+            // clamp as `texel`, vectorized, and no bounds check).
+            for (idx, out) in tp.idx.iter_mut().zip(texels.iter_mut()) {
+                crate::simd::load_clamped(&l.rgba, &mut idx[..n], &mut out[..n]);
+            }
+        }
+        Levels::PerFrag(levels, lv) => {
+            for k in 0..n {
+                let l = &levels[lv[k] as usize];
+                for tap in 0..4 {
+                    texels[tap][k] = texel(l, tp.idx[tap][k]);
+                }
+            }
         }
     }
     for k in 0..n {
@@ -271,9 +309,7 @@ pub fn nearest_queue<W: Wrap>(
         let j = W::index_near(to_index((W::coord(t[k]) * h as f32).floor()), h);
         idx[k] = (j as u32).wrapping_mul(w as u32).wrapping_add(i as u32);
     }
-    for k in 0..n {
-        texels[k] = texel(level, idx[k]);
-    }
+    crate::simd::load_clamped(&level.rgba, &mut idx[..n], &mut texels[..n]);
     for k in 0..n {
         for c in 0..3 {
             out[c][k] = channel(texels[k], c as u32);
@@ -294,7 +330,7 @@ pub fn linear_queue<W: Wrap>(
     sc.w[..n].fill(level.width as i32);
     sc.h[..n].fill(level.height as i32);
     let bufs = (&mut sc.taps, &mut sc.texels);
-    bilinear_queue::<W>(n, s, t, (&sc.w, &sc.h), |_| level, bufs, out);
+    bilinear_queue::<W>(n, s, t, (&sc.w, &sc.h), Levels::One(level), bufs, out);
 }
 
 /// [`trilinear`] at `n` fragments: each fragment's two levels sampled
@@ -362,7 +398,7 @@ pub fn trilinear_queue<W: Wrap>(
         s,
         t,
         (w, h),
-        |k| &levels[lo[k] as usize],
+        Levels::of(levels, lo, n),
         (taps, texels),
         out,
     );
@@ -379,7 +415,7 @@ pub fn trilinear_queue<W: Wrap>(
         s,
         t,
         (w, h),
-        |k| &levels[hi[k] as usize],
+        Levels::of(levels, hi, n),
         (taps, texels),
         next,
     );
@@ -539,6 +575,64 @@ mod tests {
         assert_eq!(nearest::<Repeat>(&l, Vec2::new(-0.4, 0.0)).x, 1.0);
         assert_eq!(nearest::<Clamp>(&l, Vec2::new(7.0, 0.0)).x, 1.0);
         assert_eq!(nearest::<Clamp>(&l, Vec2::new(f32::NAN, 0.0)).x, 0.0);
+    }
+
+    /// Every sampler's queue kernel gives the bits of its one-fragment
+    /// filter: one level for the whole queue, mixed levels (λ spread over
+    /// the chain), coordinates far outside [0, 1] and NaN.
+    #[test]
+    fn queued_samples_equal_single_samples() {
+        let mut seed = 3u32;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(1664525).wrapping_add(1013904223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        let (w, h) = (13u32, 6u32);
+        let texels = (0..w * h)
+            .map(|i| [(i * 37) as u8, (i * 91 + 5) as u8, (i * 13 + 200) as u8])
+            .collect();
+        let tex = Texture {
+            levels: build_chain(Level::new(w, h, texels)),
+        };
+        fn check<S: Sampler>(tex: &Texture, s: &Q, t: &Q, l: &Q, n: usize) {
+            let mut sc = SampleScratch::new();
+            let mut out = [[0.0; QUEUE]; 3];
+            S::sample_queue(tex, n, (s, t), l, &mut sc, &mut out);
+            for k in 0..n {
+                let want = S::sample(tex, Vec2::new(s[k], t[k]), l[k]);
+                for (c, want) in want.to_array().into_iter().enumerate() {
+                    assert_eq!(out[c][k].to_bits(), want.to_bits(), "{k}: {s:?} {t:?}");
+                }
+            }
+        }
+        for round in 0..200 {
+            let spread = [0.0, 1.0, 4.0, 1e4][round % 4];
+            let mut s = [0.0; QUEUE];
+            let mut t = [0.0; QUEUE];
+            let mut l = [0.0; QUEUE];
+            for k in 0..QUEUE {
+                s[k] = (rnd() - 0.5) * 2.0 * spread + rnd();
+                t[k] = (rnd() - 0.5) * 2.0 * spread + rnd();
+                // One λ for the queue on even rounds, else each its own.
+                l[k] = if round % 2 == 0 && k > 0 {
+                    l[0]
+                } else {
+                    rnd() * 6.0 - 1.0
+                };
+            }
+            if round % 5 == 0 {
+                s[3] = f32::NAN;
+                t[4] = f32::INFINITY;
+                l[5] = f32::NAN;
+            }
+            let n = [QUEUE, 8, 1, 40][round % 4];
+            check::<Nearest<Repeat>>(&tex, &s, &t, &l, n);
+            check::<Nearest<Clamp>>(&tex, &s, &t, &l, n);
+            check::<Linear<Repeat>>(&tex, &s, &t, &l, n);
+            check::<Linear<Clamp>>(&tex, &s, &t, &l, n);
+            check::<Mipmap<Repeat>>(&tex, &s, &t, &l, n);
+            check::<Mipmap<Clamp>>(&tex, &s, &t, &l, n);
+        }
     }
 
     #[test]
