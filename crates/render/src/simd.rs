@@ -163,6 +163,34 @@ pub fn load_clamped(data: &[[u8; 4]], idx: &mut [u32], out: &mut [u32]) {
     }
 }
 
+/// Bit k set where lane k of `m` has its sign bit set (lanes are 0 or
+/// −1 where the caller built them from comparisons): `movmskps` on each
+/// half, where packing the comparisons bit by bit would take a shift and
+/// an OR a lane.
+#[inline(always)]
+pub fn sign_mask8(m: &[i32; 8]) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_castsi128_ps, _mm_movemask_ps, _mm_set_epi32};
+        // SAFETY: SSE2 is part of the x86-64 baseline, and these
+        // intrinsics touch no memory.
+        unsafe {
+            let lo = _mm_set_epi32(m[3], m[2], m[1], m[0]);
+            let hi = _mm_set_epi32(m[7], m[6], m[5], m[4]);
+            (_mm_movemask_ps(_mm_castsi128_ps(lo)) | _mm_movemask_ps(_mm_castsi128_ps(hi)) << 4)
+                as u32
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let mut bits = 0;
+        for (k, &v) in m.iter().enumerate() {
+            bits |= ((v < 0) as u32) << k;
+        }
+        bits
+    }
+}
+
 /// Asks the CPU to bring the cache lines of `*value` (up to its first
 /// 128 bytes) toward the core, for a read soon after: a hint with no
 /// effect on any result (a no-op off x86-64).
@@ -499,6 +527,20 @@ mod tests {
         }
         assert_eq!(Isa::from_name("mmx"), None);
         assert!(available().contains(&Isa::Baseline));
+    }
+
+    #[test]
+    fn sign_masks_have_a_bit_a_negative_lane() {
+        for bits in 0..256u32 {
+            let m: [i32; 8] = std::array::from_fn(|k| {
+                if bits >> k & 1 != 0 {
+                    -1 - k as i32
+                } else {
+                    k as i32
+                }
+            });
+            assert_eq!(sign_mask8(&m), bits);
+        }
     }
 
     #[test]

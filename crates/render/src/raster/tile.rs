@@ -201,13 +201,14 @@ pub struct Group {
 #[inline(always)]
 fn depth_test<const MASKED: bool>(depth: &mut [f32], zs: &[f32; LANES], cover: u32) -> u32 {
     if let Ok(d) = <&mut [f32; LANES]>::try_from(&mut *depth) {
-        let mut pass = 0u32;
+        // Each lane's verdict as a 0 / −1 mask, packed by `sign_mask8`.
+        let mut lower = [0i32; LANES];
         for k in 0..LANES {
-            let lower = (!MASKED || (cover >> k) & 1 != 0) && zs[k] < d[k];
-            d[k] = if lower { zs[k] } else { d[k] };
-            pass |= (lower as u32) << k;
+            let l = (!MASKED || (cover >> k) & 1 != 0) && zs[k] < d[k];
+            d[k] = if l { zs[k] } else { d[k] };
+            lower[k] = -(l as i32);
         }
-        return pass;
+        return crate::simd::sign_mask8(&lower);
     }
     let mut pass = 0u32;
     for (k, d) in depth.iter_mut().enumerate() {
