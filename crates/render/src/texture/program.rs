@@ -692,9 +692,14 @@ impl<'a> TexDraw<'a> {
         (sample, tmp): (&mut SampleScratch, &mut [Q; 3]),
     ) {
         let n_at = self.layout.normal.unwrap_or(0);
-        for k in 0..n {
-            (m[0][k], m[1][k], m[2][k]) =
-                normalize_or_zero1(var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
+        {
+            // Slices of the queue's length: no bounds check in the loop.
+            let (x, y, z) = (&var[n_at][..n], &var[n_at + 1][..n], &var[n_at + 2][..n]);
+            let [m0, m1, m2] = m;
+            let (m0, m1, m2) = (&mut m0[..n], &mut m1[..n], &mut m2[..n]);
+            for k in 0..n {
+                (m0[k], m1[k], m2[k]) = normalize_or_zero1(x[k], y[k], z[k]);
+            }
         }
         let (Some((bump, strength)), Some(at)) = (self.bump, self.layout.tangents) else {
             return;
@@ -754,19 +759,32 @@ impl<'a> TexDraw<'a> {
             &self.material.front
         };
         pts.n = n;
-        for k in 0..n {
-            // dehomogenize (w ≠ 0 here), and the side lit.
-            let w = var[p_at + 3][k];
-            for c in 0..3 {
-                pts.p[c][k] = var[p_at + c][k] / w;
-                pts.m[c][k] = if back { -m[c][k] } else { m[c][k] };
+        // dehomogenize (w ≠ 0 here), and the side lit: a loop a row, over
+        // slices of the queue's length (no bounds check, vectorized).
+        let w = &var[p_at + 3][..n];
+        for c in 0..3 {
+            let (p, v) = (&mut pts.p[c][..n], &var[p_at + c][..n]);
+            for ((p, &v), &w) in p.iter_mut().zip(v).zip(w) {
+                *p = v / w;
+            }
+            let (o, i) = (&mut pts.m[c][..n], &m[c][..n]);
+            if back {
+                for (o, &i) in o.iter_mut().zip(i) {
+                    *o = -i;
+                }
+            } else {
+                o.copy_from_slice(i);
             }
         }
         shade_soa_body(self.lighting, material, pts, light, true);
         for c in 0..3 {
-            for k in 0..n {
-                primary[c][k] = clamp_channel(light.primary[c][k]);
-                secondary[c][k] = clamp_channel(light.secondary[c][k]);
+            let (p, lp) = (&mut primary[c][..n], &light.primary[c][..n]);
+            for (o, &v) in p.iter_mut().zip(lp) {
+                *o = clamp_channel(v);
+            }
+            let (s, ls) = (&mut secondary[c][..n], &light.secondary[c][..n]);
+            for (o, &v) in s.iter_mut().zip(ls) {
+                *o = clamp_channel(v);
             }
         }
     }
