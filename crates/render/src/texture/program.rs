@@ -708,7 +708,18 @@ impl<'a> TexDraw<'a> {
         let level = &bump.levels[0];
         let (w, h) = (level.width as f32, level.height as f32);
         let (du, dv) = (1.0 / w, 1.0 / h);
-        let mut gray = |ds: f32, dt: f32, out: &mut Q| {
+        // A function, inlined: a closure is compiled for the features of
+        // the function it is written in, not the dispatched variant's.
+        #[inline(always)]
+        #[allow(clippy::too_many_arguments)]
+        fn gray_at<W: Wrap>(
+            level: &super::Level,
+            n: usize,
+            (s, t): (&Q, &Q),
+            (ds, dt): (f32, f32),
+            (sample, tmp): (&mut SampleScratch, &mut [Q; 3]),
+            out: &mut Q,
+        ) {
             let (mut ss, mut ts) = ([0.0; QUEUE], [0.0; QUEUE]);
             for k in 0..n {
                 ss[k] = s[k] + ds;
@@ -718,16 +729,16 @@ impl<'a> TexDraw<'a> {
             for k in 0..n {
                 out[k] = (tmp[0][k] + tmp[1][k] + tmp[2][k]) / 3.0;
             }
-        };
+        }
         let (mut g0, mut g1) = ([0.0; QUEUE], [0.0; QUEUE]);
-        gray(du, 0.0, &mut g0);
-        gray(-du, -0.0, &mut g1);
+        gray_at::<W>(level, n, (s, t), (du, 0.0), (sample, tmp), &mut g0);
+        gray_at::<W>(level, n, (s, t), (-du, -0.0), (sample, tmp), &mut g1);
         let mut tu = [0.0f32; QUEUE];
         for k in 0..n {
             tu[k] = strength * (g0[k] - g1[k]) * 0.5 * w;
         }
-        gray(0.0, dv, &mut g0);
-        gray(-0.0, -dv, &mut g1);
+        gray_at::<W>(level, n, (s, t), (0.0, dv), (sample, tmp), &mut g0);
+        gray_at::<W>(level, n, (s, t), (-0.0, -dv), (sample, tmp), &mut g1);
         for k in 0..n {
             let tv = strength * (g0[k] - g1[k]) * 0.5 * h;
             let mk = Vec3::new(m[0][k], m[1][k], m[2][k]);
