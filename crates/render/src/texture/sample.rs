@@ -34,6 +34,18 @@ pub trait Wrap: Copy + Send + Sync + 'static {
     /// prepared by [`Wrap::coord`] gives (for `GL_REPEAT`: i in [−1, n],
     /// where one step of n either way is i mod n).
     fn index_near(i: i32, n: i32) -> i32;
+    /// [`Wrap::index_near`] for i in [−1, n − 1] (the first tap of a
+    /// bilinear pair: ⌊u⌋ with u ≥ −½).
+    #[inline(always)]
+    fn index_low(i: i32, n: i32) -> i32 {
+        Self::index_near(i, n)
+    }
+    /// [`Wrap::index_near`] for i in [0, n] (the second tap: ⌊u⌋ + 1 with
+    /// u ≤ n − ½).
+    #[inline(always)]
+    fn index_high(i: i32, n: i32) -> i32 {
+        Self::index_near(i, n)
+    }
 }
 
 /// `GL_REPEAT`.
@@ -66,6 +78,24 @@ impl Wrap for Repeat {
     #[inline(always)]
     fn index_near(i: i32, n: i32) -> i32 {
         let i = if i < 0 { i + n } else { i };
+        if i >= n {
+            i - n
+        } else {
+            i
+        }
+    }
+    /// Only −1 is outside [0, n).
+    #[inline(always)]
+    fn index_low(i: i32, n: i32) -> i32 {
+        if i < 0 {
+            i + n
+        } else {
+            i
+        }
+    }
+    /// Only n is outside [0, n).
+    #[inline(always)]
+    fn index_high(i: i32, n: i32) -> i32 {
         if i >= n {
             i - n
         } else {
@@ -194,9 +224,11 @@ fn taps<W: Wrap>(n: usize, s: &Q, t: &Q, w: &[i32; QUEUE], h: &[i32; QUEUE], out
         let (fu, fv) = (u.floor(), v.floor());
         out.a[k] = u - fu;
         out.b[k] = v - fv;
+        // W::coord puts s and t in [0, 1] (repeat) or [−1, 2] (clamp):
+        // under repeat ⌊u⌋ is in [−1, w − 1], the taps' narrower ranges.
         let (i0, j0) = (to_index(fu), to_index(fv));
-        let (i1, j1) = (W::index_near(i0 + 1, w), W::index_near(j0 + 1, h));
-        let (i0, j0) = (W::index_near(i0, w), W::index_near(j0, h));
+        let (i1, j1) = (W::index_high(i0 + 1, w), W::index_high(j0 + 1, h));
+        let (i0, j0) = (W::index_low(i0, w), W::index_low(j0, h));
         let (r0, r1) = (
             (j0 as u32).wrapping_mul(w as u32),
             (j1 as u32).wrapping_mul(w as u32),
