@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use crate::binning::{Bins, Grid};
 use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex, MAX_POLY};
 use crate::raster::line::RasterLine;
-use crate::raster::setup::{bound_snapped, setup_snapped, snap};
+use crate::raster::setup::{bound_screen, setup_snapped, snap_i32};
 use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, WinVertex};
 use crate::varyings::Layout;
 
@@ -104,10 +104,9 @@ pub fn screen_vertex(pos: Vec4, (width, height): (u32, u32)) -> ScreenVertex {
     // Inside the view volume |x/w|, |y/w| ≤ 1: the window position is in
     // the picture, and its fixed-point value fits in 32 bits.
     let (x, y, _, _) = window_position(pos, width, height);
-    let fit = |v: i64| v.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
     ScreenVertex {
-        x: fit(snap(x)),
-        y: fit(snap(y)),
+        x: snap_i32(x),
+        y: snap_i32(y),
         code,
     }
 }
@@ -239,6 +238,22 @@ fn assemble_chunk<P: Primitives>(
     let wire = draw.wire();
     let facing = draw.facing();
     for (ti, tri) in draw.triangles()[range].iter().enumerate() {
+        // The rejections from the screen vertices first (any order gives
+        // the same triangles): most triangles of a dense mesh cover no
+        // pixel center, found out before the facing and any varying.
+        let sv = tri.map(|i| draw.screen(i));
+        let codes = sv.map(|s| s.code);
+        if codes[0] & codes[1] & codes[2] != 0 {
+            continue;
+        }
+        let any = codes[0] | codes[1] | codes[2];
+        let mut snapped = None;
+        if !wire && any == 0 {
+            snapped = bound_screen(sv.map(|s| s.x), sv.map(|s| s.y), width, height);
+            if snapped.is_none() {
+                continue;
+            }
+        }
         let p = tri.map(|i| draw.position(i));
         let back = match facing {
             Facing::Ignored => false,
@@ -256,22 +271,6 @@ fn assemble_chunk<P: Primitives>(
                 det < 0.0
             }
         };
-        let sv = tri.map(|i| draw.screen(i));
-        let codes = sv.map(|s| s.code);
-        if codes[0] & codes[1] & codes[2] != 0 {
-            continue;
-        }
-        let any = codes[0] | codes[1] | codes[2];
-        let mut snapped = None;
-        if !wire && any == 0 {
-            // Most triangles of a dense mesh cover no pixel center: find out
-            // before computing any varying.
-            let (x, y) = (sv.map(|s| s.x as i64), sv.map(|s| s.y as i64));
-            snapped = bound_snapped(x, y, width, height);
-            if snapped.is_none() {
-                continue;
-            }
-        }
         let (info, cv) = draw.corners(draw_index, (first + ti) as u32, *tri, back);
         if wire {
             for k in 0..3 {

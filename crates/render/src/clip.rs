@@ -43,27 +43,15 @@ pub struct ClipPolygon {
 }
 
 /// Bit i set: outside plane i (−x, +x, −y, +y, −z, +z).
+#[inline]
 pub fn outcode(p: Vec4) -> u8 {
-    let mut c = 0;
-    if p.x < -p.w {
-        c |= 1;
-    }
-    if p.x > p.w {
-        c |= 2;
-    }
-    if p.y < -p.w {
-        c |= 4;
-    }
-    if p.y > p.w {
-        c |= 8;
-    }
-    if p.z < -p.w {
-        c |= 16;
-    }
-    if p.z > p.w {
-        c |= 32;
-    }
-    c
+    // Bit k of a mask: coordinate k (x, y, z) beyond the plane; spread to
+    // bit 2k (the − planes) and 2k + 1 (the + planes). The same ordered
+    // comparisons as p.x < −p.w, p.x > p.w, … (false for NaN).
+    const SPREAD: [u8; 8] = [0, 1, 4, 5, 16, 17, 20, 21];
+    let below = p.cmplt(Vec4::splat(-p.w)).bitmask() & 7;
+    let above = p.cmpgt(Vec4::splat(p.w)).bitmask() & 7;
+    SPREAD[below as usize] | SPREAD[above as usize] << 1
 }
 
 /// Signed distance to plane `i` (inside ≥ 0).
@@ -295,6 +283,47 @@ mod tests {
         ClipVertex {
             pos: Vec4::new(x, y, z, w),
             var,
+        }
+    }
+
+    #[test]
+    fn outcode_is_the_six_comparisons() {
+        let scalar = |p: Vec4| {
+            let tests = [
+                p.x < -p.w,
+                p.x > p.w,
+                p.y < -p.w,
+                p.y > p.w,
+                p.z < -p.w,
+                p.z > p.w,
+            ];
+            tests
+                .iter()
+                .enumerate()
+                .fold(0u8, |c, (i, &t)| c | (u8::from(t) << i))
+        };
+        let values = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            2.0,
+            -3.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            f32::MIN_POSITIVE,
+        ];
+        for &x in &values {
+            for &y in &values {
+                for &z in &values {
+                    for &w in &values {
+                        let p = Vec4::new(x, y, z, w);
+                        assert_eq!(outcode(p), scalar(p), "{p:?}");
+                    }
+                }
+            }
         }
     }
 

@@ -74,6 +74,18 @@ pub fn snap(v: f32) -> i64 {
     }
 }
 
+/// As [`snap`], clamped to the range of i32 (one saturating conversion:
+/// the same value as `snap(v).clamp(i32::MIN as i64, i32::MAX as i64)`).
+#[inline]
+pub fn snap_i32(v: f32) -> i32 {
+    let t = v as f64 * SUBPIXEL_ONE as f64;
+    if t >= 0.0 {
+        (t + 0.5) as i32
+    } else {
+        (t - 0.5) as i32
+    }
+}
+
 /// First pixel whose center lies at or after fixed-point coordinate `lo`.
 #[inline(always)]
 fn first_pixel(lo: i64) -> i64 {
@@ -173,6 +185,41 @@ pub fn bound_snapped(mut x: [i64; 3], mut y: [i64; 3], width: u32, height: u32) 
     if min_x > max_x || min_y > max_y {
         return None;
     }
+    covered(x, y, [min_x, min_y, max_x, max_y])
+}
+
+/// As [`bound_snapped`] on corners that fit in 32 bits (screen vertices):
+/// the same result, cheaper. The box comes first — it needs no
+/// orientation, and most of a dense mesh's tiny triangles hold no pixel
+/// center between their extremes — and its pixels by one shift each:
+/// for these values [`first_pixel`] ⌈(lo − HALF)/256⌉ is exactly
+/// `(lo + HALF − 1) >> 8` and [`last_pixel`] ⌊(hi − HALF)/256⌋ is
+/// `(hi − HALF) >> 8`, in i64 without overflow.
+#[inline(always)]
+pub fn bound_screen(x: [i32; 3], y: [i32; 3], width: u32, height: u32) -> Option<Snapped> {
+    let first = |lo: i32| (lo as i64 + (HALF - 1)) >> SUBPIXEL_BITS;
+    let last = |hi: i32| (hi as i64 - HALF) >> SUBPIXEL_BITS;
+    let min_x = first(x[0].min(x[1]).min(x[2])).max(0);
+    let max_x = last(x[0].max(x[1]).max(x[2])).min(width as i64 - 1);
+    if min_x > max_x {
+        return None;
+    }
+    let min_y = first(y[0].min(y[1]).min(y[2])).max(0);
+    let max_y = last(y[0].max(y[1]).max(y[2])).min(height as i64 - 1);
+    if min_y > max_y {
+        return None;
+    }
+    let (mut x, mut y) = (x.map(i64::from), y.map(i64::from));
+    if !orient(&mut x, &mut y) {
+        return None;
+    }
+    covered(x, y, [min_x, min_y, max_x, max_y])
+}
+
+/// The end of [`bound_snapped`]: oriented corners and their nonempty box
+/// of pixels, None when a small box holds no covered center.
+#[inline(always)]
+fn covered(x: [i64; 3], y: [i64; 3], [min_x, min_y, max_x, max_y]: [i64; 4]) -> Option<Snapped> {
     // A small box: test its few centers exactly.
     if (max_x - min_x + 1) * (max_y - min_y + 1) <= 16 {
         let e = edges(&x, &y);
@@ -280,5 +327,31 @@ mod tests {
         assert_eq!(last_pixel(128 + 256), 1);
         assert_eq!(last_pixel(128 + 255), 0);
         assert_eq!(first_pixel(-1000), -4);
+    }
+
+    #[test]
+    fn bound_screen_is_bound_snapped() {
+        let mut r = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move |range: i64| {
+            r ^= r << 13;
+            r ^= r >> 7;
+            r ^= r << 17;
+            (r % (2 * range as u64 + 1)) as i64 - range
+        };
+        let (w, h) = (40, 30);
+        for n in 0..200_000 {
+            // Tiny, small and big triangles about the picture, and values
+            // at the ends of i32.
+            let spread = [300, 1500, 20_000][n % 3];
+            let (cx, cy) = (next(w * 256), next(h * 256));
+            let mut x = [0; 3].map(|_| (cx + next(spread)) as i32);
+            let y = [0; 3].map(|_| (cy + next(spread)) as i32);
+            if n % 1000 == 7 {
+                x[n / 1000 % 3] = [i32::MIN, i32::MAX][n / 3000 % 2];
+            }
+            let want = bound_snapped(x.map(i64::from), y.map(i64::from), w as u32, h as u32);
+            let got = bound_screen(x, y, w as u32, h as u32);
+            assert_eq!(format!("{got:?}"), format!("{want:?}"), "{x:?} {y:?}");
+        }
     }
 }
