@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use crate::binning::{Bins, Grid};
 use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex, MAX_POLY};
 use crate::raster::line::RasterLine;
-use crate::raster::setup::{bound_screen, setup_snapped, snap_i32};
+use crate::raster::setup::{bound_screen, setup_snapped, snap_i32, Snapped};
 use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, WinVertex};
 use crate::varyings::Layout;
 
@@ -72,6 +72,18 @@ pub struct Chunk {
     pub lines: Vec<RasterLine>,
     pub tri_bins: Bins,
     pub line_bins: Bins,
+    /// The triangles the first pass of assembly kept ([`Kept`]).
+    kept: Vec<Kept>,
+}
+
+/// A triangle the screen vertices did not reject: its index in the chunk,
+/// the union of its corners' outcodes, and (drawn filled, needing no
+/// clipping) its snapped corners and box.
+#[derive(Clone, Copy)]
+struct Kept {
+    triangle: u32,
+    any: u8,
+    snapped: Option<Snapped>,
 }
 
 impl Chunk {
@@ -237,10 +249,15 @@ fn assemble_chunk<P: Primitives>(
     let first = range.start;
     let wire = draw.wire();
     let facing = draw.facing();
-    for (ti, tri) in draw.triangles()[range].iter().enumerate() {
-        // The rejections from the screen vertices first (any order gives
-        // the same triangles): most triangles of a dense mesh cover no
-        // pixel center, found out before the facing and any varying.
+    let triangles = &draw.triangles()[range];
+    // Two passes. The first rejects from the screen vertices alone (any
+    // order of the rejections gives the same triangles): most triangles
+    // of a dense mesh cover no pixel center, found out before the facing
+    // and any varying, in a loop small enough to keep its state in
+    // registers. The second finishes the others, in order.
+    let mut kept = std::mem::take(&mut out.kept);
+    kept.clear();
+    for (ti, tri) in triangles.iter().enumerate() {
         let sv = tri.map(|i| draw.screen(i));
         let codes = sv.map(|s| s.code);
         if codes[0] & codes[1] & codes[2] != 0 {
@@ -254,6 +271,20 @@ fn assemble_chunk<P: Primitives>(
                 continue;
             }
         }
+        kept.push(Kept {
+            triangle: ti as u32,
+            any,
+            snapped,
+        });
+    }
+    for &Kept {
+        triangle: ti,
+        any,
+        snapped,
+    } in &kept
+    {
+        let ti = ti as usize;
+        let tri = &triangles[ti];
         let p = tri.map(|i| draw.position(i));
         let back = match facing {
             Facing::Ignored => false,
@@ -283,9 +314,14 @@ fn assemble_chunk<P: Primitives>(
             continue;
         }
         if let Some(snapped) = snapped {
-            let win = cv.map(|c| to_window(&c, width, height));
+            // The window positions alone: the varyings are read from `cv`.
+            let win = cv.each_ref().map(|c| {
+                let (x, y, z, inv_w) = window_position(c.pos, width, height);
+                [x, y, z, inv_w]
+            });
             out.tris.extend(setup_snapped(
-                [&win[0], &win[1], &win[2]],
+                win,
+                [&cv[0].var, &cv[1].var, &cv[2].var],
                 snapped,
                 &layout,
                 info,
@@ -316,4 +352,5 @@ fn assemble_chunk<P: Primitives>(
             ));
         }
     }
+    out.kept = kept;
 }

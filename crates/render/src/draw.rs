@@ -235,7 +235,10 @@ impl Primitives for Draw<'_> {
             flat: flat.to_array(),
         };
         let layout = &self.fragment.layout;
-        let mut cv = v.map(|e| {
+        // Written out, not with `map`: the SIMD variants of assembly
+        // inline it (the closure of a `map` stayed a call).
+        #[inline(always)]
+        fn corner(e: &EyeVertex, layout: &Layout, side_back: bool) -> ClipVertex {
             let mut var = [0.0; MAX_VARYINGS];
             if let Some(at) = layout.color {
                 let c = if side_back { e.back } else { e.front };
@@ -251,7 +254,12 @@ impl Primitives for Draw<'_> {
                 pos: e.pos_clip,
                 var,
             }
-        });
+        }
+        let mut cv = [
+            corner(v[0], layout, side_back),
+            corner(v[1], layout, side_back),
+            corner(v[2], layout, side_back),
+        ];
         if let Some(t) = &self.texturing {
             t.corners(&mut cv, v, tri, &self.shape.mesh, back);
         }

@@ -220,17 +220,41 @@ pub fn bound_screen(x: [i32; 3], y: [i32; 3], width: u32, height: u32) -> Option
 /// of pixels, None when a small box holds no covered center.
 #[inline(always)]
 fn covered(x: [i64; 3], y: [i64; 3], [min_x, min_y, max_x, max_y]: [i64; 4]) -> Option<Snapped> {
-    // A small box: test its few centers exactly.
+    // A small box: test its few centers exactly. Each edge function as
+    // [`edge`] has it, E(P) = dx·(Py − y0) − dy·(Px − x0) + bias: the
+    // same integer as a·Px + b·Py + c, with half the products.
     if (max_x - min_x + 1) * (max_y - min_y + 1) <= 16 {
-        let e = edges(&x, &y);
-        let covered = (min_y..=max_y).any(|py| {
-            (min_x..=max_x).any(|px| {
-                let (cx, cy) = (pixel_center(px), pixel_center(py));
-                e.iter().all(|g| g.at(cx, cy) >= 0)
-            })
-        });
-        if !covered {
-            return None;
+        #[inline(always)]
+        fn edge(x0: i64, y0: i64, x1: i64, y1: i64) -> (i64, i64, i64, i64, i64) {
+            let (dx, dy) = (x1 - x0, y1 - y0);
+            let top_left = dy < 0 || (dy == 0 && dx > 0);
+            (dx, dy, x0, y0, if top_left { 0 } else { -1 })
+        }
+        #[inline(always)]
+        fn at((dx, dy, x0, y0, bias): (i64, i64, i64, i64, i64), cx: i64, cy: i64) -> bool {
+            dx * (cy - y0) - dy * (cx - x0) + bias >= 0
+        }
+        let e = [
+            edge(x[0], y[0], x[1], y[1]),
+            edge(x[1], y[1], x[2], y[2]),
+            edge(x[2], y[2], x[0], y[0]),
+        ];
+        let inside = |cx: i64, cy: i64| at(e[0], cx, cy) & at(e[1], cx, cy) & at(e[2], cx, cy);
+        // Plain loops: an inclusive range's iterator costs more than the test.
+        let mut py = min_y;
+        'rows: loop {
+            let cy = pixel_center(py);
+            let mut px = min_x;
+            while px <= max_x {
+                if inside(pixel_center(px), cy) {
+                    break 'rows;
+                }
+                px += 1;
+            }
+            if py == max_y {
+                return None;
+            }
+            py += 1;
         }
     }
     Some((
@@ -256,7 +280,14 @@ pub fn setup_triangle(
         width,
         height,
     )?;
-    setup_snapped(v, snapped, layout, info, arena)
+    setup_snapped(
+        v.map(|v| [v.x, v.y, v.z, v.inv_w]),
+        v.map(|v| &v.var),
+        snapped,
+        layout,
+        info,
+        arena,
+    )
 }
 
 /// The snapped, oriented corners and pixel box of a triangle
@@ -264,19 +295,22 @@ pub fn setup_triangle(
 pub type Snapped = ([i64; 3], [i64; 3], [i32; 4]);
 
 /// As [`setup_triangle`], the corners already snapped and bounded by
-/// [`snap_and_bound`] (or [`bound_snapped`]) from the same window positions.
+/// [`snap_and_bound`] (or [`bound_snapped`]) from the same window
+/// positions: each corner's window x, y, z and 1/w (a [`WinVertex`]'s
+/// first four fields) and its varyings, read where they are.
 #[inline(always)]
 pub fn setup_snapped(
-    v: [&WinVertex; 3],
+    w: [[f32; 4]; 3],
+    var: [&Varyings; 3],
     (x, y, bbox): Snapped,
     layout: &Layout,
     info: PrimInfo,
     arena: &mut Vec<Plane>,
 ) -> Option<RasterTri> {
     // Plane equations from the (unsnapped-order) vertices, in f64.
-    let (x0, y0) = (v[0].x as f64, v[0].y as f64);
-    let (e1x, e1y) = (v[1].x as f64 - x0, v[1].y as f64 - y0);
-    let (e2x, e2y) = (v[2].x as f64 - x0, v[2].y as f64 - y0);
+    let (x0, y0) = (w[0][0] as f64, w[0][1] as f64);
+    let (e1x, e1y) = (w[1][0] as f64 - x0, w[1][1] as f64 - y0);
+    let (e2x, e2y) = (w[2][0] as f64 - x0, w[2][1] as f64 - y0);
     let det = e1x * e2y - e2x * e1y;
     if det == 0.0 {
         return None;
@@ -290,14 +324,15 @@ pub fn setup_snapped(
         }
     };
     let planes = arena.len() as u32;
+    let inv_w = w.map(|w| w[3] as f64);
     for k in 0..layout.count {
         let values: [f64; 3] = if layout.screen_linear & (1 << k) != 0 {
-            [v[0].var[k] as f64, v[1].var[k] as f64, v[2].var[k] as f64]
+            [var[0][k] as f64, var[1][k] as f64, var[2][k] as f64]
         } else {
             [
-                v[0].var[k] as f64 * v[0].inv_w as f64,
-                v[1].var[k] as f64 * v[1].inv_w as f64,
-                v[2].var[k] as f64 * v[2].inv_w as f64,
+                var[0][k] as f64 * inv_w[0],
+                var[1][k] as f64 * inv_w[1],
+                var[2][k] as f64 * inv_w[2],
             ]
         };
         arena.push(plane(values[0], values[1], values[2]));
@@ -306,10 +341,10 @@ pub fn setup_snapped(
         x,
         y,
         bbox,
-        ref_x: v[0].x,
-        ref_y: v[0].y,
-        z: plane(v[0].z as f64, v[1].z as f64, v[2].z as f64),
-        inv_w: plane(v[0].inv_w as f64, v[1].inv_w as f64, v[2].inv_w as f64),
+        ref_x: w[0][0],
+        ref_y: w[0][1],
+        z: plane(w[0][2] as f64, w[1][2] as f64, w[2][2] as f64),
+        inv_w: plane(inv_w[0], inv_w[1], inv_w[2]),
         planes,
         info,
     })
