@@ -65,7 +65,7 @@ impl Bins {
 
     /// Adds primitive `index` to every tile its pixel box
     /// [x0..=x1]×[y0..=y1] touches.
-    #[inline]
+    #[inline(always)]
     pub fn insert(&mut self, index: u32, bbox: [i32; 4]) {
         let tx0 = bbox[0] as u32 / TILE_SIZE;
         let ty0 = bbox[1] as u32 / TILE_SIZE;

@@ -240,21 +240,28 @@ fn covered(x: [i64; 3], y: [i64; 3], [min_x, min_y, max_x, max_y]: [i64; 4]) -> 
             edge(x[2], y[2], x[0], y[0]),
         ];
         let inside = |cx: i64, cy: i64| at(e[0], cx, cy) & at(e[1], cx, cy) & at(e[2], cx, cy);
-        // Plain loops: an inclusive range's iterator costs more than the test.
-        let mut py = min_y;
-        'rows: loop {
-            let cy = pixel_center(py);
-            let mut px = min_x;
-            while px <= max_x {
-                if inside(pixel_center(px), cy) {
-                    break 'rows;
-                }
-                px += 1;
-            }
-            if py == max_y {
+        // One center, the usual case of a tiny triangle; else plain loops
+        // (an inclusive range's iterator costs more than the test).
+        if min_x == max_x && min_y == max_y {
+            if !inside(pixel_center(min_x), pixel_center(min_y)) {
                 return None;
             }
-            py += 1;
+        } else {
+            let mut py = min_y;
+            'rows: loop {
+                let cy = pixel_center(py);
+                let mut px = min_x;
+                while px <= max_x {
+                    if inside(pixel_center(px), cy) {
+                        break 'rows;
+                    }
+                    px += 1;
+                }
+                if py == max_y {
+                    return None;
+                }
+                py += 1;
+            }
         }
     }
     Some((
