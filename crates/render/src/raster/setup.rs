@@ -74,6 +74,18 @@ pub fn snap(v: f32) -> i64 {
     }
 }
 
+/// As [`snap`], clamped to the range of i32 (one saturating conversion:
+/// the same value as `snap(v).clamp(i32::MIN as i64, i32::MAX as i64)`).
+#[inline]
+pub fn snap_i32(v: f32) -> i32 {
+    let t = v as f64 * SUBPIXEL_ONE as f64;
+    if t >= 0.0 {
+        (t + 0.5) as i32
+    } else {
+        (t - 0.5) as i32
+    }
+}
+
 /// First pixel whose center lies at or after fixed-point coordinate `lo`.
 #[inline(always)]
 fn first_pixel(lo: i64) -> i64 {
@@ -173,17 +185,83 @@ pub fn bound_snapped(mut x: [i64; 3], mut y: [i64; 3], width: u32, height: u32) 
     if min_x > max_x || min_y > max_y {
         return None;
     }
-    // A small box: test its few centers exactly.
+    covered(x, y, [min_x, min_y, max_x, max_y])
+}
+
+/// As [`bound_snapped`] on corners that fit in 32 bits (screen vertices):
+/// the same result, cheaper. The box comes first — it needs no
+/// orientation, and most of a dense mesh's tiny triangles hold no pixel
+/// center between their extremes — and its pixels by one shift each:
+/// for these values [`first_pixel`] ⌈(lo − HALF)/256⌉ is exactly
+/// `(lo + HALF − 1) >> 8` and [`last_pixel`] ⌊(hi − HALF)/256⌋ is
+/// `(hi − HALF) >> 8`, in i64 without overflow.
+#[inline(always)]
+pub fn bound_screen(x: [i32; 3], y: [i32; 3], width: u32, height: u32) -> Option<Snapped> {
+    let first = |lo: i32| (lo as i64 + (HALF - 1)) >> SUBPIXEL_BITS;
+    let last = |hi: i32| (hi as i64 - HALF) >> SUBPIXEL_BITS;
+    let min_x = first(x[0].min(x[1]).min(x[2])).max(0);
+    let max_x = last(x[0].max(x[1]).max(x[2])).min(width as i64 - 1);
+    if min_x > max_x {
+        return None;
+    }
+    let min_y = first(y[0].min(y[1]).min(y[2])).max(0);
+    let max_y = last(y[0].max(y[1]).max(y[2])).min(height as i64 - 1);
+    if min_y > max_y {
+        return None;
+    }
+    let (mut x, mut y) = (x.map(i64::from), y.map(i64::from));
+    if !orient(&mut x, &mut y) {
+        return None;
+    }
+    covered(x, y, [min_x, min_y, max_x, max_y])
+}
+
+/// The end of [`bound_snapped`]: oriented corners and their nonempty box
+/// of pixels, None when a small box holds no covered center.
+#[inline(always)]
+fn covered(x: [i64; 3], y: [i64; 3], [min_x, min_y, max_x, max_y]: [i64; 4]) -> Option<Snapped> {
+    // A small box: test its few centers exactly. Each edge function as
+    // [`edge`] has it, E(P) = dx·(Py − y0) − dy·(Px − x0) + bias: the
+    // same integer as a·Px + b·Py + c, with half the products.
     if (max_x - min_x + 1) * (max_y - min_y + 1) <= 16 {
-        let e = edges(&x, &y);
-        let covered = (min_y..=max_y).any(|py| {
-            (min_x..=max_x).any(|px| {
-                let (cx, cy) = (pixel_center(px), pixel_center(py));
-                e.iter().all(|g| g.at(cx, cy) >= 0)
-            })
-        });
-        if !covered {
-            return None;
+        #[inline(always)]
+        fn edge(x0: i64, y0: i64, x1: i64, y1: i64) -> (i64, i64, i64, i64, i64) {
+            let (dx, dy) = (x1 - x0, y1 - y0);
+            let top_left = dy < 0 || (dy == 0 && dx > 0);
+            (dx, dy, x0, y0, if top_left { 0 } else { -1 })
+        }
+        #[inline(always)]
+        fn at((dx, dy, x0, y0, bias): (i64, i64, i64, i64, i64), cx: i64, cy: i64) -> bool {
+            dx * (cy - y0) - dy * (cx - x0) + bias >= 0
+        }
+        let e = [
+            edge(x[0], y[0], x[1], y[1]),
+            edge(x[1], y[1], x[2], y[2]),
+            edge(x[2], y[2], x[0], y[0]),
+        ];
+        let inside = |cx: i64, cy: i64| at(e[0], cx, cy) & at(e[1], cx, cy) & at(e[2], cx, cy);
+        // One center, the usual case of a tiny triangle; else plain loops
+        // (an inclusive range's iterator costs more than the test).
+        if min_x == max_x && min_y == max_y {
+            if !inside(pixel_center(min_x), pixel_center(min_y)) {
+                return None;
+            }
+        } else {
+            let mut py = min_y;
+            'rows: loop {
+                let cy = pixel_center(py);
+                let mut px = min_x;
+                while px <= max_x {
+                    if inside(pixel_center(px), cy) {
+                        break 'rows;
+                    }
+                    px += 1;
+                }
+                if py == max_y {
+                    return None;
+                }
+                py += 1;
+            }
         }
     }
     Some((
@@ -209,7 +287,14 @@ pub fn setup_triangle(
         width,
         height,
     )?;
-    setup_snapped(v, snapped, layout, info, arena)
+    setup_snapped(
+        v.map(|v| [v.x, v.y, v.z, v.inv_w]),
+        v.map(|v| &v.var),
+        snapped,
+        layout,
+        info,
+        arena,
+    )
 }
 
 /// The snapped, oriented corners and pixel box of a triangle
@@ -217,19 +302,22 @@ pub fn setup_triangle(
 pub type Snapped = ([i64; 3], [i64; 3], [i32; 4]);
 
 /// As [`setup_triangle`], the corners already snapped and bounded by
-/// [`snap_and_bound`] (or [`bound_snapped`]) from the same window positions.
+/// [`snap_and_bound`] (or [`bound_snapped`]) from the same window
+/// positions: each corner's window x, y, z and 1/w (a [`WinVertex`]'s
+/// first four fields) and its varyings, read where they are.
 #[inline(always)]
 pub fn setup_snapped(
-    v: [&WinVertex; 3],
+    w: [[f32; 4]; 3],
+    var: [&Varyings; 3],
     (x, y, bbox): Snapped,
     layout: &Layout,
     info: PrimInfo,
     arena: &mut Vec<Plane>,
 ) -> Option<RasterTri> {
     // Plane equations from the (unsnapped-order) vertices, in f64.
-    let (x0, y0) = (v[0].x as f64, v[0].y as f64);
-    let (e1x, e1y) = (v[1].x as f64 - x0, v[1].y as f64 - y0);
-    let (e2x, e2y) = (v[2].x as f64 - x0, v[2].y as f64 - y0);
+    let (x0, y0) = (w[0][0] as f64, w[0][1] as f64);
+    let (e1x, e1y) = (w[1][0] as f64 - x0, w[1][1] as f64 - y0);
+    let (e2x, e2y) = (w[2][0] as f64 - x0, w[2][1] as f64 - y0);
     let det = e1x * e2y - e2x * e1y;
     if det == 0.0 {
         return None;
@@ -243,14 +331,15 @@ pub fn setup_snapped(
         }
     };
     let planes = arena.len() as u32;
+    let inv_w = w.map(|w| w[3] as f64);
     for k in 0..layout.count {
         let values: [f64; 3] = if layout.screen_linear & (1 << k) != 0 {
-            [v[0].var[k] as f64, v[1].var[k] as f64, v[2].var[k] as f64]
+            [var[0][k] as f64, var[1][k] as f64, var[2][k] as f64]
         } else {
             [
-                v[0].var[k] as f64 * v[0].inv_w as f64,
-                v[1].var[k] as f64 * v[1].inv_w as f64,
-                v[2].var[k] as f64 * v[2].inv_w as f64,
+                var[0][k] as f64 * inv_w[0],
+                var[1][k] as f64 * inv_w[1],
+                var[2][k] as f64 * inv_w[2],
             ]
         };
         arena.push(plane(values[0], values[1], values[2]));
@@ -259,10 +348,10 @@ pub fn setup_snapped(
         x,
         y,
         bbox,
-        ref_x: v[0].x,
-        ref_y: v[0].y,
-        z: plane(v[0].z as f64, v[1].z as f64, v[2].z as f64),
-        inv_w: plane(v[0].inv_w as f64, v[1].inv_w as f64, v[2].inv_w as f64),
+        ref_x: w[0][0],
+        ref_y: w[0][1],
+        z: plane(w[0][2] as f64, w[1][2] as f64, w[2][2] as f64),
+        inv_w: plane(inv_w[0], inv_w[1], inv_w[2]),
         planes,
         info,
     })
@@ -280,5 +369,31 @@ mod tests {
         assert_eq!(last_pixel(128 + 256), 1);
         assert_eq!(last_pixel(128 + 255), 0);
         assert_eq!(first_pixel(-1000), -4);
+    }
+
+    #[test]
+    fn bound_screen_is_bound_snapped() {
+        let mut r = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move |range: i64| {
+            r ^= r << 13;
+            r ^= r >> 7;
+            r ^= r << 17;
+            (r % (2 * range as u64 + 1)) as i64 - range
+        };
+        let (w, h) = (40, 30);
+        for n in 0..200_000 {
+            // Tiny, small and big triangles about the picture, and values
+            // at the ends of i32.
+            let spread = [300, 1500, 20_000][n % 3];
+            let (cx, cy) = (next(w * 256), next(h * 256));
+            let mut x = [0; 3].map(|_| (cx + next(spread)) as i32);
+            let y = [0; 3].map(|_| (cy + next(spread)) as i32);
+            if n % 1000 == 7 {
+                x[n / 1000 % 3] = [i32::MIN, i32::MAX][n / 3000 % 2];
+            }
+            let want = bound_snapped(x.map(i64::from), y.map(i64::from), w as u32, h as u32);
+            let got = bound_screen(x, y, w as u32, h as u32);
+            assert_eq!(format!("{got:?}"), format!("{want:?}"), "{x:?} {y:?}");
+        }
     }
 }
