@@ -192,8 +192,8 @@ pub fn bound_snapped(mut x: [i64; 3], mut y: [i64; 3], width: u32, height: u32) 
 /// the same result, cheaper. The box comes first — it needs no
 /// orientation, and most of a dense mesh's tiny triangles hold no pixel
 /// center between their extremes — and its pixels by one shift each:
-/// for these values [`first_pixel`] ⌈(lo − HALF)/256⌉ is exactly
-/// `(lo + HALF − 1) >> 8` and [`last_pixel`] ⌊(hi − HALF)/256⌋ is
+/// for these values `first_pixel` ⌈(lo − HALF)/256⌉ is exactly
+/// `(lo + HALF − 1) >> 8` and `last_pixel` ⌊(hi − HALF)/256⌋ is
 /// `(hi − HALF) >> 8`, in i64 without overflow.
 #[inline(always)]
 pub fn bound_screen(x: [i32; 3], y: [i32; 3], width: u32, height: u32) -> Option<Snapped> {
