@@ -1,9 +1,10 @@
 //! Stage 3, assembly: triangles in submission order, in chunks of
 //! [`MIN_CHUNK`] to [`CHUNK`] triangles, sized from the frame's triangle
 //! count (so the work split never depends on the thread count), each
-//! chunk on its own thread → facing from det[x y w] of the clip-space
-//! corners (CCW = front), culling, the cheap "covers no pixel center"
-//! rejection, the face side's varyings, Sutherland–Hodgman clipping
+//! chunk on its own thread → first, from the screen vertices alone, the
+//! rejections (outside one clip plane, or a box that holds no pixel
+//! center), then facing from det[x y w] of the clip-space corners (CCW =
+//! front), culling, the face side's varyings, Sutherland–Hodgman clipping
 //! (`clip`), division by w, the viewport (image space, y down), triangle
 //! setup (`raster::setup`) or wire edges — and each chunk bins its own
 //! primitives (`binning`), so no serial merge follows.

@@ -63,27 +63,29 @@ pub struct PrimInfo {
     pub flat: [f32; 3],
 }
 
-/// To the sub-pixel grid, rounding half away from zero (without a libm call).
-#[inline]
-pub fn snap(v: f32) -> i64 {
+/// v on the sub-pixel grid, rounded half away from zero (without a libm
+/// call), before its conversion to an integer.
+#[inline(always)]
+fn snapped(v: f32) -> f64 {
     let t = v as f64 * SUBPIXEL_ONE as f64;
     if t >= 0.0 {
-        (t + 0.5) as i64
+        t + 0.5
     } else {
-        (t - 0.5) as i64
+        t - 0.5
     }
+}
+
+/// To the sub-pixel grid, rounding half away from zero.
+#[inline]
+pub fn snap(v: f32) -> i64 {
+    snapped(v) as i64
 }
 
 /// As [`snap`], clamped to the range of i32 (one saturating conversion:
 /// the same value as `snap(v).clamp(i32::MIN as i64, i32::MAX as i64)`).
 #[inline]
 pub fn snap_i32(v: f32) -> i32 {
-    let t = v as f64 * SUBPIXEL_ONE as f64;
-    if t >= 0.0 {
-        (t + 0.5) as i32
-    } else {
-        (t - 0.5) as i32
-    }
+    snapped(v) as i32
 }
 
 /// First pixel whose center lies at or after fixed-point coordinate `lo`.
