@@ -244,6 +244,70 @@ pub fn depth_test8_scalar<const MASKED: bool>(
     pass
 }
 
+/// Three edge functions over up to [`TILE_ROWS`] rows of eight pixel
+/// centers: bit k of `out[r]` is set when the three values
+/// `first[j] + step[j]·k + down[j]·r` (j = 0, 1, 2) are all ≥ 0, for
+/// r < `out.len()`. The caller has checked that the values of the lanes it
+/// reads fit in i32; the others wrap and are to be masked off. In SSE4.1
+/// (the build's baseline), so every variant computes the same bits;
+/// [`narrow_covers_scalar`] is the definition.
+#[inline(always)]
+pub fn narrow_covers(first: [i32; 3], step: [i32; 3], down: [i32; 3], out: &mut [u8]) {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE4.1 is enabled for the whole build (the cfg above); no
+        // memory is touched but `out`'s, through its safe indexing.
+        unsafe {
+            let k = _mm_setr_epi32(0, 1, 2, 3);
+            let mut v: [__m128i; 6] = std::array::from_fn(|h| {
+                let j = h / 2;
+                let lo = _mm_add_epi32(
+                    _mm_set1_epi32(first[j]),
+                    _mm_mullo_epi32(_mm_set1_epi32(step[j]), k),
+                );
+                if h % 2 == 0 {
+                    lo
+                } else {
+                    _mm_add_epi32(lo, _mm_set1_epi32(step[j].wrapping_mul(4)))
+                }
+            });
+            let d = down.map(|d| _mm_set1_epi32(d));
+            for o in out.iter_mut() {
+                let lo = _mm_or_si128(_mm_or_si128(v[0], v[2]), v[4]);
+                let hi = _mm_or_si128(_mm_or_si128(v[1], v[3]), v[5]);
+                // The sign bits: the lanes where some edge is negative.
+                let neg = _mm_movemask_ps(_mm_castsi128_ps(lo))
+                    | _mm_movemask_ps(_mm_castsi128_ps(hi)) << 4;
+                *o = !neg as u8;
+                for (h, x) in v.iter_mut().enumerate() {
+                    *x = _mm_add_epi32(*x, d[h / 2]);
+                }
+            }
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+    narrow_covers_scalar(first, step, down, out)
+}
+
+/// Rows of a tile: the most [`narrow_covers`] is asked for.
+pub const TILE_ROWS: usize = crate::raster::tile::TILE_SIZE as usize;
+
+/// [`narrow_covers`] lane by lane, in i64: the definition.
+pub fn narrow_covers_scalar(first: [i32; 3], step: [i32; 3], down: [i32; 3], out: &mut [u8]) {
+    for (r, o) in out.iter_mut().enumerate() {
+        let mut bits = 0u8;
+        for k in 0..8 {
+            let inside = (0..3).all(|j| {
+                let v = first[j] as i64 + step[j] as i64 * k + down[j] as i64 * r as i64;
+                v as i32 >= 0
+            });
+            bits |= (inside as u8) << k;
+        }
+        *o = bits;
+    }
+}
+
 /// Writes the low three bytes of each pixel of `src` (red, green, blue:
 /// [`crate::framebuffer::Rgbx`]) to `out`, three bytes a pixel, one by one:
 /// the reference the shuffles of `unpack_rgb` are tested against, and
@@ -651,6 +715,65 @@ mod tests {
             let d: [f32; 8] = std::array::from_fn(|_| value(next()));
             let z: [f32; 8] = std::array::from_fn(|_| value(next()));
             check(d, z, next() as u32 & 0xff);
+        }
+    }
+
+    /// [`narrow_covers`] compiled under AVX2 / AVX-512 (inlined there, as
+    /// in the kernels).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn covers_avx2(f: [i32; 3], s: [i32; 3], d: [i32; 3], out: &mut [u8]) {
+        narrow_covers(f, s, d, out)
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    fn covers_avx512(f: [i32; 3], s: [i32; 3], d: [i32; 3], out: &mut [u8]) {
+        narrow_covers(f, s, d, out)
+    }
+
+    #[test]
+    fn narrow_covers_equal_the_scalar_definition_bit_for_bit() {
+        let mut x = 0x853c_49e6_748f_ea9bu64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        type Covers = fn([i32; 3], [i32; 3], [i32; 3], &mut [u8]);
+        let mut runs: Vec<(&str, Covers)> = vec![("sse4.1", narrow_covers)];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if supported(Isa::Avx2) {
+                runs.push(("avx2", |f, s, d, o| unsafe { covers_avx2(f, s, d, o) }));
+            }
+            if supported(Isa::Avx512) {
+                runs.push(("avx512", |f, s, d, o| unsafe { covers_avx512(f, s, d, o) }));
+            }
+        }
+        for n in 0..20_000 {
+            // Values about zero (edges crossing the row), and at the ends
+            // of i32 (lanes that wrap).
+            let big = n % 10 == 0;
+            let mut value = |m: i64| -> i32 {
+                let r = next();
+                if big {
+                    r as i32
+                } else {
+                    ((r % (2 * m as u64 + 1)) as i64 - m) as i32
+                }
+            };
+            let first = [0; 3].map(|_| value(4096));
+            let step = [0; 3].map(|_| value(1024));
+            let down = [0; 3].map(|_| value(1024));
+            let rows = n % (TILE_ROWS + 1);
+            let mut want = vec![0xa5; rows];
+            narrow_covers_scalar(first, step, down, &mut want);
+            for (name, f) in &runs {
+                let mut got = vec![0x5a; rows];
+                f(first, step, down, &mut got);
+                assert_eq!(got, want, "{name}: {first:?} {step:?} {down:?}");
+            }
         }
     }
 

@@ -232,7 +232,14 @@ fn visit<const MASKED: bool, F: FnMut(&Group)>(
     let zy = z.dy * fy;
     // Plane::at, lane by lane: a + dx·fx + dy·fy in that order.
     let zs: [f32; LANES] = std::array::from_fn(|k| z.a + z.dx * fx[k] + zy);
-    let pass = depth_test::<MASKED>(&mut tile.depth[i..i + n], &zs, cover);
+    // A masked group tests a whole group of the depth buffer where it
+    // has one (its lanes past `cover` keep their bits: see `depth_test8`).
+    let m = if MASKED && i + LANES <= tile.depth.len() {
+        LANES
+    } else {
+        n
+    };
+    let pass = depth_test::<MASKED>(&mut tile.depth[i..i + m], &zs, cover);
     if pass == 0 {
         return;
     }
@@ -305,7 +312,9 @@ where
 /// [`walk_groups`] for a triangle whose pixels in the tile, columns
 /// x0..=x1, fit in one group: each row is one group whose lanes test the
 /// three edge functions at their centers directly (E ≥ 0, the same test
-/// the spans solve), with no per-edge division to set up.
+/// the spans solve), with no per-edge division to set up — every row's
+/// mask at once, in 32-bit lanes where the values allow
+/// ([`crate::simd::narrow_covers`]), else in 64 bits.
 #[inline(always)]
 fn walk_narrow<F: FnMut(&Group)>(
     tile: &mut TileBuffer,
@@ -319,30 +328,49 @@ fn walk_narrow<F: FnMut(&Group)>(
         x0 as i64 * SUBPIXEL_ONE + half,
         y0 as i64 * SUBPIXEL_ONE + half,
     );
-    // Each edge at the row's lanes: its value at the first lane's center
-    // plus k steps of a pixel.
-    let mut at: [[i64; LANES]; 3] = std::array::from_fn(|j| {
-        let g = &e[j];
-        let first = g.at(cx0, cy0);
-        std::array::from_fn(|k| first + g.a * SUBPIXEL_ONE * k as i64)
-    });
-    let down: [i64; 3] = std::array::from_fn(|j| e[j].b * SUBPIXEL_ONE);
     let n = (x1 - x0 + 1) as usize;
-    let lanes = (1u32 << n) - 1;
-    let fx: [f32; LANES] = std::array::from_fn(|k| (x0 + k as i32) as f32 + 0.5 - tri.ref_x);
-    for py in y0..=y1 {
-        let mut cover = 0u32;
-        for k in 0..LANES {
-            // All three are ≥ 0 exactly when their OR has no sign bit.
-            let inside = (at[0][k] | at[1][k] | at[2][k]) >= 0;
-            cover |= (inside as u32) << k;
-        }
-        for (a, d) in at.iter_mut().zip(down) {
-            for v in a.iter_mut() {
-                *v += d;
+    let rows = (y1 - y0 + 1) as usize;
+    // Each row's lanes covered: edge j at lane k of row r is
+    // first + step·k + down·r. In 32 bits when the corners' box, W × H
+    // sub-pixels, has W·H < 2³⁰: every center read (lanes past the box
+    // are masked off) lies in that box, where |E| = |dx·(y − y0) −
+    // dy·(x − x0) + bias| ≤ W·H + H·W + 1 < 2³¹.
+    let first = e.map(|g| g.at(cx0, cy0));
+    let step = e.map(|g| g.a * SUBPIXEL_ONE);
+    let down = e.map(|g| g.b * SUBPIXEL_ONE);
+    let mut covers = [0u8; crate::simd::TILE_ROWS];
+    let covers = &mut covers[..rows];
+    let extent = |v: &[i64; 3]| v[0].max(v[1]).max(v[2]) - v[0].min(v[1]).min(v[2]);
+    let narrow = extent(&tri.x)
+        .checked_mul(extent(&tri.y))
+        .is_some_and(|a| a < 1 << 30);
+    if narrow {
+        crate::simd::narrow_covers(
+            first.map(|v| v as i32),
+            step.map(|v| v as i32),
+            down.map(|v| v as i32),
+            covers,
+        );
+    } else {
+        let mut at: [[i64; LANES]; 3] =
+            std::array::from_fn(|j| std::array::from_fn(|k| first[j] + step[j] * k as i64));
+        for c in covers.iter_mut() {
+            for k in 0..LANES {
+                // All three are ≥ 0 exactly when their OR has no sign bit.
+                let inside = (at[0][k] | at[1][k] | at[2][k]) >= 0;
+                *c |= (inside as u8) << k;
+            }
+            for (a, d) in at.iter_mut().zip(down) {
+                for v in a.iter_mut() {
+                    *v += d;
+                }
             }
         }
-        let cover = cover & lanes;
+    }
+    let lanes = (1u32 << n) - 1;
+    let fx: [f32; LANES] = std::array::from_fn(|k| (x0 + k as i32) as f32 + 0.5 - tri.ref_x);
+    for (py, &c) in (y0..=y1).zip(covers.iter()) {
+        let cover = c as u32 & lanes;
         if cover == 0 {
             continue;
         }
@@ -1018,16 +1046,19 @@ mod tests {
             ((seed >> 33) as i64) % m
         };
         let (tx, ty) = (64u32, 128u32);
-        let mut small = 0;
+        let (mut small, mut slivers) = (0, 0);
         for t in 0..4000 {
             // Mostly narrow triangles (up to 12 pixels wide), some wide,
-            // some within 4×4 pixels.
-            let (w, h) = match t % 4 {
-                0 => (80 * 256, 40 * 256),
-                1 => (4 * 256, 4 * 256),
+            // some within 4×4 pixels, and slivers 12000 pixels tall (too
+            // big for the 32-bit edges of the narrow walk).
+            let (w, h) = match t % 8 {
+                0 | 4 => (80 * 256, 40 * 256),
+                1 | 5 => (4 * 256, 4 * 256),
+                7 => (10 * 256, 12_000 * 256),
                 _ => (12 * 256, 40 * 256),
             };
-            let (ox, oy) = (60 * 256 + rnd(20 * 256), 124 * 256 + rnd(20 * 256));
+            let oy = if t % 8 == 7 { -6000 * 256 } else { 124 * 256 };
+            let (ox, oy) = (60 * 256 + rnd(20 * 256), oy + rnd(20 * 256));
             let mut x = [ox + rnd(w), ox + rnd(w), ox + rnd(w)];
             let mut y = [oy + rnd(h), oy + rnd(h), oy + rnd(h)];
             let Some(e) = oriented_edges(&mut x, &mut y) else {
@@ -1040,6 +1071,9 @@ mod tests {
             };
             if t % 4 == 1 && bbox[0] <= bbox[2] {
                 small += 1;
+            }
+            if t % 8 == 7 && bbox[0] <= bbox[2] && bbox[1] <= 192 && bbox[3] >= 128 {
+                slivers += 1;
             }
             let tri = RasterTri {
                 x,
@@ -1073,5 +1107,6 @@ mod tests {
             assert_eq!(got, want, "{x:?} {y:?}");
         }
         assert!(small > 300, "{small} small boxes");
+        assert!(slivers > 100, "{slivers} slivers through the tile");
     }
 }
