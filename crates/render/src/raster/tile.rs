@@ -591,10 +591,29 @@ impl Frags {
         out: &mut [[f32; QUEUE]; MAX_VARYINGS],
     ) {
         self.w(tri, w);
+        self.planes_except(tri, planes, layout, 0, w, out);
+    }
+
+    /// As [`Frags::varyings`] with the perspective factors `w` already
+    /// computed ([`Frags::w`]), but not the varyings of mask `skip` (bit
+    /// j: varying j), whose rows are left as they were.
+    #[inline(always)]
+    pub fn planes_except(
+        &self,
+        tri: &RasterTri,
+        planes: &[Plane],
+        layout: &Layout,
+        skip: u32,
+        w: &[f32; QUEUE],
+        out: &mut [[f32; QUEUE]; MAX_VARYINGS],
+    ) {
         let base = tri.planes as usize;
         for j in 0..layout.count {
+            if skip & (1 << j) != 0 {
+                continue;
+            }
             let linear = layout.screen_linear & (1 << j) != 0;
-            self.plane(&planes[base + j], (!linear).then_some(&*w), &mut out[j]);
+            self.plane(&planes[base + j], (!linear).then_some(w), &mut out[j]);
         }
     }
 

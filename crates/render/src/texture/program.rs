@@ -33,7 +33,8 @@ use tiler_scene::{MaterialPair, Mesh, ShadeModel, Shape, TextureFilter, TextureM
 use super::bump::{gradient, perturb, tangents, PLANE_TANGENTS};
 use super::envmap::{blend_weight, sphere_map};
 use super::sample::{
-    lambda, linear_queue, Clamp, Linear, Mipmap, Nearest, Repeat, SampleScratch, Sampler, Wrap, Q,
+    lambda, linear_queue, log2, Clamp, Linear, Mipmap, Nearest, Repeat, SampleScratch, Sampler,
+    Wrap, Q,
 };
 use super::{ShapeTextures, Texture};
 use crate::clip::ClipVertex;
@@ -206,6 +207,76 @@ fn div_or_zero(a: f32, q: f32) -> f32 {
     let ok = q != 0.0;
     let x = a / if ok { q } else { 1.0 };
     f32::from_bits(x.to_bits() & if ok { u32::MAX } else { 0 })
+}
+
+/// (s, t) = (s·q, t·q)/q at every queued fragment straight from the
+/// three planes (`w`: the perspective factors, None when screen-linear):
+/// each value as [`Frags::plane`] gives it, then [`div_or_zero`], as the
+/// rows of [`Frags::varyings`] divided.
+#[inline(always)]
+fn st_from_planes(
+    f: &Frags,
+    (ps, pt, pq): (&Plane, &Plane, &Plane),
+    w: Option<&Q>,
+    (s, t): (&mut Q, &mut Q),
+) {
+    let n = f.lanes;
+    let (fx, fy, s, t) = (&f.fx[..n], &f.fy[..n], &mut s[..n], &mut t[..n]);
+    match w {
+        Some(w) => {
+            let w = &w[..n];
+            for k in 0..n {
+                let (x, y, w) = (fx[k], fy[k], w[k]);
+                let q = pq.at(x, y) * w;
+                s[k] = div_or_zero(ps.at(x, y) * w, q);
+                t[k] = div_or_zero(pt.at(x, y) * w, q);
+            }
+        }
+        None => {
+            for k in 0..n {
+                let (x, y) = (fx[k], fy[k]);
+                let q = pq.at(x, y);
+                s[k] = div_or_zero(ps.at(x, y), q);
+                t[k] = div_or_zero(pt.at(x, y), q);
+            }
+        }
+    }
+}
+
+/// `o·p + q` at every queued fragment (`*o *= p` without `ps`), p and q
+/// the varyings of planes `pc` and `ps` as [`Frags::plane`] gives them
+/// (`w`: the perspective factors, None when screen-linear): the texture
+/// modulated by the vertex colors without rows of them.
+#[inline(always)]
+fn modulate_from_planes(f: &Frags, pc: &Plane, ps: Option<&Plane>, w: Option<&Q>, o: &mut Q) {
+    let n = f.lanes;
+    let (fx, fy, o) = (&f.fx[..n], &f.fy[..n], &mut o[..n]);
+    match (w, ps) {
+        (Some(w), Some(ps)) => {
+            let w = &w[..n];
+            for k in 0..n {
+                let (x, y, w) = (fx[k], fy[k], w[k]);
+                o[k] = o[k] * (pc.at(x, y) * w) + ps.at(x, y) * w;
+            }
+        }
+        (Some(w), None) => {
+            let w = &w[..n];
+            for k in 0..n {
+                o[k] *= pc.at(fx[k], fy[k]) * w[k];
+            }
+        }
+        (None, Some(ps)) => {
+            for k in 0..n {
+                let (x, y) = (fx[k], fy[k]);
+                o[k] = o[k] * pc.at(x, y) + ps.at(x, y);
+            }
+        }
+        (None, None) => {
+            for k in 0..n {
+                o[k] *= pc.at(fx[k], fy[k]);
+            }
+        }
+    }
 }
 
 /// (x, y, z)/w with w = 1, or the point at infinity (w = 0) as it is.
@@ -566,8 +637,44 @@ impl<'a> TexDraw<'a> {
             env_st,
             tmp,
         } = sc;
-        f.varyings(tri, planes, layout, w, var);
-        if let Some(at) = layout.texcoord {
+        f.w(tri, w);
+        // A secondary color zero at every corner (no specular in the
+        // material or the lights) has planes of zeros: ±0 at every
+        // fragment where w is finite, and adding ±0 changes no byte (see
+        // below): then not interpolated, and not added.
+        let base = tri.planes as usize;
+        let zero_specular = layout.specular.is_some_and(|at| {
+            planes[base + at..base + at + 3]
+                .iter()
+                .all(|p| p.a == 0.0 && p.dx == 0.0 && p.dy == 0.0)
+        }) && w[..n].iter().fold(true, |ok, w| ok & w.is_finite());
+        let skip = match layout.specular {
+            Some(at) if zero_specular => 0b111 << at,
+            _ => 0,
+        };
+        // Flat and Gouraud: the texture coordinates are read only for
+        // (s, t), so their planes are evaluated where s and t are
+        // computed, without rows of their own (per pixel, the queue's
+        // fallback to fragment-by-fragment shading reads the rows).
+        let fuse_st = !self.per_pixel && layout.texcoord.is_some();
+        let mut skip = match layout.texcoord {
+            Some(at) if fuse_st => skip | 0b111 << at,
+            _ => skip,
+        };
+        // Likewise the vertex colors under a texture: evaluated where
+        // `modulate` multiplies (and `replace` does not read them).
+        let fuse_colors = !self.per_pixel && self.texture.is_some();
+        if fuse_colors {
+            for at in [layout.color, layout.specular].into_iter().flatten() {
+                skip |= 0b111 << at;
+            }
+        }
+        f.planes_except(tri, planes, layout, skip, w, var);
+        if let (Some(at), true) = (layout.texcoord, fuse_st) {
+            let p = &planes[base + at..base + at + 3];
+            let linear = layout.screen_linear & (1 << at) != 0;
+            st_from_planes(f, (&p[0], &p[1], &p[2]), (!linear).then_some(&*w), (s, t));
+        } else if let Some(at) = layout.texcoord {
             // The rows taken once (no bounds check in the loop), the queue
             // in groups of LANES: vectorized at that width, no remainder.
             let (vs, vt, vq) = (&var[at], &var[at + 1], &var[at + 2]);
@@ -621,6 +728,7 @@ impl<'a> TexDraw<'a> {
                 [&var[c_at], &var[c_at + 1], &var[c_at + 2]],
                 layout
                     .specular
+                    .filter(|_| !zero_specular)
                     .map(|at| [&var[at], &var[at + 1], &var[at + 2]]),
                 [&var[e_at], &var[e_at + 1]],
             )
@@ -644,7 +752,17 @@ impl<'a> TexDraw<'a> {
                     self.lods_queue(tex, tri, planes, f, lambda);
                 }
                 S::sample_queue(tex, n, (s, t), lambda, sample, color);
-                if self.mode == TextureMode::Modulate {
+                if self.mode == TextureMode::Modulate && fuse_colors {
+                    let c_at = layout.color.unwrap_or(0);
+                    let s_at = layout.specular.filter(|_| !zero_specular);
+                    let linear = layout.screen_linear & (1 << c_at) != 0;
+                    let w = (!linear).then_some(&*w);
+                    for (c, o) in color.iter_mut().enumerate() {
+                        let pc = &planes[base + c_at + c];
+                        let ps = s_at.map(|at| &planes[base + at + c]);
+                        modulate_from_planes(f, pc, ps, w, o);
+                    }
+                } else if self.mode == TextureMode::Modulate {
                     for c in 0..3 {
                         let (o, p) = (&mut color[c][..n], &prim[c][..n]);
                         match sec {
@@ -863,14 +981,9 @@ impl<'a> TexDraw<'a> {
             let (uy, vy) = ((s01 - s00) * sw, (t01 - t00) * sh);
             rho[k] = (ux * ux + vx * vx).sqrt().max((uy * uy + vy * vy).sqrt());
         }
-        // The two pixels of a quad's row are neighbours in the queue, with
-        // the same ρ: the same λ, without a second `log2`.
-        for k in 0..f.lanes {
-            out[k] = if k > 0 && rho[k] == rho[k - 1] {
-                out[k - 1]
-            } else {
-                rho[k].log2()
-            };
+        // sample::lambda's log2 (no libm call: a loop that vectorizes).
+        for (o, &r) in out[..f.lanes].iter_mut().zip(&rho[..f.lanes]) {
+            *o = log2(r);
         }
     }
 

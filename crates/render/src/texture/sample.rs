@@ -485,7 +485,112 @@ pub fn trilinear<W: Wrap>(tex: &Texture, st: Vec2, lambda: f32) -> Vec3 {
 pub fn lambda(level0: &Level, dst_dx: Vec2, dst_dy: Vec2) -> f32 {
     let size = Vec2::new(level0.width as f32, level0.height as f32);
     let rho = (dst_dx * size).length().max((dst_dy * size).length());
-    rho.log2()
+    log2(rho)
+}
+
+/// The table of [`log2`]: for each of 16 subintervals of [0x1.66p-1,
+/// 0x1.66p0], 1/c and log2(c) for c near its centre (as f64 bits).
+const LOG2_INVC: [u64; 16] = [
+    0x3ff661ec79f8f3be,
+    0x3ff571ed4aaf883d,
+    0x3ff49539f0f010b0,
+    0x3ff3c995b0b80385,
+    0x3ff30d190c8864a5,
+    0x3ff25e227b0b8ea0,
+    0x3ff1bb4a4a1a343f,
+    0x3ff12358f08ae5ba,
+    0x3ff0953f419900a7,
+    0x3ff0000000000000,
+    0x3fee608cfd9a47ac,
+    0x3feca4b31f026aa0,
+    0x3feb2036576afce6,
+    0x3fe9c2d163a1aa2d,
+    0x3fe886e6037841ed,
+    0x3fe767dcf5534862,
+];
+const LOG2_LOGC: [u64; 16] = [
+    0xbfdefec65b963019,
+    0xbfdb0b6832d4fca4,
+    0xbfd7418b0a1fb77b,
+    0xbfd39de91a6dcf7b,
+    0xbfd01d9bf3f2b631,
+    0xbfc97c1d1b3b7af0,
+    0xbfc2f9e393af3c9f,
+    0xbfb960cbbf788d5c,
+    0xbfaa6f9db6475fce,
+    0x0000000000000000,
+    0x3fb338ca9f24f53d,
+    0x3fc476a9543891ba,
+    0x3fce840b4ac4e4d2,
+    0x3fd40645f0c6651c,
+    0x3fd88e9c2c1b9ff8,
+    0x3fdce0a44eb17bcc,
+];
+/// The polynomial of [`log2`]: log2(1 + r) ≈ A0·r⁴ + A1·r³ + A2·r² + A3·r.
+const LOG2_POLY: [u64; 4] = [
+    0xbfd712b6f70a7e4d,
+    0x3fdecabf496832e0,
+    0xbfe715479ffae3de,
+    0x3ff715475f35c8b8,
+];
+
+/// log2 of a float without libm (kernels may not call it), branch-free
+/// so that a loop of it vectorizes: the algorithm of glibc's `log2f`
+/// (Arm's optimized routines, MIT licence): x = 2^k·z with z in
+/// [0x1.66p-1, 0x1.66p0], log2(x) = k + log2(c) + p(z/c − 1), in f64.
+/// In glibc's variant for CPUs with FMA (the one it picks here),
+/// z·(1/c) − 1 is a fused operation: it is computed exactly the same here
+/// without one, from 1/c split in two parts whose products
+/// with z are exact (29 and 24 significant bits), P1 − 1 exact (Sterbenz)
+/// and one rounding of the sum. Compared with glibc 2.36's `log2f` (its
+/// FMA variant) at every non-negative f32 (2³¹ values): the same bits
+/// at every one (NaN as NaN). Zero gives −∞, +∞ itself, a negative or
+/// NaN argument NaN, a subnormal is first scaled by 2²³.
+#[inline(always)]
+// glibc's order of operations written as it is (`y = A0·r2 + y`).
+#[allow(clippy::assign_op_pattern)]
+pub fn log2(x: f32) -> f32 {
+    let bits = x.to_bits();
+    let subnormal = bits.wrapping_sub(1) < 0x007f_ffff;
+    // A subnormal is scaled to a normal one (then 23 is taken from k).
+    let ix = if subnormal {
+        (x * f32::from_bits(0x4b00_0000))
+            .to_bits()
+            .wrapping_sub(23 << 23)
+    } else {
+        bits
+    };
+    let tmp = ix.wrapping_sub(0x3f33_0000);
+    let i = ((tmp >> 19) % 16) as usize;
+    let iz = ix.wrapping_sub(tmp & 0xff80_0000);
+    let k = (tmp as i32) >> 23;
+    let invc_bits = LOG2_INVC[i];
+    let invc = f64::from_bits(invc_bits);
+    let logc = f64::from_bits(LOG2_LOGC[i]);
+    let z = f32::from_bits(iz) as f64;
+    // z·invc − 1 as one fused rounding: z·hi and z·lo are exact.
+    let hi = f64::from_bits(invc_bits & !((1u64 << 24) - 1));
+    let lo = invc - hi;
+    let r = (z * hi - 1.0) + z * lo;
+    let y0 = logc + k as f64;
+    let a = LOG2_POLY.map(f64::from_bits);
+    let r2 = r * r;
+    let mut y = a[1] * r + a[2];
+    y = a[0] * r2 + y;
+    let p = a[3] * r + y0;
+    y = y * r2 + p;
+    let y = y as f32;
+    // The special arguments: 0 (either sign) −∞, +∞ itself, negative
+    // and NaN NaN.
+    if bits & 0x7fff_ffff == 0 {
+        f32::NEG_INFINITY
+    } else if bits == 0x7f80_0000 {
+        x
+    } else if bits > 0x7f80_0000 {
+        f32::NAN
+    } else {
+        y
+    }
 }
 
 /// A texture filter, with its wrap mode, fixed for a draw.
@@ -664,6 +769,29 @@ mod tests {
             check::<Linear<Clamp>>(&tex, &s, &t, &l, n);
             check::<Mipmap<Repeat>>(&tex, &s, &t, &l, n);
             check::<Mipmap<Clamp>>(&tex, &s, &t, &l, n);
+        }
+    }
+
+    /// [`log2`] gives the bits of libm's `log2f` (as this machine's
+    /// glibc computes it) on a spread of arguments: every 4099th float
+    /// (normal, subnormal, ±0, ∞, NaN, negative).
+    #[test]
+    fn log2_equals_libm_log2f() {
+        let check = |x: f32| {
+            let (got, want) = (log2(x), x.log2());
+            assert!(
+                got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                "{x:e}: {got:e} vs {want:e}"
+            );
+        };
+        for b in (0..=u32::MAX).step_by(4099) {
+            check(f32::from_bits(b));
+        }
+        for x in [0.0, -0.0, 1.0, 2.0, 0.5, f32::INFINITY, f32::NAN, -1.0] {
+            check(x);
+        }
+        for b in 1..4096 {
+            check(f32::from_bits(b));
         }
     }
 
