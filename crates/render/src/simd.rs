@@ -166,70 +166,6 @@ pub fn load_clamped(data: &[[u8; 4]], idx: &mut [u32], out: &mut [u32]) {
     }
 }
 
-/// `out[k] = data[min(idx[k], last)]` as a little-endian `u32`: the
-/// loads of [`load_clamped`] (the same values), `idx` left as it is.
-/// Under the AVX2 and AVX-512 variants, eight at a time by `vpgatherdd`
-/// (the clamp by `vpminud` in the same loop): one instruction for eight
-/// loads where the scalar loop takes three or four a load; a gather reads
-/// the same bytes, so the result does not depend on the variant. `data`
-/// must not be empty; `idx` and `out` have the same length.
-#[inline(always)]
-pub fn gather_clamped(data: &[[u8; 4]], idx: &[u32], out: &mut [u32]) {
-    assert!(!data.is_empty() && idx.len() == out.len());
-    #[cfg(target_arch = "x86_64")]
-    if data.len() <= i32::MAX as usize && matches!(isa(), Isa::Avx2 | Isa::Avx512) {
-        // SAFETY: `isa()` is AVX2 or AVX-512 only where the CPU has it
-        // (`supported`; AVX-512's set includes AVX2's), and the lengths
-        // are as `gather_clamped_avx2` requires (checked above).
-        unsafe { gather_clamped_avx2(data, idx, out) };
-        return;
-    }
-    let last = (data.len() - 1).min(u32::MAX as usize) as u32;
-    for (o, &i) in out.iter_mut().zip(idx) {
-        let i = if i < last { i } else { last };
-        // SAFETY: i ≤ last = data.len() − 1, so the index is in bounds.
-        *o = u32::from_le_bytes(*unsafe { data.get_unchecked(i as usize) });
-    }
-}
-
-/// [`gather_clamped`] in AVX2: whole groups of eight by `vpgatherdd`, the
-/// rest one by one.
-///
-/// # Safety
-///
-/// The CPU must have AVX2; `data` must not be empty and hold at most
-/// `i32::MAX` elements (so a clamped index is a non-negative `i32`), and
-/// `idx.len() == out.len()`.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-unsafe fn gather_clamped_avx2(data: &[[u8; 4]], idx: &[u32], out: &mut [u32]) {
-    use std::arch::x86_64::*;
-    let last = (data.len() - 1) as u32;
-    let n = idx.len().min(out.len());
-    let base = data.as_ptr() as *const i32;
-    let lastv = _mm256_set1_epi32(last as i32);
-    let mut k = 0;
-    while k + 8 <= n {
-        // SAFETY: k + 8 ≤ n, so the eight indices and the eight outputs
-        // are within `idx` and `out` (unaligned loads and stores); each
-        // index is clamped to last < data.len() ≤ i32::MAX, so every
-        // gathered element is within `data` (4 bytes an element, scale 4).
-        unsafe {
-            let i = _mm256_loadu_si256(idx.as_ptr().add(k) as *const __m256i);
-            let i = _mm256_min_epu32(i, lastv);
-            let v = _mm256_i32gather_epi32::<4>(base, i);
-            _mm256_storeu_si256(out.as_mut_ptr().add(k) as *mut __m256i, v);
-        }
-        k += 8;
-    }
-    for (o, &i) in out[k..n].iter_mut().zip(&idx[k..n]) {
-        let i = if i < last { i } else { last };
-        // SAFETY: i ≤ last = data.len() − 1, so the index is in bounds.
-        *o = u32::from_le_bytes(*unsafe { data.get_unchecked(i as usize) });
-    }
-}
-
 /// Asks the CPU to bring the cache lines of `*value` (up to its first
 /// 128 bytes) toward the core, for a read soon after: a hint with no
 /// effect on any result (a no-op off x86-64).
@@ -837,34 +773,6 @@ mod tests {
                 let mut got = vec![0x5a; rows];
                 f(first, step, down, &mut got);
                 assert_eq!(got, want, "{name}: {first:?} {step:?} {down:?}");
-            }
-        }
-    }
-
-    #[test]
-    fn gathers_read_the_clamped_index_under_every_variant() {
-        let data: Vec<[u8; 4]> = (0..37u32)
-            .map(|i| (i * 0x0101_0107).to_le_bytes())
-            .collect();
-        for len in [0, 1, 7, 8, 9, 16, 83] {
-            let idx: Vec<u32> = (0..80)
-                .map(|i| i * 7 % 50)
-                .chain([u32::MAX, 36, 37, 1 << 31])
-                .take(len)
-                .collect();
-            let want: Vec<u32> = idx
-                .iter()
-                .map(|&i| u32::from_le_bytes(data[(i as usize).min(36)]))
-                .collect();
-            let mut out = vec![0; idx.len()];
-            gather_clamped(&data, &idx, &mut out);
-            assert_eq!(out, want);
-            #[cfg(target_arch = "x86_64")]
-            if supported(Isa::Avx2) {
-                let mut out = vec![0; idx.len()];
-                // SAFETY: the CPU has AVX2; data is short and not empty.
-                unsafe { gather_clamped_avx2(&data, &idx, &mut out) };
-                assert_eq!(out, want);
             }
         }
     }

@@ -296,10 +296,10 @@ fn bilinear_queue<'t, W: Wrap>(
     taps::<W>(n, s, t, dims.0, dims.1, tp);
     match level {
         Levels::One(l) => {
-            // One level: each tap's row read by `gather_clamped` (the
-            // same clamp as `texel`, vectorized, and no bounds check).
-            for (idx, out) in tp.idx.iter().zip(texels.iter_mut()) {
-                crate::simd::gather_clamped(&l.rgba, &idx[..n], &mut out[..n]);
+            // One level: each tap's row read by `load_clamped` (the same
+            // clamp as `texel`, vectorized, and no bounds check).
+            for (idx, out) in tp.idx.iter_mut().zip(texels.iter_mut()) {
+                crate::simd::load_clamped(&l.rgba, &mut idx[..n], &mut out[..n]);
             }
         }
         Levels::PerFrag(levels, lv) => {
@@ -341,7 +341,7 @@ pub fn nearest_queue<W: Wrap>(
         let j = W::index_near(to_index((W::coord(t[k]) * h as f32).floor()), h);
         idx[k] = (j as u32).wrapping_mul(w as u32).wrapping_add(i as u32);
     }
-    crate::simd::gather_clamped(&level.rgba, &idx[..n], &mut texels[..n]);
+    crate::simd::load_clamped(&level.rgba, &mut idx[..n], &mut texels[..n]);
     for k in 0..n {
         for c in 0..3 {
             out[c][k] = channel(texels[k], c as u32);
