@@ -12,7 +12,7 @@
 use glam::{Vec3, Vec4};
 use tiler_scene::{Material, SpecularModel};
 
-use crate::lighting::base_color;
+use crate::lighting::{base_color, exp2_poly, exponent_mantissa, log2_series};
 use crate::state::{EyeLight, LightingState};
 
 /// Points per batch.
@@ -49,17 +49,11 @@ fn pow01_one(x: f32, f: f32) -> f32 {
     let xk = x.clamp(0.0, 1.0);
     // log2, as lighting::log2 (on a safe input where xk is 0).
     let safe = if xk == 0.0 { 1.0 } else { xk };
-    let bits = safe.to_bits();
-    let e0 = ((bits >> 23) & 0xff) as i32 - 127;
-    let m0 = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let (e0, m0) = exponent_mantissa(safe);
     let big = m0 > std::f32::consts::SQRT_2;
     let m = if big { m0 * 0.5 } else { m0 };
     let e = if big { e0 + 1 } else { e0 };
-    let z = (m - 1.0) / (m + 1.0);
-    let z2 = z * z;
-    let series =
-        z * (2.0 + z2 * (2.0 / 3.0 + z2 * (2.0 / 5.0 + z2 * (2.0 / 7.0 + z2 * (2.0 / 9.0)))));
-    let log = e as f32 + series * std::f32::consts::LOG2_E;
+    let log = log2_series(e, m);
     // exp2, as lighting::exp2.
     let y = f * log;
     let under = y < -126.0;
@@ -70,15 +64,7 @@ fn pow01_one(x: f32, f: f32) -> f32 {
     let rn = (ys + BIG) - BIG;
     let fl = if rn > ys { rn - 1.0 } else { rn };
     let kf = ((fl + BIG).to_bits() as i32) - 0x4b40_0000;
-    let t = ys - fl;
-    let u = t * std::f32::consts::LN_2;
-    let p = 1.0
-        + u * (1.0
-            + u * (0.5
-                + u * (1.0 / 6.0
-                    + u * (1.0 / 24.0
-                        + u * (1.0 / 120.0 + u * (1.0 / 720.0 + u * (1.0 / 5040.0)))))));
-    let r = p * f32::from_bits(((kf + 127) as u32) << 23);
+    let r = exp2_poly(kf, ys - fl);
     let r = if under { 0.0 } else { r };
     let r = if xk == 1.0 { 1.0 } else { r };
     if xk == 0.0 {

@@ -58,15 +58,29 @@ pub fn pow01(x: f32, f: f32) -> f32 {
 /// log2 of a positive, finite, normal x.
 #[inline]
 fn log2(x: f32) -> f32 {
-    let bits = x.to_bits();
-    let mut e = ((bits >> 23) & 0xff) as i32 - 127;
+    let (mut e, mut m) = exponent_mantissa(x);
     // Mantissa in [sqrt(1/2), sqrt(2)) for a symmetric range.
-    let mut m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
     if m > std::f32::consts::SQRT_2 {
         m *= 0.5;
         e += 1;
     }
-    // log2(m) = 2/ln2 · atanh(z), z = (m − 1)/(m + 1), |z| ≤ 0.1716.
+    log2_series(e, m)
+}
+
+/// (e, m) with x = 2^e · m and m in [1, 2), for a positive, finite,
+/// normal x (read off its bits).
+#[inline(always)]
+pub(crate) fn exponent_mantissa(x: f32) -> (i32, f32) {
+    let bits = x.to_bits();
+    let e = ((bits >> 23) & 0xff) as i32 - 127;
+    (e, f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000))
+}
+
+/// log2(2^e · m) for m in [sqrt(1/2), sqrt(2)): e + log2(m), log2(m) =
+/// 2/ln2 · atanh(z), z = (m − 1)/(m + 1), |z| ≤ 0.1716, by its series. The
+/// arithmetic of `log2`, shared with the lanes' `pow01` (`lanes`).
+#[inline(always)]
+pub(crate) fn log2_series(e: i32, m: f32) -> f32 {
     let z = (m - 1.0) / (m + 1.0);
     let z2 = z * z;
     let series =
@@ -83,9 +97,15 @@ fn exp2(y: f32) -> f32 {
     // floor without a libm call: truncate, then step down for negatives.
     let k = y as i32;
     let k = if (k as f32) > y { k - 1 } else { k };
-    let i = k as f32;
-    let t = y - i; // [0, 1)
-                   // 2^t = e^(t ln2) by its Taylor series to degree 7 (error < 1e-7 on [0, 1)).
+    exp2_poly(k, y - k as f32)
+}
+
+/// 2^(k + t) for an integer k in [−126, 0] and t in [0, 1): 2^t = e^(t ln2)
+/// by its Taylor series to degree 7 (error < 1e-7 on [0, 1)), times 2^k
+/// made from its bits. The arithmetic of `exp2`, shared with the lanes'
+/// `pow01` (`lanes`).
+#[inline(always)]
+pub(crate) fn exp2_poly(k: i32, t: f32) -> f32 {
     let u = t * std::f32::consts::LN_2;
     let p = 1.0
         + u * (1.0
