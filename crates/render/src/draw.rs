@@ -13,6 +13,8 @@
 //! The depth-only pass of shadow maps (`shadow::buffer`) runs stages 3–6
 //! through the same functions with a depth-only draw.
 
+use std::sync::Arc;
+
 use glam::{Mat4, Vec4};
 use rayon::prelude::*;
 use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
@@ -26,7 +28,10 @@ use crate::framebuffer::{to_unorm8, TileBuffer, TilePool};
 use crate::probe::Captured;
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::{Plane, PrimInfo, RasterTri};
-use crate::shadow::{ambient_only, CameraCache, FrameShadows, SceneShadows, VertexTerms};
+use crate::shadow::{
+    ambient_only, CameraCache, CameraShadows, FrameShadows, ProjectedShadow, SceneShadows,
+    VertexTerms,
+};
 use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
 use crate::tiles::{draw_waves_into, lines_of, tris_of, WaveChunks};
@@ -92,19 +97,22 @@ struct DrawInput<'a> {
 /// A draw's vertex buffers, kept from frame to frame.
 type VertexBuffers = (Vec<EyeVertex>, Vec<ScreenVertex>);
 
-fn prepare_draw<'a>(
-    input: &DrawInput<'a>,
-    shape: &'a Shape,
-    (mut vertices, mut screen): VertexBuffers,
-) -> Draw<'a> {
-    let &DrawInput {
-        scene,
-        frame,
-        size,
-        textures,
-        lighting: lighting_state,
-        shadows,
-    } = input;
+fn prepare_draw<'a>(spec: DrawSpec<'a>, (mut vertices, mut screen): VertexBuffers) -> Draw<'a> {
+    let DrawSpec {
+        input:
+            DrawInput {
+                scene,
+                frame,
+                size,
+                textures,
+                lighting: lighting_state,
+                shadows,
+            },
+        shape,
+        stencil_id,
+        csg,
+        shadow_of,
+    } = spec;
     let settings = &scene.settings;
     let eye_from_object: Mat4 =
         (frame.eye_from_world.as_dmat4() * shape.world_from_object.as_dmat4()).as_mat4();
@@ -179,9 +187,9 @@ fn prepare_draw<'a>(
         cull_back: settings.cull_back_faces,
         two_sided: settings.two_sided,
         wire: settings.draw_mode == DrawMode::Wire,
-        stencil_id: 0,
-        shadow_of: None,
-        csg: None,
+        stencil_id,
+        shadow_of,
+        csg,
     }
 }
 
@@ -295,13 +303,65 @@ pub struct Prepared<'a> {
     pub wave: usize,
 }
 
-/// Renders one frame into `rgb` (`width × height` RGB bytes, top row
-/// first, every byte written); with `probe`, also records which fragment
-/// finally colored that pixel. Must run inside the renderer's thread pool.
+impl Prepared<'_> {
+    /// The shadows of the lights that move with the camera for a frame
+    /// through `camera` (the kept ones while they stay where they are),
+    /// for [`Frame::new`]. Must run inside the renderer's thread pool.
+    pub fn camera_shadows(&self, scene: &Scene, camera: &Camera) -> Option<Arc<CameraShadows>> {
+        self.camera.get(scene, self.shadows, self.csg, camera)
+    }
+}
+
+/// What a frame derives from its camera before its first draw, once: the
+/// state every draw shares, the shadow maps carried into the frame's eye
+/// space and the projected-shadow polygons. A render draws with it and the
+/// probe explains its pixel with the same one.
+pub struct Frame<'a> {
+    pub state: FrameState,
+    /// `shadows buffer`: every light's maps as this frame sees them.
+    pub shadows: Option<FrameShadows<'a>>,
+    /// `shadows projected`: the polygons drawn after everything else.
+    pub projected: &'a [ProjectedShadow],
+}
+
+impl<'a> Frame<'a> {
+    /// The frame through `camera`; `camera_shadows` are what
+    /// [`Prepared::camera_shadows`] gave for it.
+    pub fn new(
+        scene: &Scene,
+        prepared: &Prepared<'a>,
+        camera: &Camera,
+        camera_shadows: Option<&'a CameraShadows>,
+    ) -> Frame<'a> {
+        let shadows = prepared.shadows;
+        Frame {
+            state: FrameState::new(scene, camera),
+            shadows: (shadows.buffers.as_ref())
+                .map(|b| b.for_frame(camera_shadows, camera.eye_from_world().inverse())),
+            projected: camera_shadows.map_or(&shadows.projected, |c| &c.projected),
+        }
+    }
+}
+
+/// One draw of a frame before its vertex stage.
+struct DrawSpec<'a> {
+    input: DrawInput<'a>,
+    shape: &'a Shape,
+    /// `Draw::stencil_id`.
+    stencil_id: u32,
+    /// `Draw::csg`.
+    csg: Option<Leaf>,
+    /// `Draw::shadow_of`.
+    shadow_of: Option<u32>,
+}
+
+/// Renders `frame` into `rgb` (`width × height` RGB bytes, top row first,
+/// every byte written); with `probe`, also records which fragment finally
+/// colored that pixel. Must run inside the renderer's thread pool.
 pub fn draw_frame(
     scene: &Scene,
     prepared: &Prepared,
-    camera: &Camera,
+    frame: &Frame,
     (width, height): (u32, u32),
     probe: Option<(u32, u32)>,
     rgb: &mut [u8],
@@ -312,17 +372,13 @@ pub fn draw_frame(
         csg,
         ..
     } = *prepared;
-    let frame = FrameState::new(scene, camera);
+    let Frame {
+        state: ref frame_state,
+        shadows: ref frame_shadows,
+        projected,
+    } = *frame;
     let none = ShapeTextures::default();
-    let ambient = ambient_only(&frame.lighting);
-    let camera_shadows = prepared.camera.get(scene, shadows, csg, camera);
-    let projected = camera_shadows
-        .as_deref()
-        .map_or(&shadows.projected, |c| &c.projected);
-    let frame_shadows = shadows
-        .buffers
-        .as_ref()
-        .map(|b| b.for_frame(camera_shadows.as_deref(), camera.eye_from_world().inverse()));
+    let ambient = ambient_only(&frame_state.lighting);
     let tex = |i: usize| textures.shapes.get(i).unwrap_or(&none);
     let mut memory = prepared
         .memory
@@ -335,7 +391,7 @@ pub fn draw_frame(
     // under the lights' ambient terms only, after everything else.
     let input = |textures, lighting, shadows| DrawInput {
         scene,
-        frame: &frame,
+        frame: frame_state,
         size,
         textures,
         lighting,
@@ -343,13 +399,22 @@ pub fn draw_frame(
     };
     let mut specs = Vec::with_capacity(scene.shapes.len() + projected.len());
     for (i, s) in scene.shapes.iter().enumerate() {
-        let lit = input(tex(i), &frame.lighting, frame_shadows.as_ref());
-        let id = shadows.receiver_ids.get(i).copied().unwrap_or(0);
-        specs.push((lit, csg.shape(i, s), id, csg.leaf(i), None));
+        specs.push(DrawSpec {
+            input: input(tex(i), &frame_state.lighting, frame_shadows.as_ref()),
+            shape: csg.shape(i, s),
+            stencil_id: shadows.receiver_ids.get(i).copied().unwrap_or(0),
+            csg: csg.leaf(i),
+            shadow_of: None,
+        });
     }
     for p in projected {
-        let lit = input(tex(p.receiver), &ambient, None);
-        specs.push((lit, &p.shape, 0, None, Some(p.id)));
+        specs.push(DrawSpec {
+            input: input(tex(p.receiver), &ambient, None),
+            shape: &p.shape,
+            stencil_id: 0,
+            csg: None,
+            shadow_of: Some(p.id),
+        });
     }
     // Each draw gets the buffers it had last frame (kept in reverse).
     let buffers: Vec<VertexBuffers> = (0..specs.len())
@@ -363,13 +428,7 @@ pub fn draw_frame(
     let draws: Vec<Draw> = specs
         .into_par_iter()
         .zip(buffers)
-        .map(|((input, shape, stencil_id, leaf, shadow_of), buffers)| {
-            let mut d = prepare_draw(&input, shape, buffers);
-            d.stencil_id = stencil_id;
-            d.csg = leaf;
-            d.shadow_of = shadow_of;
-            d
-        })
+        .map(|(spec, buffers)| prepare_draw(spec, buffers))
         .collect();
     let bg = scene.settings.background;
     let pass = ColorPass {
@@ -381,7 +440,8 @@ pub fn draw_frame(
         // A boolean's tile needs all of its leaves at once.
         wave: if csg.any() { usize::MAX } else { prepared.wave },
         csg: csg.any().then(|| {
-            let clip_from_world = frame.clip_from_eye.as_dmat4() * frame.eye_from_world.as_dmat4();
+            let clip_from_world =
+                frame_state.clip_from_eye.as_dmat4() * frame_state.eye_from_world.as_dmat4();
             (csg, mirrors(clip_from_world))
         }),
     };

@@ -322,10 +322,7 @@ impl<S: Borrow<Scene>> Renderer<S> {
         let (width, height) = size;
         check_size(width, height)?;
         picture.resize(width, height);
-        let (scene, prepared) = (self.scene(), self.prepared());
-        let rgb = &mut picture.rgb[..];
-        self.threads
-            .install(|| draw::draw_frame(scene, &prepared, camera, size, None, rgb));
+        self.draw(camera, size, None, &mut picture.rgb, |_, _| ());
         Ok(())
     }
 
@@ -343,34 +340,44 @@ impl<S: Borrow<Scene>> Renderer<S> {
         if x >= width || y >= height {
             return Err(RenderError::OutsidePicture(x, y, width, height));
         }
-        let (scene, prepared) = (self.scene(), self.prepared());
         let mut picture = Picture::empty();
         picture.resize(width, height);
-        let rgb = &mut picture.rgb[..];
-        let captured = self
-            .threads
-            .install(|| draw::draw_frame(scene, &prepared, camera, size, Some((x, y)), rgb));
-        // The frame just drawn kept the maps of its camera's lights.
-        let (cache, shadows, csg) = (&self.camera_shadows, &self.shadows, &self.csg);
-        let camera_shadows = self
-            .threads
-            .install(|| cache.get(scene, shadows, csg, camera));
-        let frame_shadows = self
-            .shadows
-            .buffers
-            .as_ref()
-            .map(|b| b.for_frame(camera_shadows.as_deref(), camera.eye_from_world().inverse()));
-        Ok(probe::explain(
-            scene,
+        let (scene, csg) = (self.scene(), &self.csg);
+        let hit = self.draw(
             camera,
-            width,
-            height,
-            (x, y),
-            picture.pixel(x, y),
-            captured,
-            frame_shadows.as_ref(),
-            &self.csg,
-        ))
+            size,
+            Some((x, y)),
+            &mut picture.rgb,
+            |frame, captured| {
+                captured.and_then(|c| probe::explain(scene, frame, size, (x, y), c, csg))
+            },
+        );
+        Ok(probe::Probe {
+            pixel: (x, y),
+            rendered: picture.pixel(x, y),
+            hit,
+        })
+    }
+
+    /// Draws one frame through `camera` into `rgb` on the worker threads
+    /// (with `probe`, capturing the fragment that colored that pixel), then
+    /// gives `then` the frame and the capture: the one place a frame is
+    /// derived from its camera, for a render and a probe alike.
+    fn draw<R: Send>(
+        &self,
+        camera: &Camera,
+        size: (u32, u32),
+        probe: Option<(u32, u32)>,
+        rgb: &mut [u8],
+        then: impl FnOnce(&draw::Frame, Option<probe::Captured>) -> R + Send,
+    ) -> R {
+        let (scene, prepared) = (self.scene(), self.prepared());
+        self.threads.install(|| {
+            let camera_shadows = prepared.camera_shadows(scene, camera);
+            let frame = draw::Frame::new(scene, &prepared, camera, camera_shadows.as_deref());
+            let captured = draw::draw_frame(scene, &prepared, &frame, size, probe, rgb);
+            then(&frame, captured)
+        })
     }
 }
 

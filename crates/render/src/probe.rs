@@ -13,13 +13,13 @@
 use std::fmt::Write as _;
 
 use glam::{Mat3, Vec2, Vec3, Vec4};
-use tiler_scene::{Camera, Material, Mesh, Scene, ShadeModel, TextureMode};
+use tiler_scene::{Material, Mesh, Scene, ShadeModel, Shape, TextureMode};
 
 use crate::csg::SceneCsg;
+use crate::draw::Frame;
 use crate::lighting::{
     clamp_color, light_terms, point, shade, shade_separate, sum, Gate, LightTerms,
 };
-use crate::shadow::FrameShadows;
 use crate::state::{FrameState, LightingState};
 use crate::texture::program::FragParts;
 use crate::vertex::{transform_vertices, EyeVertex};
@@ -222,62 +222,19 @@ fn weights(p: [Vec4; 3], x: f32, y: f32, width: u32, height: u32) -> [f32; 3] {
     [b.x / s, b.y / s, b.z / s]
 }
 
-/// Explains the captured fragment at `pixel`.
-#[allow(clippy::too_many_arguments)]
+/// Explains the fragment captured at `pixel` of `frame` (`size` pixels),
+/// with the frame's own state and shadows.
 pub fn explain(
     scene: &Scene,
-    camera: &Camera,
-    width: u32,
-    height: u32,
-    pixel: (u32, u32),
-    rendered: [u8; 3],
-    captured: Option<Captured>,
-    shadows: Option<&FrameShadows>,
-    csg: &SceneCsg,
-) -> Probe {
-    let hit =
-        captured.and_then(|c| explain_hit(scene, camera, width, height, pixel, c, shadows, csg));
-    Probe {
-        pixel,
-        rendered,
-        hit,
-    }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn explain_hit(
-    scene: &Scene,
-    camera: &Camera,
-    width: u32,
-    height: u32,
+    frame: &Frame,
+    (width, height): (u32, u32),
     pixel: (u32, u32),
     c: Captured,
-    shadows: Option<&FrameShadows>,
     csg: &SceneCsg,
 ) -> Option<ProbeHit> {
     let shape = csg.shape(c.draw as usize, scene.shapes.get(c.draw as usize)?);
     let tri = *shape.mesh.triangles.get(c.triangle as usize)?;
-    let frame = FrameState::new(scene, camera);
-    let eye_from_object =
-        (frame.eye_from_world.as_dmat4() * shape.world_from_object.as_dmat4()).as_mat4();
-    // The three corners through the vertex stage again, unlit.
-    let corners = Mesh {
-        positions: tri
-            .iter()
-            .map(|&i| shape.mesh.positions[i as usize])
-            .collect(),
-        normals: tri
-            .iter()
-            .map(|&i| shape.mesh.normals[i as usize])
-            .collect(),
-        texcoords: tri
-            .iter()
-            .map(|&i| shape.mesh.texcoords[i as usize])
-            .collect(),
-        triangles: vec![[0, 1, 2]],
-    };
-    let ev: Vec<EyeVertex> =
-        transform_vertices(&corners, eye_from_object, frame.clip_from_eye, None);
+    let ev = corners(shape, tri, &frame.state);
     let b = weights(
         [ev[0].pos_clip, ev[1].pos_clip, ev[2].pos_clip],
         pixel.0 as f32 + 0.5,
@@ -300,7 +257,7 @@ fn explain_hit(
         &shape.material.front
     };
     let side = |m: Vec3| if flip { -m } else { m };
-    let lighting = &frame.lighting;
+    let lighting = &frame.state.lighting;
     let shade_model = settings.shade_model;
     // Each light's visibility at the pixel's point gates it everywhere the
     // equation is evaluated for this pixel (per pixel, as the renderer does).
@@ -310,7 +267,7 @@ fn explain_hit(
             if c.projected_shadow {
                 Some(0.0)
             } else {
-                shadows.map(|f| f.visibility(i, point))
+                frame.shadows.as_ref().map(|f| f.visibility(i, point))
             }
         })
         .collect();
@@ -346,23 +303,8 @@ fn explain_hit(
             let parts = (p.clamped, p.primary, p.secondary);
             (vec![p], parts)
         }
-        _ => {
-            let pts: Vec<LitPoint> = (0..3)
-                .map(|k| vertex_point(k, format!("vertex {k}")))
-                .collect();
-            let mix = |f: &dyn Fn(&LitPoint) -> Vec3| {
-                f(&pts[0]) * b[0] + f(&pts[1]) * b[1] + f(&pts[2]) * b[2]
-            };
-            let parts = (
-                mix(&|p| p.clamped),
-                mix(&|p| p.primary),
-                mix(&|p| p.secondary),
-            );
-            (pts, parts)
-        }
+        _ => gouraud_points(b, vertex_point),
     };
-    let predicted = textured_prediction(&c.texture, per_pixel, predicted);
-    let point_world = world_point(shape, tri, b);
     Some(ProbeHit {
         shape: c.draw as usize,
         shape_name: shape.name.clone(),
@@ -373,15 +315,49 @@ fn explain_hit(
         shade_model,
         weights: b,
         point_eye: point,
-        point_world,
+        point_world: world_point(shape, tri, b),
         texcoord,
         vertex_colors,
         lit,
-        predicted,
+        predicted: textured_prediction(&c.texture, per_pixel, predicted),
         projected_shadow: c.projected_shadow,
         texture: c.texture,
         boolean: boolean_text(scene, c.draw as usize),
     })
+}
+
+/// The three corners of mesh triangle `tri` of `shape` through the vertex
+/// stage again, unlit.
+fn corners(shape: &Shape, tri: [u32; 3], frame: &FrameState) -> Vec<EyeVertex> {
+    let eye_from_object =
+        (frame.eye_from_world.as_dmat4() * shape.world_from_object.as_dmat4()).as_mat4();
+    let mesh = &shape.mesh;
+    let corners = Mesh {
+        positions: tri.iter().map(|&i| mesh.positions[i as usize]).collect(),
+        normals: tri.iter().map(|&i| mesh.normals[i as usize]).collect(),
+        texcoords: tri.iter().map(|&i| mesh.texcoords[i as usize]).collect(),
+        triangles: vec![[0, 1, 2]],
+    };
+    transform_vertices(&corners, eye_from_object, frame.clip_from_eye, None)
+}
+
+/// Under Gouraud: the equation at each vertex, and the (full, primary,
+/// secondary) colors mixed with the pixel's weights `b`.
+fn gouraud_points(
+    b: [f32; 3],
+    vertex_point: impl Fn(usize, String) -> LitPoint,
+) -> (Vec<LitPoint>, (Vec3, Vec3, Vec3)) {
+    let pts: Vec<LitPoint> = (0..3)
+        .map(|k| vertex_point(k, format!("vertex {k}")))
+        .collect();
+    let mix =
+        |f: &dyn Fn(&LitPoint) -> Vec3| f(&pts[0]) * b[0] + f(&pts[1]) * b[1] + f(&pts[2]) * b[2];
+    let parts = (
+        mix(&|p| p.clamped),
+        mix(&|p| p.primary),
+        mix(&|p| p.secondary),
+    );
+    (pts, parts)
 }
 
 /// Which boolean shape `i` is a leaf of, and where in it: "of `difference(cube
@@ -440,7 +416,7 @@ fn textured_prediction(
 }
 
 /// The world point at weights `b` of mesh triangle `tri` of `shape`.
-fn world_point(shape: &tiler_scene::Shape, tri: [u32; 3], b: [f32; 3]) -> Vec3 {
+fn world_point(shape: &Shape, tri: [u32; 3], b: [f32; 3]) -> Vec3 {
     let world = shape.world_from_object.as_dmat4()
         * ((shape.mesh.positions[tri[0] as usize] * b[0]
             + shape.mesh.positions[tri[1] as usize] * b[1]
@@ -519,7 +495,8 @@ fn tex_json(t: &Option<FragParts>) -> String {
         TextureMode::Replace => "replace",
     };
     format!(
-        "{{\"st\":[{},{}],\"lambda\":{},\"texel\":{texel},\"mode\":\"{mode}\",\"primary\":{},\"secondary\":{},\"env\":{env},\"color\":{}}}",
+        "{{\"st\":[{},{}],\"lambda\":{},\"texel\":{texel},\"mode\":\"{mode}\",\
+         \"primary\":{},\"secondary\":{},\"env\":{env},\"color\":{}}}",
         jf(t.st.x),
         jf(t.st.y),
         jf(t.lambda),
@@ -637,7 +614,8 @@ impl Probe {
             if let Some((st, e, k)) = t.env {
                 let _ = writeln!(
                     o,
-                    "env map at ({:.4}, {:.4}): {}, blended with weight {k:.3}: (1 − k)·color + k·env",
+                    "env map at ({:.4}, {:.4}): {}, blended with weight {k:.3}: \
+                     (1 − k)·color + k·env",
                     st.x,
                     st.y,
                     v3(e)
@@ -670,30 +648,113 @@ impl Probe {
         );
         match &self.hit {
             None => o.push_str("null"),
-            Some(h) => {
-                let _ = write!(o, "{{\"shape\":{},\"shape_name\":{},\"origin\":{},\"triangle\":{},\"vertices\":[{},{},{}],\"back_face\":{},\"shading\":{},\"weights\":[{},{},{}],\"point_eye\":{},\"point_world\":{},\"texcoord\":[{},{}],\"vertex_colors\":[{},{},{}],\"predicted\":{},\"projected_shadow\":{},\"texture\":{},\"boolean\":{},\"lit\":[",
-                    h.shape, jstr(&h.shape_name), jstr(&h.origin), h.triangle, h.vertices[0], h.vertices[1], h.vertices[2], h.back_face, jstr(&format!("{:?}", h.shade_model).to_lowercase()), jf(h.weights[0]), jf(h.weights[1]), jf(h.weights[2]), j3(h.point_eye), j3(h.point_world), jf(h.texcoord.x), jf(h.texcoord.y), j3(h.vertex_colors[0]), j3(h.vertex_colors[1]), j3(h.vertex_colors[2]), j3(h.predicted), h.projected_shadow, tex_json(&h.texture), h.boolean.as_deref().map_or_else(|| "null".to_string(), jstr));
-                for (i, p) in h.lit.iter().enumerate() {
-                    if i > 0 {
-                        o.push(',');
-                    }
-                    let _ = write!(o, "{{\"at\":{},\"position\":{},\"m\":{},\"v\":{},\"emission\":{},\"global_ambient\":{},\"sum\":{},\"clamped\":{},\"lights\":[", jstr(&p.label), j3(p.pos_eye), j3(p.m), j3(p.v), j3(p.emission), j3(p.global_ambient), j3(p.sum), j3(p.clamped));
-                    for (k, l) in p.lights.iter().enumerate() {
-                        if k > 0 {
-                            o.push(',');
-                        }
-                        let shadow = match l.visibility {
-                            None => "null".to_string(),
-                            Some(v) => jf(v),
-                        };
-                        let _ = write!(o, "{{\"light\":{},\"s\":{},\"h\":{},\"r\":{},\"lambert\":{},\"phong_f\":{},\"attenuation\":{},\"spot\":{},\"visibility\":{},\"ambient\":{},\"diffuse\":{},\"specular\":{}}}", l.index, j3(l.s), j3(l.h), j3(l.r), jf(l.lambert), jf(l.phong_f), jf(l.attenuation), jf(l.spot), shadow, j3(l.ambient), j3(l.diffuse), j3(l.specular));
-                    }
-                    o.push_str("]}");
-                }
-                o.push_str("]}");
-            }
+            Some(h) => hit_json(&mut o, h),
         }
         o.push('}');
         o
     }
+}
+
+/// `h` as a JSON object, its points' equations in `lit`.
+fn hit_json(o: &mut String, h: &ProbeHit) {
+    let [a, b, c] = h.vertices;
+    let [w0, w1, w2] = h.weights.map(jf);
+    let [c0, c1, c2] = h.vertex_colors.map(j3);
+    let shading = jstr(&format!("{:?}", h.shade_model).to_lowercase());
+    let boolean = h
+        .boolean
+        .as_deref()
+        .map_or_else(|| "null".to_string(), jstr);
+    let _ = write!(
+        o,
+        "{{\"shape\":{},\"shape_name\":{},\"origin\":{},\"triangle\":{},",
+        h.shape,
+        jstr(&h.shape_name),
+        jstr(&h.origin),
+        h.triangle
+    );
+    let _ = write!(
+        o,
+        "\"vertices\":[{a},{b},{c}],\"back_face\":{},\"shading\":{shading},",
+        h.back_face
+    );
+    let _ = write!(
+        o,
+        "\"weights\":[{w0},{w1},{w2}],\"point_eye\":{},\"point_world\":{},",
+        j3(h.point_eye),
+        j3(h.point_world)
+    );
+    let _ = write!(
+        o,
+        "\"texcoord\":[{},{}],\"vertex_colors\":[{c0},{c1},{c2}],\"predicted\":{},",
+        jf(h.texcoord.x),
+        jf(h.texcoord.y),
+        j3(h.predicted)
+    );
+    let _ = write!(
+        o,
+        "\"projected_shadow\":{},\"texture\":{},\"boolean\":{boolean},\"lit\":[",
+        h.projected_shadow,
+        tex_json(&h.texture)
+    );
+    for (i, p) in h.lit.iter().enumerate() {
+        if i > 0 {
+            o.push(',');
+        }
+        lit_json(o, p);
+    }
+    o.push_str("]}");
+}
+
+/// The equation at one point as a JSON object.
+fn lit_json(o: &mut String, p: &LitPoint) {
+    let _ = write!(
+        o,
+        "{{\"at\":{},\"position\":{},\"m\":{},\"v\":{},\"emission\":{},",
+        jstr(&p.label),
+        j3(p.pos_eye),
+        j3(p.m),
+        j3(p.v),
+        j3(p.emission)
+    );
+    let _ = write!(
+        o,
+        "\"global_ambient\":{},\"sum\":{},\"clamped\":{},\"lights\":[",
+        j3(p.global_ambient),
+        j3(p.sum),
+        j3(p.clamped)
+    );
+    for (k, l) in p.lights.iter().enumerate() {
+        if k > 0 {
+            o.push(',');
+        }
+        let shadow = match l.visibility {
+            None => "null".to_string(),
+            Some(v) => jf(v),
+        };
+        let _ = write!(
+            o,
+            "{{\"light\":{},\"s\":{},\"h\":{},\"r\":{},\"lambert\":{},\"phong_f\":{},",
+            l.index,
+            j3(l.s),
+            j3(l.h),
+            j3(l.r),
+            jf(l.lambert),
+            jf(l.phong_f)
+        );
+        let _ = write!(
+            o,
+            "\"attenuation\":{},\"spot\":{},\"visibility\":{shadow},\"ambient\":{},",
+            jf(l.attenuation),
+            jf(l.spot),
+            j3(l.ambient)
+        );
+        let _ = write!(
+            o,
+            "\"diffuse\":{},\"specular\":{}}}",
+            j3(l.diffuse),
+            j3(l.specular)
+        );
+    }
+    o.push_str("]}");
 }
