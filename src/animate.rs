@@ -119,7 +119,10 @@ impl Sink {
             return Ok(Sink::Gif(out.to_path_buf()));
         }
         if output::Format::from_path(out).is_none() {
-            return output::usage(format!("'{text}' must be a frame pattern ending in .png or .ppm (frames/%04d.png) or a .gif"));
+            return output::usage(format!(
+                "'{text}' must be a frame pattern ending in .png or .ppm (frames/%04d.png) \
+                 or a .gif"
+            ));
         }
         // Check the pattern once: exactly one frame number.
         let a = frame_name(&text, 0)?;

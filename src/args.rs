@@ -48,7 +48,12 @@ pub struct SceneEdits {
     pub set: Vec<String>,
     /// Look from elsewhere: "ex ey ez lx ly lz ux uy uz", the eye, the point
     /// looked at and up (a `camera` statement added at the end).
-    #[arg(long, value_name = "EYE LOOK UP", allow_hyphen_values = true, value_parser = scene_input::parse_camera)]
+    #[arg(
+        long,
+        value_name = "EYE LOOK UP",
+        allow_hyphen_values = true,
+        value_parser = scene_input::parse_camera
+    )]
     pub camera: Option<String>,
 }
 

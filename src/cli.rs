@@ -307,7 +307,8 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
     let line = format!(
         concat!(
             r#"{{"scene":{},"size":[{},{}],"frames":{},"threads":{},"#,
-            r#""ms_per_frame_median":{},"ms_per_frame_min":{},"cpu_ms_per_frame":{},"triangles":{}}}"#
+            r#""ms_per_frame_median":{},"ms_per_frame_min":{},"#,
+            r#""cpu_ms_per_frame":{},"triangles":{}}}"#
         ),
         serde_json::Value::from(scene_name),
         args.size.width,

@@ -52,7 +52,12 @@ pub struct CompareArgs {
     /// The scene file (.sdl or .dat), - for standard input.
     pub scene: PathBuf,
     /// STATEMENT=V1,V2,…: one cell per value (two --vary: rows × columns).
-    #[arg(long = "vary", value_name = "STATEMENT=V1,V2,…", required = true, value_parser = parse_vary)]
+    #[arg(
+        long = "vary",
+        value_name = "STATEMENT=V1,V2,…",
+        required = true,
+        value_parser = parse_vary
+    )]
     pub vary: Vec<Vary>,
     /// The grid picture to write (.png or .ppm, a device, - for standard
     /// output).
@@ -122,7 +127,8 @@ pub fn parse_vary(text: &str) -> Result<Vary, String> {
 pub fn check_value(name: &str, value: &str) -> Result<(), String> {
     if let Some(c) = value.chars().find(|c| matches!(c, '{' | '}' | '!')) {
         return Err(format!(
-            "--vary {name}: the value '{value}' holds '{c}': a value is a statement's arguments, not SDL structure"
+            "--vary {name}: the value '{value}' holds '{c}': a value is a statement's \
+             arguments, not SDL structure"
         ));
     }
     let text = value_text(value);
@@ -249,8 +255,9 @@ pub fn edit_scene(src: &str, statement: &str, value: &str) -> Result<String> {
     }
     if (0..w.len()).any(|k| word(k) == statement) {
         return output::usage(format!(
-            "the scene sets '{statement}' itself: a current-state statement is varied by putting it \
-             first, and the scene's own would override it (define a macro and vary that instead)"
+            "the scene sets '{statement}' itself: a current-state statement is varied by \
+             putting it first, and the scene's own would override it (define a macro and vary \
+             that instead)"
         ));
     }
     Ok(format!("{statement} {value} {src}"))
@@ -377,7 +384,8 @@ pub fn grid_size(cells: usize, cols: usize, w: u32, h: u32, lines: usize) -> Res
     let bytes = gw * gh * 3;
     if bytes > MAX_GRID_BYTES || gw > u64::from(u32::MAX) || gh > u64::from(u32::MAX) {
         return output::usage(format!(
-            "{cells} cells of {w}x{h} make a grid of {gw}x{gh} pixels ({bytes} bytes): more than the {MAX_GRID_BYTES} bytes of a grid (a smaller --size or fewer values)"
+            "{cells} cells of {w}x{h} make a grid of {gw}x{gh} pixels ({bytes} bytes): more \
+             than the {MAX_GRID_BYTES} bytes of a grid (a smaller --size or fewer values)"
         ));
     }
     Ok((gw as u32, gh as u32))

@@ -233,7 +233,8 @@ fn format_for(path: &Path, forced: Option<Format>) -> Result<Format> {
         )),
         (Some(f), _, _) => Ok(f),
         (None, Destination::Replace(_), _) => usage(format!(
-            "cannot write '{}': the output must end in .png or .ppm (the extension chooses the format)",
+            "cannot write '{}': the output must end in .png or .ppm (the extension chooses \
+             the format)",
             path.display()
         )),
         (None, _, forced) => Ok(forced.unwrap_or(Format::Png)),

@@ -231,7 +231,8 @@ fn probe_adds_up_with_textures() {
 fn probe_adds_up_with_env_and_bump_maps_and_textured_shadows() {
     let a = assets();
     let scene = format!(
-        "{LIT}\nreflectivity .5\nenvMap {a}/envmap_sphere.png\npush translate 0 1.2 0 scale .5 .5 .5 sphere pop\n\
+        "{LIT}\nreflectivity .5\nenvMap {a}/envmap_sphere.png\n\
+         push translate 0 1.2 0 scale .5 .5 .5 sphere pop\n\
          envMap none\nreflectivity 0\nbumpMap {a}/bumps.png 0.02\ntexture image {a}/brick.png\n\
          push translate 0 0 -1.2 scale .7 .7 .7 cube pop\n"
     );
