@@ -19,6 +19,7 @@ use crate::raster::tile::{
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{FrameShadows, VertexTerms};
 use crate::state::LightingState;
+use crate::texture::sample::{SampleScratch, Q};
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 
 /// Per-draw state of the fragment stage, fixed for the whole draw.
@@ -53,32 +54,82 @@ crate::simd::dispatch! {
         t: &RasterTri,
         planes: &[Plane],
         layout: &Layout,
-        scratch: &mut GouraudScratch,
+        scratch: &mut Scratch,
     ) -> () = fill_gouraud_body;
 }
 
 /// [`Program::Gouraud`] on one triangle, with this thread's working arrays
 /// (taken here, outside the per-variant function).
 fn fill_gouraud(tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane], layout: &Layout) {
-    GOURAUD.with(|cell| fill_gouraud_isa(tile, t, planes, layout, &mut cell.borrow_mut()));
+    with_scratch(|scratch| fill_gouraud_isa(tile, t, planes, layout, scratch));
 }
 
-/// The queue and working arrays of [`fill_gouraud`], one set per thread.
-struct GouraudScratch {
-    frags: Frags,
-    w: [f32; QUEUE],
-    color: [[f32; QUEUE]; 3],
-    bytes: [Rgbx; QUEUE],
+/// The working arrays of every fragment program that shades a queue at a
+/// time (Gouraud, Phong, the textured ones): one set per thread, taken
+/// outside the function compiled per variant (`LocalKey::with`'s closure
+/// would be compiled for the baseline) and reused by every queue (nothing
+/// cleared: a queue reads only the entries it wrote).
+pub struct Scratch {
+    pub frags: Frags,
+    pub work: Work,
+}
+
+/// The per-queue arrays of [`Scratch`]: each program uses those it needs.
+pub struct Work {
+    pub w: Q,
+    pub var: [Q; MAX_VARYINGS],
+    pub s: Q,
+    pub t: Q,
+    pub primary: [Q; 3],
+    pub secondary: [Q; 3],
+    pub color: [Q; 3],
+    pub lambda: Q,
+    pub bytes: [Rgbx; QUEUE],
+    pub sample: SampleScratch,
+    pub pts: SoaPoints<QUEUE>,
+    pub light: SoaLight<QUEUE>,
+    pub m: [Q; 3],
+    pub env_st: [Q; 2],
+    pub tmp: [Q; 3],
+}
+
+impl Scratch {
+    fn new() -> Scratch {
+        Scratch {
+            frags: Frags::new(),
+            work: Work {
+                w: [0.0; QUEUE],
+                var: [[0.0; QUEUE]; MAX_VARYINGS],
+                s: [0.0; QUEUE],
+                t: [0.0; QUEUE],
+                primary: [[0.0; QUEUE]; 3],
+                secondary: [[0.0; QUEUE]; 3],
+                color: [[0.0; QUEUE]; 3],
+                lambda: [0.0; QUEUE],
+                bytes: [0; QUEUE],
+                sample: SampleScratch::new(),
+                pts: SoaPoints {
+                    n: 0,
+                    p: [[0.0; QUEUE]; 3],
+                    m: [[0.0; QUEUE]; 3],
+                },
+                light: SoaLight::new(),
+                m: [[0.0; QUEUE]; 3],
+                env_st: [[0.0; QUEUE]; 2],
+                tmp: [[0.0; QUEUE]; 3],
+            },
+        }
+    }
 }
 
 thread_local! {
-    static GOURAUD: std::cell::RefCell<Box<GouraudScratch>> =
-        std::cell::RefCell::new(Box::new(GouraudScratch {
-            frags: Frags::new(),
-            w: [0.0; QUEUE],
-            color: [[0.0; QUEUE]; 3],
-            bytes: [0; QUEUE],
-        }));
+    static SCRATCH: std::cell::RefCell<Box<Scratch>> =
+        std::cell::RefCell::new(Box::new(Scratch::new()));
+}
+
+/// `f` with this thread's [`Scratch`] (a fill never runs inside another).
+pub fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
+    SCRATCH.with(|cell| f(&mut cell.borrow_mut()))
 }
 
 /// The colors as `interpolate` gives them, converted as `to_unorm8`.
@@ -88,14 +139,14 @@ fn fill_gouraud_body(
     t: &RasterTri,
     planes: &[Plane],
     layout: &Layout,
-    scratch: &mut GouraudScratch,
+    scratch: &mut Scratch,
 ) {
     let at = layout.color.unwrap_or(0);
-    let GouraudScratch {
+    let Scratch {
         frags,
-        w,
-        color,
-        bytes,
+        work: Work {
+            w, color, bytes, ..
+        },
     } = scratch;
     let base = t.planes as usize + at;
     let linear = |c: usize| layout.screen_linear & (1 << (at + c)) != 0;
@@ -153,40 +204,14 @@ crate::simd::dispatch! {
         tile: &mut TileBuffer,
         t: &RasterTri,
         planes: &[Plane],
-        scratch: &mut PhongScratch,
+        scratch: &mut Scratch,
     ) -> () = fill_phong_body;
 }
 
 /// [`Program::PhongBatched`] on one triangle, with this thread's working
 /// arrays.
 fn fill_phong(state: &FragmentState<'_>, tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane]) {
-    PHONG.with(|cell| fill_phong_isa(state, tile, t, planes, &mut cell.borrow_mut()));
-}
-
-/// The queue and working arrays of [`fill_phong`], one set per thread.
-struct PhongScratch {
-    frags: Frags,
-    w: [f32; QUEUE],
-    var: [[f32; QUEUE]; MAX_VARYINGS],
-    pts: SoaPoints<QUEUE>,
-    light: SoaLight<QUEUE>,
-    bytes: [Rgbx; QUEUE],
-}
-
-thread_local! {
-    static PHONG: std::cell::RefCell<Box<PhongScratch>> =
-        std::cell::RefCell::new(Box::new(PhongScratch {
-            frags: Frags::new(),
-            w: [0.0; QUEUE],
-            var: [[0.0; QUEUE]; MAX_VARYINGS],
-            pts: SoaPoints {
-                n: 0,
-                p: [[0.0; QUEUE]; 3],
-                m: [[0.0; QUEUE]; 3],
-            },
-            light: SoaLight::new(),
-            bytes: [0; QUEUE],
-        }));
+    with_scratch(|scratch| fill_phong_isa(state, tile, t, planes, scratch));
 }
 
 /// The equation at each fragment as [`FragmentState::shade_pixel`] gives it:
@@ -198,7 +223,7 @@ fn fill_phong_body(
     tile: &mut TileBuffer,
     t: &RasterTri,
     planes: &[Plane],
-    scratch: &mut PhongScratch,
+    scratch: &mut Scratch,
 ) {
     let layout = &state.layout;
     let (n_at, p_at) = (layout.normal.unwrap_or(0), layout.pos_eye.unwrap_or(0));
@@ -208,13 +233,17 @@ fn fill_phong_body(
     } else {
         &state.material.front
     };
-    let PhongScratch {
+    let Scratch {
         frags,
-        w,
-        var,
-        pts,
-        light,
-        bytes,
+        work:
+            Work {
+                w,
+                var,
+                pts,
+                light,
+                bytes,
+                ..
+            },
     } = scratch;
     fill_triangle_queued(
         tile,

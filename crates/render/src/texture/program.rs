@@ -38,6 +38,7 @@ use super::sample::{
 };
 use super::{ShapeTextures, Texture};
 use crate::clip::ClipVertex;
+use crate::fragment::{with_scratch, Scratch, Work};
 use crate::framebuffer::{pack, to_unorm8, Rgbx, TileBuffer};
 use crate::lanes::{normalize_or_zero1, shade_separate_lanes, shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::{clamp_channel, clamp_color, shade_separate, sum};
@@ -307,7 +308,7 @@ crate::simd::dispatch_generic! {
         tile: &mut TileBuffer,
         tri: &RasterTri,
         planes: &[Plane],
-        scratch: &mut (Frags, QueueScratch),
+        scratch: &mut Scratch,
     ) = fill_queued_body;
 }
 
@@ -320,7 +321,7 @@ fn fill_queued_body<S: Sampler>(
     tile: &mut TileBuffer,
     tri: &RasterTri,
     planes: &[Plane],
-    (frags, work): &mut (Frags, QueueScratch),
+    Scratch { frags, work }: &mut Scratch,
 ) {
     fill_triangle_queued(
         tile,
@@ -329,60 +330,6 @@ fn fill_queued_body<S: Sampler>(
         #[inline(always)]
         |f, colors| draw.shade_queue::<S>(tri, planes, f, work, colors),
     );
-}
-
-/// The working arrays of [`TexDraw::shade_queue`], one set per thread
-/// (taken outside the function compiled per variant: `LocalKey::with`'s
-/// closure would be compiled for the baseline),
-/// reused by every queue (nothing cleared: a queue reads only the entries
-/// it wrote).
-struct QueueScratch {
-    w: Q,
-    var: [Q; MAX_VARYINGS],
-    s: Q,
-    t: Q,
-    primary: [Q; 3],
-    secondary: [Q; 3],
-    color: [Q; 3],
-    lambda: Q,
-    bytes: [Rgbx; QUEUE],
-    sample: SampleScratch,
-    pts: SoaPoints<QUEUE>,
-    light: SoaLight<QUEUE>,
-    m: [Q; 3],
-    env_st: [Q; 2],
-    tmp: [Q; 3],
-}
-
-impl QueueScratch {
-    fn new() -> QueueScratch {
-        QueueScratch {
-            w: [0.0; QUEUE],
-            var: [[0.0; QUEUE]; MAX_VARYINGS],
-            s: [0.0; QUEUE],
-            t: [0.0; QUEUE],
-            primary: [[0.0; QUEUE]; 3],
-            secondary: [[0.0; QUEUE]; 3],
-            color: [[0.0; QUEUE]; 3],
-            lambda: [0.0; QUEUE],
-            bytes: [0; QUEUE],
-            sample: SampleScratch::new(),
-            pts: SoaPoints {
-                n: 0,
-                p: [[0.0; QUEUE]; 3],
-                m: [[0.0; QUEUE]; 3],
-            },
-            light: SoaLight::new(),
-            m: [[0.0; QUEUE]; 3],
-            env_st: [[0.0; QUEUE]; 2],
-            tmp: [[0.0; QUEUE]; 3],
-        }
-    }
-}
-
-thread_local! {
-    static SCRATCH: std::cell::RefCell<Box<(Frags, QueueScratch)>> =
-        std::cell::RefCell::new(Box::new((Frags::new(), QueueScratch::new())));
 }
 
 impl<'a> TexDraw<'a> {
@@ -597,10 +544,7 @@ impl<'a> TexDraw<'a> {
     /// whole triangle compiled for the `simd` variant in use, its
     /// fragments shaded a queue at a time ([`Self::shade_queue`]).
     fn fill_lanes<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
-        SCRATCH.with(|cell| {
-            let scratch = &mut **cell.borrow_mut();
-            fill_queued_isa::<S>(self, tile, tri, planes, scratch);
-        });
+        with_scratch(|scratch| fill_queued_isa::<S>(self, tile, tri, planes, scratch));
     }
 
     /// The colors of a queue of fragments: varyings, texture coordinates,
@@ -614,13 +558,13 @@ impl<'a> TexDraw<'a> {
         tri: &RasterTri,
         planes: &[Plane],
         f: &Frags,
-        sc: &mut QueueScratch,
+        sc: &mut Work,
         colors: &mut [Rgbx],
     ) {
         let layout = &self.layout;
         // Computed on whole groups; written for the real fragments.
         let n = f.lanes;
-        let QueueScratch {
+        let Work {
             w,
             var,
             s,
