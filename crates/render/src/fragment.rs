@@ -13,7 +13,7 @@ use crate::lanes::LANES;
 use crate::lanes::{normalize_or_zero1, shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::{clamp_color, shade, sum};
 use crate::raster::tile::{
-    fill_triangle, fill_triangle_flat, fill_triangle_queued, fill_triangle_split, pack_unorm8,
+    fill_triangle, fill_triangle_flat, fill_triangle_in_place, fill_triangle_queued, pack_unorm8,
     Frags, Group, QUEUE,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
@@ -47,21 +47,14 @@ fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
 }
 
 crate::simd::dispatch! {
-    /// [`Program::Gouraud`]: the interpolated vertex colors of a queue of
-    /// fragments at a time, compiled for each `simd` variant.
-    fn fill_gouraud_isa(
+    /// [`Program::Gouraud`]: the interpolated vertex colors, a group at a
+    /// time where it lies, compiled for each `simd` variant.
+    fn fill_gouraud(
         tile: &mut TileBuffer,
         t: &RasterTri,
         planes: &[Plane],
         layout: &Layout,
-        scratch: &mut Scratch,
     ) -> () = fill_gouraud_body;
-}
-
-/// [`Program::Gouraud`] on one triangle, with this thread's working arrays
-/// (taken here, outside the per-variant function).
-fn fill_gouraud(tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane], layout: &Layout) {
-    with_scratch(|scratch| fill_gouraud_isa(tile, t, planes, layout, scratch));
 }
 
 /// The working arrays of every fragment program that shades a queue at a
@@ -134,29 +127,17 @@ pub fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
 
 /// The colors as `interpolate` gives them, converted as `to_unorm8`.
 #[inline(always)]
-fn fill_gouraud_body(
-    tile: &mut TileBuffer,
-    t: &RasterTri,
-    planes: &[Plane],
-    layout: &Layout,
-    scratch: &mut Scratch,
-) {
+fn fill_gouraud_body(tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane], layout: &Layout) {
     let at = layout.color.unwrap_or(0);
-    let Scratch {
-        frags,
-        work: Work {
-            w, color, bytes, ..
-        },
-    } = scratch;
     let base = t.planes as usize + at;
     let linear = |c: usize| layout.screen_linear & (1 << (at + c)) != 0;
-    fill_triangle_split(
+    fill_triangle_in_place(
         tile,
         t,
-        frags,
         #[inline(always)]
         |g: &Group, out: &mut [Rgbx; LANES]| {
-            // As the queue's path below, lane by lane.
+            // Plane::at then the product by w, lane by lane, as
+            // `interpolate`.
             let mut w = [0.0; LANES];
             for (w, &x) in w.iter_mut().zip(&g.fx) {
                 *w = 1.0 / t.inv_w.at(x, g.fy);
@@ -177,20 +158,6 @@ fn fill_gouraud_body(
             for (((o, &r), &gr), &b) in out.iter_mut().zip(r).zip(gr).zip(b) {
                 *o = pack_unorm8(r, gr, b);
             }
-        },
-        #[inline(always)]
-        |f: &Frags, colors: &mut [Rgbx]| {
-            f.w(t, w);
-            for c in 0..3 {
-                let j = at + c;
-                let linear = layout.screen_linear & (1 << j) != 0;
-                f.plane(
-                    &planes[t.planes as usize + j],
-                    (!linear).then_some(&*w),
-                    &mut color[c],
-                );
-            }
-            f.write_colors(color, bytes, colors);
         },
     );
 }

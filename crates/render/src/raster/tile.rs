@@ -511,7 +511,7 @@ impl Frags {
     }
 
     #[inline(always)]
-    fn push<const BRANCHLESS: bool>(&mut self, g: &Group) {
+    fn push(&mut self, g: &Group) {
         let n = self.n;
         // The rows' next LANES entries taken once each (one bounds check a
         // row; the queue is shaded before it has fewer than LANES free).
@@ -537,33 +537,16 @@ impl Frags {
             self.n = n + LANES;
             return;
         }
+        // At most LANES fragments: `c % LANES` is c, without a check.
         let mut c = 0;
-        if BRANCHLESS {
-            // The passing lanes packed without a branch a lane: each
-            // lane's entry written at the next place, which moves on only
-            // where the lane passed (at most LANES places: no check). The
-            // cheaper form where partial groups are few and scattered
-            // (the split fills: triangles' edges).
-            for k in 0..LANES {
-                let j = c % LANES;
-                at[j] = (g.i + k) as u32;
-                px[j] = g.px + k as u32;
-                py[j] = g.py;
-                fx[j] = g.fx[k];
-                fy[j] = g.fy;
-                c += ((g.pass >> k) & 1) as usize;
-            }
-        } else {
-            // At most LANES fragments: `c % LANES` is c, without a check.
-            for k in passing(g.pass) {
-                let (j, k) = (c % LANES, k % LANES);
-                at[j] = (g.i + k) as u32;
-                px[j] = g.px + k as u32;
-                py[j] = g.py;
-                fx[j] = g.fx[k];
-                fy[j] = g.fy;
-                c += 1;
-            }
+        for k in passing(g.pass) {
+            let (j, k) = (c % LANES, k % LANES);
+            at[j] = (g.i + k) as u32;
+            px[j] = g.px + k as u32;
+            py[j] = g.py;
+            fx[j] = g.fx[k];
+            fy[j] = g.fy;
+            c += 1;
         }
         self.n = n + c;
     }
@@ -708,41 +691,64 @@ pub fn fill_triangle_queued<F>(tile: &mut TileBuffer, tri: &RasterTri, frags: &m
 where
     F: FnMut(&Frags, &mut [Rgbx]),
 {
-    fill_through_queue::<false, _, _>(tile, tri, frags, |_, _| {}, shade);
+    fill_through_queue(tile, tri, frags, shade);
 }
 
-/// As [`fill_triangle_queued`], but a group whose eight fragments all
-/// passed is shaded at once by `whole` (its pixels are `g.i..g.i + LANES`
-/// of the tile, in a row) instead of going through the queue: no copy of
-/// its fragments and no scattered writes. `whole` must compute what
-/// `shade` would for the same fragments (the same operations on the same
-/// `fx`, `fy`), so the picture does not depend on which path a fragment
-/// took.
+/// Fills `tri` into `tile` shading every group where it is, with no
+/// queue: `shade` writes the colors of all [`LANES`] lanes of a group (those
+/// that did not pass are computed too, from the offsets they would have,
+/// and not written), which are written where the group passed. For a
+/// program as cheap as the interpolated colors, where packing the passing
+/// fragments of partial groups into a queue would cost more than the lanes
+/// it saves.
 #[inline(always)]
-pub fn fill_triangle_split<W, F>(
-    tile: &mut TileBuffer,
-    tri: &RasterTri,
-    frags: &mut Frags,
-    whole: W,
-    shade: F,
-) where
+pub fn fill_triangle_in_place<W>(tile: &mut TileBuffer, tri: &RasterTri, mut shade: W)
+where
     W: FnMut(&Group, &mut [Rgbx; LANES]),
-    F: FnMut(&Frags, &mut [Rgbx]),
 {
-    fill_through_queue::<true, _, _>(tile, tri, frags, whole, shade);
+    let mut colors = std::mem::take(&mut tile.color);
+    let mut c = [0; LANES];
+    walk_groups(
+        tile,
+        tri,
+        #[inline(always)]
+        |g| {
+            shade(g, &mut c);
+            match colors
+                .get_mut(g.i..g.i + LANES)
+                .and_then(|c| <&mut [Rgbx; LANES]>::try_from(c).ok())
+            {
+                Some(out) => write_passing(out, &c, g.pass),
+                None => {
+                    for k in passing(g.pass) {
+                        colors[g.i + k] = c[k];
+                    }
+                }
+            }
+        },
+    );
+    tile.color = colors;
 }
 
-/// The walk and the queue of both fills above (`SPLIT`: whole groups to
-/// `whole`).
+/// `out[k] = c[k]` for each lane k of `pass`, the others left as they
+/// were: one select over the whole group (a group's lanes past its row or
+/// its span are written back unchanged).
 #[inline(always)]
-fn fill_through_queue<const SPLIT: bool, W, F>(
-    tile: &mut TileBuffer,
-    tri: &RasterTri,
-    frags: &mut Frags,
-    mut whole: W,
-    mut shade: F,
-) where
-    W: FnMut(&Group, &mut [Rgbx; LANES]),
+fn write_passing(out: &mut [Rgbx; LANES], c: &[Rgbx; LANES], pass: u32) {
+    if pass == (1 << LANES) - 1 {
+        *out = *c;
+        return;
+    }
+    for (k, (o, &c)) in out.iter_mut().zip(c).enumerate() {
+        let take = (pass >> k) & 1 != 0;
+        *o = if take { c } else { *o };
+    }
+}
+
+/// The walk and the queue of [`fill_triangle_queued`].
+#[inline(always)]
+fn fill_through_queue<F>(tile: &mut TileBuffer, tri: &RasterTri, frags: &mut Frags, mut shade: F)
+where
     F: FnMut(&Frags, &mut [Rgbx]),
 {
     frags.n = 0;
@@ -752,16 +758,7 @@ fn fill_through_queue<const SPLIT: bool, W, F>(
         tri,
         #[inline(always)]
         |g| {
-            if SPLIT && g.pass == (1 << LANES) - 1 {
-                if let Some(out) = colors
-                    .get_mut(g.i..g.i + LANES)
-                    .and_then(|c| <&mut [Rgbx; LANES]>::try_from(c).ok())
-                {
-                    whole(g, out);
-                    return;
-                }
-            }
-            frags.push::<SPLIT>(g);
+            frags.push(g);
             if frags.n > QUEUE - LANES {
                 frags.pad();
                 shade(frags, &mut colors);
@@ -1006,11 +1003,7 @@ mod tests {
                     fy: 0.0,
                     pass,
                 };
-                // Both ways of packing a partial group, mixed.
-                match rnd(2) {
-                    0 => f.push::<false>(&g),
-                    _ => f.push::<true>(&g),
-                }
+                f.push(&g);
                 i += LANES + rnd(3) as usize * rnd(70) as usize;
             }
             f.pad();
@@ -1024,6 +1017,29 @@ mod tests {
                 want[f.at[k] as usize] = pack_unorm8(color[0][k], color[1][k], color[2][k]);
             }
             assert_eq!(got, want);
+        }
+    }
+
+    #[test]
+    fn in_place_groups_write_exactly_their_passing_lanes() {
+        let mut seed = 5u64;
+        let mut rnd = |m: u64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            (seed >> 33) % m
+        };
+        for case in 0..3000 {
+            let pass = match case % 3 {
+                0 => 0xff,
+                _ => rnd(256) as u32,
+            };
+            let old: [Rgbx; LANES] = std::array::from_fn(|_| rnd(1 << 24) as u32);
+            let c: [Rgbx; LANES] = std::array::from_fn(|_| rnd(1 << 24) as u32);
+            let mut got = old;
+            write_passing(&mut got, &c, pass);
+            for k in 0..LANES {
+                let want = if pass & (1 << k) != 0 { c[k] } else { old[k] };
+                assert_eq!(got[k], want, "pass {pass:#x}, lane {k}");
+            }
         }
     }
 
