@@ -150,8 +150,9 @@ pub fn screen_vertices(
     size: (u32, u32),
     out: &mut Vec<ScreenVertex>,
 ) {
-    out.clear();
+    // Every entry is written below: last frame's are not cleared first.
     out.resize(n, ScreenVertex::default());
+    out.truncate(n);
     let run = |start: usize, part: &mut [ScreenVertex]| {
         for (k, s) in part.iter_mut().enumerate() {
             *s = screen_vertex(position(start + k), size);

@@ -135,8 +135,10 @@ pub fn transform_vertices_into(
         batches.into_remainder().iter_mut().for_each(light_one);
     };
     let n = mesh.positions.len();
-    out.clear();
+    // Every vertex is written whole below: last frame's values are not
+    // cleared first (a mesh's ~100 MB of vertices would be written twice).
     out.resize(n, EyeVertex::default());
+    out.truncate(n);
     if n >= PAR_THRESHOLD {
         const RUN: usize = 1024;
         out.par_chunks_mut(RUN)

@@ -391,3 +391,32 @@ fn camera_light_shadows_are_the_same_for_any_thread_count() {
         }
     }
 }
+
+/// One renderer drawing frame after frame into one picture — the camera
+/// flown, the size changed and back — gives each frame the bytes a new
+/// renderer gives it: the buffers kept from frame to frame (vertices,
+/// screen vertices, chunks, tiles) carry nothing over.
+#[test]
+fn frames_drawn_one_after_another_equal_frames_drawn_afresh() {
+    for shading in [ShadeModel::Gouraud, ShadeModel::Phong] {
+        let lights = vec![Light::point(Vec3::new(3.0, -2.0, 6.0), Vec3::ONE)];
+        let scene = scene(lights, shading, Shadows::None, oblique());
+        let kept = Renderer::new(&scene, Threads::new(2).unwrap());
+        let mut picture = Picture::empty();
+        let mut camera = kept.scene_camera((W, H));
+        for (step, size) in [(W, H), (W + 37, H - 21), (W, H), (W / 3, H / 3)]
+            .into_iter()
+            .enumerate()
+        {
+            camera.slide(0.3, -0.2, 0.5 * step as f64);
+            camera.yaw(7.0);
+            kept.render_into(&camera, size, &mut picture).unwrap();
+            let fresh = Renderer::new(&scene, Threads::new(2).unwrap());
+            let want = fresh.render(&camera, size).unwrap();
+            assert!(
+                picture.rgb == want.rgb,
+                "{shading:?}, frame {step} ({size:?}) differs from a new renderer's"
+            );
+        }
+    }
+}
