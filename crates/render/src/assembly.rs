@@ -67,15 +67,17 @@ pub trait Primitives: Sync {
     fn wire(&self) -> bool;
     fn layout(&self) -> &Layout;
     /// Mesh triangle `triangle` (vertices `tri`) seen from its `back` or
-    /// front: what the fragment stage keeps of it, and its corners with
-    /// their varyings.
+    /// front: what the fragment stage keeps of it; its corners with their
+    /// varyings written into `cv` (in place: a returned array would be
+    /// copied, its fresh narrow stores read back as wide loads).
     fn corners(
         &self,
         draw: u32,
         triangle: u32,
         tri: [u32; 3],
         back: bool,
-    ) -> (PrimInfo, [ClipVertex; 3]);
+        cv: &mut [ClipVertex; 3],
+    ) -> PrimInfo;
 }
 
 /// The primitives one chunk of triangles produced, binned per tile. Its
@@ -296,6 +298,7 @@ fn assemble_chunk<P: Primitives>(
             snapped,
         });
     }
+    let mut cv = [ClipVertex::default(); 3];
     for &Kept {
         triangle: ti,
         any,
@@ -321,7 +324,7 @@ fn assemble_chunk<P: Primitives>(
                 det < 0.0
             }
         };
-        let (info, cv) = draw.corners(draw_index, (first + ti) as u32, *tri, back);
+        let info = draw.corners(draw_index, (first + ti) as u32, *tri, back, &mut cv);
         if wire {
             for k in 0..3 {
                 if let Some((a, b)) = clip_line(cv[k], cv[(k + 1) % 3], nvar, layout.screen_linear)

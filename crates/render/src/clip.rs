@@ -26,7 +26,7 @@ use glam::Vec4;
 use crate::varyings::{Varyings, MAX_VARYINGS};
 
 /// A vertex in clip coordinates with its varyings.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct ClipVertex {
     pub pos: Vec4,
     pub var: Varyings,

@@ -232,7 +232,8 @@ impl Primitives for Draw<'_> {
         triangle: u32,
         tri: [u32; 3],
         back: bool,
-    ) -> (PrimInfo, [ClipVertex; 3]) {
+        cv: &mut [ClipVertex; 3],
+    ) -> PrimInfo {
         let v = tri.map(|i| &self.vertices[i as usize]);
         // The face side's colors: back ones only for a back face lit on both sides.
         let side_back = back && self.two_sided;
@@ -249,14 +250,16 @@ impl Primitives for Draw<'_> {
             flat: flat.to_array(),
         };
         let layout = &self.fragment.layout;
-        // Written out, not with `map`: the SIMD variants of assembly
-        // inline it (the closure of a `map` stayed a call).
+        // Written in place, corner by corner, not with `map` (whose
+        // closure stayed a call in the SIMD variants of assembly).
         #[inline(always)]
-        fn corner(e: &EyeVertex, layout: &Layout, side_back: bool) -> ClipVertex {
-            let mut var = [0.0; MAX_VARYINGS];
+        fn corner(e: &EyeVertex, layout: &Layout, side_back: bool, c: &mut ClipVertex) {
+            c.pos = e.pos_clip;
+            let var = &mut c.var;
+            *var = [0.0; MAX_VARYINGS];
             if let Some(at) = layout.color {
-                let c = if side_back { e.back } else { e.front };
-                var[at..at + 3].copy_from_slice(&c.to_array());
+                let col = if side_back { e.back } else { e.front };
+                var[at..at + 3].copy_from_slice(&col.to_array());
             }
             if let Some(at) = layout.normal {
                 var[at..at + 3].copy_from_slice(&e.normal_eye.to_array());
@@ -264,18 +267,12 @@ impl Primitives for Draw<'_> {
             if let Some(at) = layout.pos_eye {
                 var[at..at + 4].copy_from_slice(&e.pos_eye.to_array());
             }
-            ClipVertex {
-                pos: e.pos_clip,
-                var,
-            }
         }
-        let mut cv = [
-            corner(v[0], layout, side_back),
-            corner(v[1], layout, side_back),
-            corner(v[2], layout, side_back),
-        ];
+        for (c, v) in cv.iter_mut().zip(v) {
+            corner(v, layout, side_back, c);
+        }
         if let Some(t) = &self.texturing {
-            t.corners(&mut cv, v, tri, &self.shape.mesh, back);
+            t.corners(cv, v, tri, &self.shape.mesh, back);
         }
         if let Some(at) = layout.shadow {
             for (k, c) in cv.iter_mut().enumerate() {
@@ -284,7 +281,7 @@ impl Primitives for Draw<'_> {
                 c.var[at + 3] = triangle as f32;
             }
         }
-        (info, cv)
+        info
     }
 }
 

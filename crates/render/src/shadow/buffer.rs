@@ -225,18 +225,18 @@ impl Primitives for DepthDraw<'_> {
         triangle: u32,
         tri: [u32; 3],
         back: bool,
-    ) -> (PrimInfo, [ClipVertex; 3]) {
-        let cv = tri.map(|i| ClipVertex {
-            pos: self.positions[i as usize],
-            var: [0.0; MAX_VARYINGS],
-        });
-        let info = PrimInfo {
+        cv: &mut [ClipVertex; 3],
+    ) -> PrimInfo {
+        for (c, &i) in cv.iter_mut().zip(&tri) {
+            c.pos = self.positions[i as usize];
+            c.var = [0.0; MAX_VARYINGS];
+        }
+        PrimInfo {
             draw,
             triangle,
             back,
             flat: [0.0; 3],
-        };
-        (info, cv)
+        }
     }
 }
 
