@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use crate::binning::{Bins, Grid};
 use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex, MAX_POLY};
 use crate::raster::line::RasterLine;
-use crate::raster::setup::{bound_screen, setup_snapped, snap_i32, Snapped};
+use crate::raster::setup::{bound_screen, setup_snapped_at, snap_i32, Snapped};
 use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, WinVertex};
 use crate::varyings::Layout;
 
@@ -341,14 +341,15 @@ fn assemble_chunk<P: Primitives>(
                 let (x, y, z, inv_w) = window_position(c.pos, width, height);
                 [x, y, z, inv_w]
             });
-            out.tris.extend(setup_snapped(
-                win,
-                [&cv[0].var, &cv[1].var, &cv[2].var],
-                snapped,
-                &layout,
-                info,
-                &mut out.planes,
-            ));
+            // Set up where its record stays (`setup_snapped_at`).
+            out.tris.push(RasterTri::default());
+            let kept = out.tris.last_mut().is_some_and(|t| {
+                let var = [&cv[0].var, &cv[1].var, &cv[2].var];
+                setup_snapped_at(win, var, snapped, &layout, info, &mut out.planes, t)
+            });
+            if !kept {
+                out.tris.pop();
+            }
             continue;
         }
         let poly = clip_triangle(cv, any, nvar, layout.screen_linear);

@@ -34,7 +34,7 @@ pub struct Plane {
 }
 
 /// A triangle ready for the tiles.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct RasterTri {
     /// Fixed-point corners, ordered so that the edge functions are positive inside.
     pub x: [i64; 3],
@@ -311,18 +311,37 @@ pub type Snapped = ([i64; 3], [i64; 3], [i32; 4]);
 pub fn setup_snapped(
     w: [[f32; 4]; 3],
     var: [&Varyings; 3],
-    (x, y, bbox): Snapped,
+    snapped: Snapped,
     layout: &Layout,
     info: PrimInfo,
     arena: &mut Vec<Plane>,
 ) -> Option<RasterTri> {
+    let mut t = RasterTri::default();
+    setup_snapped_at(w, var, snapped, layout, info, arena, &mut t).then_some(t)
+}
+
+/// [`setup_snapped`] writing the triangle into `t`, field by field, where
+/// it is to stay (a triangle's record when `t` is the last of the chunk's
+/// list): false, `t` unspecified, when it has none. Built on the stack
+/// and copied, its fields' narrow stores were read back by wide loads,
+/// stalling store forwarding.
+#[inline(always)]
+pub fn setup_snapped_at(
+    w: [[f32; 4]; 3],
+    var: [&Varyings; 3],
+    (x, y, bbox): Snapped,
+    layout: &Layout,
+    info: PrimInfo,
+    arena: &mut Vec<Plane>,
+    t: &mut RasterTri,
+) -> bool {
     // Plane equations from the (unsnapped-order) vertices, in f64.
     let (x0, y0) = (w[0][0] as f64, w[0][1] as f64);
     let (e1x, e1y) = (w[1][0] as f64 - x0, w[1][1] as f64 - y0);
     let (e2x, e2y) = (w[2][0] as f64 - x0, w[2][1] as f64 - y0);
     let det = e1x * e2y - e2x * e1y;
     if det == 0.0 {
-        return None;
+        return false;
     }
     let plane = |a0: f64, a1: f64, a2: f64| {
         let (d1, d2) = (a1 - a0, a2 - a0);
@@ -346,17 +365,16 @@ pub fn setup_snapped(
         };
         arena.push(plane(values[0], values[1], values[2]));
     }
-    Some(RasterTri {
-        x,
-        y,
-        bbox,
-        ref_x: w[0][0],
-        ref_y: w[0][1],
-        z: plane(w[0][2] as f64, w[1][2] as f64, w[2][2] as f64),
-        inv_w: plane(inv_w[0], inv_w[1], inv_w[2]),
-        planes,
-        info,
-    })
+    t.x = x;
+    t.y = y;
+    t.bbox = bbox;
+    t.ref_x = w[0][0];
+    t.ref_y = w[0][1];
+    t.z = plane(w[0][2] as f64, w[1][2] as f64, w[2][2] as f64);
+    t.inv_w = plane(inv_w[0], inv_w[1], inv_w[2]);
+    t.planes = planes;
+    t.info = info;
+    true
 }
 
 #[cfg(test)]
