@@ -56,6 +56,41 @@ pub fn normal_matrix(eye_from_object: Mat4) -> Mat3 {
 
 const PAR_THRESHOLD: usize = 8192;
 
+/// The matrices of [`unlit_run`].
+struct Matrices {
+    eye_from_object: Mat4,
+    normal_from_object: Mat3,
+    clip_from_eye: Mat4,
+}
+
+crate::simd::dispatch! {
+    /// The vertices from `start` of `mesh` transformed into `out` (all of
+    /// each written; the colors zero), compiled for each `simd` variant
+    /// (the same operations in the same order: the same bits).
+    fn unlit_run(mesh: &Mesh, m: &Matrices, start: usize, out: &mut [EyeVertex]) -> () =
+        unlit_run_body;
+}
+
+#[inline(always)]
+fn unlit_run_body(mesh: &Mesh, m: &Matrices, start: usize, out: &mut [EyeVertex]) {
+    let end = start + out.len();
+    let (positions, normals, texcoords) = (
+        &mesh.positions[start..end],
+        &mesh.normals[start..end],
+        &mesh.texcoords[start..end],
+    );
+    for (((v, &p), &n), &t) in out.iter_mut().zip(positions).zip(normals).zip(texcoords) {
+        let pos_eye = m.eye_from_object * p;
+        *v = EyeVertex {
+            pos_eye,
+            normal_eye: (m.normal_from_object * n).normalize_or_zero(),
+            pos_clip: m.clip_from_eye * pos_eye,
+            texcoord: t,
+            ..EyeVertex::default()
+        };
+    }
+}
+
 /// Transforms (and lights, when `lighting` is given) every vertex of `mesh`.
 pub fn transform_vertices(
     mesh: &Mesh,
@@ -76,17 +111,10 @@ pub fn transform_vertices_into(
     lighting: Option<&VertexLighting>,
     out: &mut Vec<EyeVertex>,
 ) {
-    let normal_from_object = normal_matrix(eye_from_object);
-    let unlit = |i: usize| {
-        let pos_eye = eye_from_object * mesh.positions[i];
-        let normal_eye = (normal_from_object * mesh.normals[i]).normalize_or_zero();
-        EyeVertex {
-            pos_eye,
-            normal_eye,
-            pos_clip: clip_from_eye * pos_eye,
-            texcoord: mesh.texcoords[i],
-            ..EyeVertex::default()
-        }
+    let matrices = Matrices {
+        eye_from_object,
+        normal_from_object: normal_matrix(eye_from_object),
+        clip_from_eye,
     };
     let light_one = |v: &mut EyeVertex| {
         let (pos_eye, normal_eye) = (v.pos_eye, v.normal_eye);
@@ -107,9 +135,7 @@ pub fn transform_vertices_into(
     // A run of vertices from `start`: transformed, then lit eight at a time
     // (`lanes`, the same bits as the scalar equation) where it can be.
     let run = |start: usize, out: &mut [EyeVertex]| {
-        for (k, v) in out.iter_mut().enumerate() {
-            *v = unlit(start + k);
-        }
+        unlit_run(mesh, &matrices, start, out);
         let Some(l) = lighting else { return };
         let mut batches = out.chunks_exact_mut(LANES);
         for batch in &mut batches {
