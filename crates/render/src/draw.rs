@@ -19,7 +19,7 @@ use glam::{Mat4, Vec4};
 use rayon::prelude::*;
 use tiler_scene::{Camera, DrawMode, Scene, ShadeModel, Shape};
 
-use crate::assembly::{screen_vertices, Chunk, Facing, Primitives, ScreenVertex};
+use crate::assembly::{Chunk, Facing, Primitives, ScreenVertex};
 use crate::clip::ClipVertex;
 use crate::csg::{mirrors, resolve::tri_id, CsgTile, Leaf, SceneCsg};
 use crate::fragment::{FragmentShadow, FragmentState, Program};
@@ -145,8 +145,8 @@ fn prepare_draw<'a>(spec: DrawSpec<'a>, (mut vertices, mut screen): VertexBuffer
         frame.clip_from_eye,
         per_vertex.then_some(&lighting),
         &mut vertices,
+        Some((&mut screen, size)),
     );
-    screen_vertices(vertices.len(), |i| vertices[i].pos_clip, size, &mut screen);
     if let Some(t) = &mut texturing {
         t.light_vertices(&vertices);
     }

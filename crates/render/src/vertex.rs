@@ -8,6 +8,7 @@ use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 use tiler_scene::{MaterialPair, Mesh};
 
+use crate::assembly::{screen_vertex, ScreenVertex};
 use crate::lanes::{shade_lanes, LANES};
 use crate::lighting::{clamp_color, shade, shade_separate};
 use crate::state::LightingState;
@@ -99,17 +100,28 @@ pub fn transform_vertices(
     lighting: Option<&VertexLighting>,
 ) -> Vec<EyeVertex> {
     let mut out = Vec::new();
-    transform_vertices_into(mesh, eye_from_object, clip_from_eye, lighting, &mut out);
+    transform_vertices_into(
+        mesh,
+        eye_from_object,
+        clip_from_eye,
+        lighting,
+        &mut out,
+        None,
+    );
     out
 }
 
-/// As [`transform_vertices`], into `out` (its memory reused from frame to frame).
+/// As [`transform_vertices`], into `out` (its memory reused from frame to
+/// frame); with `screen`, also each vertex's screen vertex
+/// (`assembly::screen_vertex`) for a target of that size, computed run by
+/// run while the run's vertices are still in cache.
 pub fn transform_vertices_into(
     mesh: &Mesh,
     eye_from_object: Mat4,
     clip_from_eye: Mat4,
     lighting: Option<&VertexLighting>,
     out: &mut Vec<EyeVertex>,
+    screen: Option<(&mut Vec<ScreenVertex>, (u32, u32))>,
 ) {
     let matrices = Matrices {
         eye_from_object,
@@ -165,12 +177,30 @@ pub fn transform_vertices_into(
     // cleared first (a mesh's ~100 MB of vertices would be written twice).
     out.resize(n, EyeVertex::default());
     out.truncate(n);
-    if n >= PAR_THRESHOLD {
-        const RUN: usize = 1024;
-        out.par_chunks_mut(RUN)
+    const RUN: usize = 1024;
+    match screen {
+        None if n >= PAR_THRESHOLD => out
+            .par_chunks_mut(RUN)
             .enumerate()
-            .for_each(|(c, chunk)| run(c * RUN, chunk));
-    } else {
-        run(0, out);
+            .for_each(|(c, chunk)| run(c * RUN, chunk)),
+        None => run(0, out),
+        Some((screen, size)) => {
+            screen.resize(n, ScreenVertex::default());
+            screen.truncate(n);
+            let both = |start: usize, v: &mut [EyeVertex], s: &mut [ScreenVertex]| {
+                run(start, v);
+                for (s, v) in s.iter_mut().zip(v.iter()) {
+                    *s = screen_vertex(v.pos_clip, size);
+                }
+            };
+            if n >= PAR_THRESHOLD {
+                out.par_chunks_mut(RUN)
+                    .zip(screen.par_chunks_mut(RUN))
+                    .enumerate()
+                    .for_each(|(c, (v, s))| both(c * RUN, v, s));
+            } else {
+                both(0, out, screen);
+            }
+        }
     }
 }
