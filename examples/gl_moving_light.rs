@@ -39,7 +39,7 @@ fn display_camera_light(gl: &mut Gl, eye: [f64; 3]) -> tiler_render::Picture {
     gl.matrix_mode(MatrixMode::Modelview);
     gl.load_identity();
     gl.light_fv(LIGHT0, LightParam::Position, &pos); // light at (0,0,0)
-    gl.look_at(eye[0], eye[1], eye[2], 0.0, 0.0, 0.0, 0.0, 1.0, 0.0); // move the light and the camera
+    gl.look_at(eye[0], eye[1], eye[2], 0.0, 0.0, 0.0, 0.0, 1.0, 0.0); // moves light and camera
     draw_the_object(gl);
     gl.swap_buffers()
 }

@@ -200,7 +200,8 @@ fn every_example_command_runs_as_written() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert!(
         ran >= 15 && via_scripts >= 14 && compared >= 7,
-        "only {ran} commands run, {via_scripts} found in the scripts and {compared} pictures compared: is the extractor blind?"
+        "only {ran} commands run, {via_scripts} found in the scripts and {compared} pictures \
+         compared: is the extractor blind?"
     );
 }
 
@@ -234,7 +235,11 @@ fn check(
     {
         if let Some(o) = output_at {
             if args[o + 1].starts_with("docs/") {
-                return Err("a gallery or unit figure command that is not the script's line: copy it from scripts/gallery.sh or scripts/unit-figures.sh".into());
+                return Err(
+                    "a gallery or unit figure command that is not the script's line: \
+                            copy it from scripts/gallery.sh or scripts/unit-figures.sh"
+                        .into(),
+                );
             }
         }
     }
@@ -296,7 +301,10 @@ fn check(
         let want = std::fs::read(root.join(&given)).unwrap();
         let got = std::fs::read(scratch.join(&given)).map_err(|e| e.to_string())?;
         if want != got {
-            return Err(format!("{given} is out of step with the code: run the command, look at the picture, commit it"));
+            return Err(format!(
+                "{given} is out of step with the code: \
+                 run the command, look at the picture, commit it"
+            ));
         }
         *compared += 1;
     }
@@ -305,7 +313,11 @@ fn check(
 
 #[test]
 fn the_extractor_reads_blocks_continuations_and_comments() {
-    let doc = "text\n\n    tiler render a.sdl -o b.png\n\n```\ntiler compare s.sdl --vary \"x=a b,c\" \\\n    --size 8x8   # note\n```\n    tiler render [SCENE]\n    $ tiler probe --pixel 1,2\n  tiler not code\n";
+    let doc = concat!(
+        "text\n\n    tiler render a.sdl -o b.png\n\n```\n",
+        "tiler compare s.sdl --vary \"x=a b,c\" \\\n    --size 8x8   # note\n```\n",
+        "    tiler render [SCENE]\n    $ tiler probe --pixel 1,2\n  tiler not code\n",
+    );
     let cmds = commands_in("d.md", doc);
     let args: Vec<String> = cmds.iter().map(|c| c.args.join("|")).collect();
     assert_eq!(

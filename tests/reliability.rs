@@ -68,7 +68,10 @@ fn huge_tessellations_shadow_maps_and_files_are_refused_before_the_work() {
     let cases: [(&str, &str); 3] = [
         ("tessellation 4096 2 light 1 2 3 1 1 1 teapot", "triangles"),
         (
-            "shadows buffer shadowBufferSize 8192 light 1 2 3 1 1 1 light 1 2 3 1 1 1 light 1 2 3 1 1 1 light 1 2 3 1 1 1 cube",
+            concat!(
+                "shadows buffer shadowBufferSize 8192 light 1 2 3 1 1 1 light 1 2 3 1 1 1 ",
+                "light 1 2 3 1 1 1 light 1 2 3 1 1 1 cube",
+            ),
             "depth maps",
         ),
         (&"x".repeat(1_000_000), "(1000000 characters)"),

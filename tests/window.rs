@@ -471,7 +471,10 @@ fn the_gl_example_flies_in_a_glut_window() {
             !required,
             "examples/gl_fly_teapot is not built (cargo test builds it)"
         );
-        eprintln!("GLUT window test SKIPPED: examples/gl_fly_teapot is not built (cargo test --release builds it)");
+        eprintln!(
+            "GLUT window test SKIPPED: examples/gl_fly_teapot is not built \
+             (cargo test --release builds it)"
+        );
         return;
     };
     let mut started = Started(Vec::new());

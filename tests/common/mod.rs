@@ -319,7 +319,8 @@ pub fn check_set_against_mesa(set: &str, bar: impl Fn(&str) -> Option<Bar>) {
                 write_png(&tiler_png, &picture);
                 write_png(&heat_png, &heat_map(&picture, &reference));
                 return Err(format!(
-                    "PSNR {:.2} dB (≥ {min_psnr_db}), frac_gt8 {:.6} (≤ {max_frac_gt8}), max_abs {}; see {} and {}",
+                    "PSNR {:.2} dB (≥ {min_psnr_db}), frac_gt8 {:.6} (≤ {max_frac_gt8}), \
+                     max_abs {}; see {} and {}",
                     diff.psnr_db,
                     diff.frac_gt8,
                     diff.max_abs,

@@ -544,7 +544,10 @@ unsafe fn unpack_rgb_avx512(out: &mut [u8], src: &[u32]) {
 /// Defines `$name` calling `$body` (an `#[inline(always)]` function with
 /// the same parameters) compiled for the variant [`isa`] names.
 macro_rules! dispatch {
-    ($(#[$m:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty = $body:path;) => {
+    (
+        $(#[$m:meta])*
+        $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty = $body:path;
+    ) => {
         $(#[$m])*
         // The `unsafe` below is this module's, written once here.
         #[allow(unsafe_code)]
@@ -581,7 +584,11 @@ pub(crate) use dispatch;
 /// the variant [`isa`] names. Everything the body inlines is compiled for
 /// that variant too.
 macro_rules! dispatch_generic {
-    ($(#[$m:meta])* $vis:vis fn $name:ident<$($g:ident: $b:path),*>($($arg:ident: $ty:ty),* $(,)?) = $body:ident;) => {
+    (
+        $(#[$m:meta])*
+        $vis:vis fn $name:ident<$($g:ident: $b:path),*>($($arg:ident: $ty:ty),* $(,)?)
+            = $body:ident;
+    ) => {
         $(#[$m])*
         // The `unsafe` below is this module's, written once here.
         #[allow(unsafe_code)]

@@ -182,7 +182,8 @@ fn lit_floor_is_unchanged_and_the_shadow_touches_the_cube() {
                         let (i, j) = px(x, y);
                         assert!(
                             close(with.pixel(i, j), dark.pixel(i, j)),
-                            "{what}: light at ({x}, {y}) in the shadow: {:?} vs ambient {:?} (lit {:?})",
+                            "{what}: light at ({x}, {y}) in the shadow: \
+                             {:?} vs ambient {:?} (lit {:?})",
                             with.pixel(i, j),
                             dark.pixel(i, j),
                             lit.pixel(i, j)

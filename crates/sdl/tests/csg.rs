@@ -47,7 +47,13 @@ fn error(src: &str) -> String {
 #[test]
 fn mesh_leaves_must_be_closed_solids() {
     let e = error("union cube\nmesh open.obj");
-    assert!(e.starts_with("2:1: 'mesh open.obj' cannot be an object of a boolean: its triangles do not close (3 edges"), "{e}");
+    assert!(
+        e.starts_with(
+            "2:1: 'mesh open.obj' cannot be an object of a boolean: \
+             its triangles do not close (3 edges"
+        ),
+        "{e}"
+    );
     let e = error("difference cube mesh flip.obj");
     assert!(
         e.contains(

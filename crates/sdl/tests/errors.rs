@@ -61,9 +61,11 @@ const CASES: &[(&str, u32, u32, &str)] = &[
     ("def a b", 1, 7, "expected '{', got 'b'"),
     ("def a { use a }\nuse a", 1, 9, "use a: more than 64 nested uses"),
     // missing arguments
-    ("translate 1 2", 1, 1, "'translate': missing a number (argument 3 of 'translate dx dy dz') at end of file"),
+    ("translate 1 2", 1, 1, "'translate': missing a number (argument 3 of 'translate dx dy dz') \
+         at end of file"),
     ("def m { translate 1 2 }\nuse m", 1, 9, "at end of the definition"),
-    ("texture", 1, 1, "'texture': missing none, image FILE, checker N r1 g1 b1 r2 g2 b2, fakesphere, or a number n (Hill) at end of file"),
+    ("texture", 1, 1, "'texture': missing none, image FILE, checker N r1 g1 b1 r2 g2 b2, \
+         fakesphere, or a number n (Hill) at end of file"),
     ("def", 1, 1, "'def': missing a name"),
     // files
     ("mesh missing.obj", 1, 6, "cannot open mesh file 'missing.obj'"),
@@ -100,7 +102,8 @@ const CASES: &[(&str, u32, u32, &str)] = &[
     ("parameters 2 1", 1, 1, "missing a number (argument 3 of 'parameters k p1 ... pk')"),
     ("rotate 30 0 0 0", 1, 11, "the axis is the zero vector"),
     // lights
-    ("directionalLight 1 1 1 1 1 1 spot 0 0 -1 30 2", 1, 30, "the most recent light is a directionalLight"),
+    ("directionalLight 1 1 1 1 1 1 spot 0 0 -1 30 2", 1, 30,
+     "the most recent light is a directionalLight"),
     ("directionalLight 0 0 0 1 1 1", 1, 18, "the zero vector"),
     ("light 1 1 1 1 1 1 spot 0 0 -1 91 2", 1, 31, "cutoff must be in [0, 90] or 180"),
     ("light 1 1 1 1 1 1 spot 0 0 -1 30 129", 1, 34, "exponent must be in [0, 128]"),
@@ -110,9 +113,11 @@ const CASES: &[(&str, u32, u32, &str)] = &[
     // booleans and textures
     ("union cube", 1, 1, "'union' needs two objects"),
     ("union union cube sphere", 1, 1, "'union' needs two objects"),
-    ("cube\ndifference cube square", 2, 17, "'square' cannot be an object of a boolean: a square is a surface"),
+    ("cube\ndifference cube square", 2, 17,
+     "'square' cannot be an object of a boolean: a square is a surface"),
     ("union plane cube", 1, 7, "'plane' cannot be an object of a boolean: the plane is infinite"),
-    ("intersection cube teapot", 1, 19, "'teapot' cannot be an object of a boolean: the teapot is not closed"),
+    ("intersection cube teapot", 1, 19,
+     "'teapot' cannot be an object of a boolean: the teapot is not closed"),
     ("difference cube push scale 1 1 1 union sphere square pop", 1, 47, "a square is a surface"),
     ("texture 3", 1, 9, "slot 3 holds no picture"),
     ("texture -5", 1, 9, "Hill's procedural textures are -1"),
