@@ -301,27 +301,6 @@ fn vec3_at(var: &Varyings, at: usize) -> Vec3 {
     Vec3::new(var[at], var[at + 1], var[at + 2])
 }
 
-/// What [`TexDraw::queue_plan`] decides for a queue.
-struct QueuePlan {
-    /// The secondary color is zero at every fragment: not interpolated.
-    zero_specular: bool,
-    /// The varyings not interpolated as rows (bit j: varying j).
-    skip: u32,
-    /// (s, t) evaluated straight from the texture coordinates' planes.
-    fuse_st: bool,
-    /// The vertex colors evaluated where the texture is modulated.
-    fuse_colors: bool,
-}
-
-/// The rows [`TexDraw::apply_texture_queue`] reads: the primary and
-/// secondary colors, the perspective factors, the texture coordinates.
-struct QueueRows<'q> {
-    prim: [&'q Q; 3],
-    sec: Option<[&'q Q; 3]>,
-    w: &'q Q,
-    st: (&'q Q, &'q Q),
-}
-
 crate::simd::dispatch_generic! {
     /// [`fill_queued_body`] compiled for the `simd` variant in use.
     fn fill_queued_isa<S: Sampler>(
@@ -603,13 +582,37 @@ impl<'a> TexDraw<'a> {
             tmp,
         } = sc;
         f.w(tri, w);
-        let QueuePlan {
-            zero_specular,
-            skip,
-            fuse_st,
-            fuse_colors,
-        } = self.queue_plan(tri, planes, &w[..n]);
+        // A secondary color zero at every corner (no specular in the
+        // material or the lights) has planes of zeros: ±0 at every
+        // fragment where w is finite, and adding ±0 changes no byte (see
+        // below): then not interpolated, and not added.
         let base = tri.planes as usize;
+        let zero_specular = layout.specular.is_some_and(|at| {
+            planes[base + at..base + at + 3]
+                .iter()
+                .all(|p| p.a == 0.0 && p.dx == 0.0 && p.dy == 0.0)
+        }) && w[..n].iter().fold(true, |ok, w| ok & w.is_finite());
+        let skip = match layout.specular {
+            Some(at) if zero_specular => 0b111 << at,
+            _ => 0,
+        };
+        // Flat and Gouraud: the texture coordinates are read only for
+        // (s, t), so their planes are evaluated where s and t are
+        // computed, without rows of their own (per pixel, the queue's
+        // fallback to fragment-by-fragment shading reads the rows).
+        let fuse_st = !self.per_pixel && layout.texcoord.is_some();
+        let mut skip = match layout.texcoord {
+            Some(at) if fuse_st => skip | 0b111 << at,
+            _ => skip,
+        };
+        // Likewise the vertex colors under a texture: evaluated where
+        // `modulate` multiplies (and `replace` does not read them).
+        let fuse_colors = !self.per_pixel && self.texture.is_some();
+        if fuse_colors {
+            for at in [layout.color, layout.specular].into_iter().flatten() {
+                skip |= 0b111 << at;
+            }
+        }
         f.planes_except(tri, planes, layout, skip, w, var);
         if let (Some(at), true) = (layout.texcoord, fuse_st) {
             let p = &planes[base + at..base + at + 3];
@@ -674,97 +677,6 @@ impl<'a> TexDraw<'a> {
                 [&var[e_at], &var[e_at + 1]],
             )
         };
-        let rows = QueueRows {
-            prim,
-            sec,
-            w: &*w,
-            st: (&*s, &*t),
-        };
-        let plan = (fuse_colors, zero_specular);
-        self.apply_texture_queue::<S>(tri, planes, f, rows, plan, (lambda, sample), color);
-        if let Some((env, k_env)) = self.env {
-            // clamp_color, then Vec3::lerp toward the env map's color.
-            S::sample_queue(env, n, (env_rows[0], env_rows[1]), lambda, sample, tmp);
-            for c in 0..3 {
-                for k in 0..n {
-                    let v = clamp_channel(color[c][k]);
-                    color[c][k] = v * (1.0 - k_env) + tmp[c][k] * k_env;
-                }
-            }
-        }
-        // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
-        f.write_colors(color, bytes, colors);
-    }
-
-    /// What a queue of [`Self::shade_queue`] interpolates as rows and what
-    /// it evaluates where it is used (`w`: the queue's perspective factors).
-    #[inline(always)]
-    fn queue_plan(&self, tri: &RasterTri, planes: &[Plane], w: &[f32]) -> QueuePlan {
-        let layout = &self.layout;
-        // A secondary color zero at every corner (no specular in the
-        // material or the lights) has planes of zeros: ±0 at every
-        // fragment where w is finite, and adding ±0 changes no byte (see
-        // `shade_queue`): then not interpolated, and not added.
-        let base = tri.planes as usize;
-        let zero_specular = layout.specular.is_some_and(|at| {
-            planes[base + at..base + at + 3]
-                .iter()
-                .all(|p| p.a == 0.0 && p.dx == 0.0 && p.dy == 0.0)
-        }) && w.iter().fold(true, |ok, w| ok & w.is_finite());
-        let skip = match layout.specular {
-            Some(at) if zero_specular => 0b111 << at,
-            _ => 0,
-        };
-        // Flat and Gouraud: the texture coordinates are read only for
-        // (s, t), so their planes are evaluated where s and t are
-        // computed, without rows of their own (per pixel, the queue's
-        // fallback to fragment-by-fragment shading reads the rows).
-        let fuse_st = !self.per_pixel && layout.texcoord.is_some();
-        let mut skip = match layout.texcoord {
-            Some(at) if fuse_st => skip | 0b111 << at,
-            _ => skip,
-        };
-        // Likewise the vertex colors under a texture: evaluated where
-        // `modulate` multiplies (and `replace` does not read them).
-        let fuse_colors = !self.per_pixel && self.texture.is_some();
-        if fuse_colors {
-            for at in [layout.color, layout.specular].into_iter().flatten() {
-                skip |= 0b111 << at;
-            }
-        }
-        QueuePlan {
-            zero_specular,
-            skip,
-            fuse_st,
-            fuse_colors,
-        }
-    }
-
-    /// The queue's colors before the env map: the primary plus secondary
-    /// color without a texture, else the texture sampled (λ first for a
-    /// mipmap) and, under `modulate`, multiplied by the primary color and
-    /// the secondary added (`fuse_colors`: both evaluated from their
-    /// planes here, `zero_specular`: no secondary color).
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn apply_texture_queue<S: Sampler>(
-        &self,
-        tri: &RasterTri,
-        planes: &[Plane],
-        f: &Frags,
-        QueueRows {
-            prim,
-            sec,
-            w,
-            st: (s, t),
-        }: QueueRows<'_>,
-        (fuse_colors, zero_specular): (bool, bool),
-        (lambda, sample): (&mut Q, &mut SampleScratch),
-        color: &mut [Q; 3],
-    ) {
-        let layout = &self.layout;
-        let n = f.lanes;
-        let base = tri.planes as usize;
         match self.texture {
             None => {
                 for c in 0..3 {
@@ -788,7 +700,7 @@ impl<'a> TexDraw<'a> {
                     let c_at = layout.color.unwrap_or(0);
                     let s_at = layout.specular.filter(|_| !zero_specular);
                     let linear = layout.screen_linear & (1 << c_at) != 0;
-                    let w = (!linear).then_some(w);
+                    let w = (!linear).then_some(&*w);
                     for (c, o) in color.iter_mut().enumerate() {
                         let pc = &planes[base + c_at + c];
                         let ps = s_at.map(|at| &planes[base + at + c]);
@@ -813,6 +725,18 @@ impl<'a> TexDraw<'a> {
                 }
             }
         }
+        if let Some((env, k_env)) = self.env {
+            // clamp_color, then Vec3::lerp toward the env map's color.
+            S::sample_queue(env, n, (env_rows[0], env_rows[1]), lambda, sample, tmp);
+            for c in 0..3 {
+                for k in 0..n {
+                    let v = clamp_channel(color[c][k]);
+                    color[c][k] = v * (1.0 - k_env) + tmp[c][k] * k_env;
+                }
+            }
+        }
+        // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
+        f.write_colors(color, bytes, colors);
     }
 
     /// The unit normals of a queue, before two-sided flipping, as
