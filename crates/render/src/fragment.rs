@@ -58,7 +58,7 @@ crate::simd::dispatch! {
 }
 
 /// The working arrays of every fragment program that shades a queue at a
-/// time (Gouraud, Phong, the textured ones): one set per thread, taken
+/// time (Phong, the textured ones): one set per thread, taken
 /// outside the function compiled per variant (`LocalKey::with`'s closure
 /// would be compiled for the baseline) and reused by every queue (nothing
 /// cleared: a queue reads only the entries it wrote).
