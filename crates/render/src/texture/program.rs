@@ -280,6 +280,93 @@ fn modulate_from_planes(f: &Frags, pc: &Plane, ps: Option<&Plane>, w: Option<&Q>
     }
 }
 
+/// (s, t) = (s·q, t·q)/q at every queued fragment from the texture
+/// coordinates' rows `at..at + 3`, as [`TexDraw::coords`] divides them.
+#[inline(always)]
+fn st_from_rows(var: &[Q; MAX_VARYINGS], at: usize, n: usize, (s, t): (&mut Q, &mut Q)) {
+    // The rows taken once (no bounds check in the loop), the queue in
+    // groups of LANES: vectorized at that width, no remainder.
+    let (vs, vt, vq) = (&var[at], &var[at + 1], &var[at + 2]);
+    for g in (0..n).step_by(LANES) {
+        let r = g..g + LANES;
+        let (vs, vt, vq) = (&vs[r.clone()], &vt[r.clone()], &vq[r.clone()]);
+        let (s, t) = (&mut s[r.clone()], &mut t[r]);
+        for k in 0..LANES {
+            s[k] = div_or_zero(vs[k], vq[k]);
+            t[k] = div_or_zero(vt[k], vq[k]);
+        }
+    }
+}
+
+/// The sphere-map coordinates at every queued fragment from its position
+/// (rows `p_at..p_at + 4`, divided by w) and unit normal `m`, as
+/// [`TexDraw::coords`].
+#[inline(always)]
+fn env_coords_queue(
+    var: &[Q; MAX_VARYINGS],
+    p_at: usize,
+    n: usize,
+    m: &[Q; 3],
+    env_st: &mut [Q; 2],
+) {
+    for k in 0..n {
+        let pos = Vec3::new(var[p_at][k], var[p_at + 1][k], var[p_at + 2][k]);
+        let pos = pos / var[p_at + 3][k];
+        let st = sphere_map(pos, Vec3::new(m[0][k], m[1][k], m[2][k]));
+        (env_st[0][k], env_st[1][k]) = (st.x, st.y);
+    }
+}
+
+/// primary + secondary at every queued fragment (primary alone without a
+/// secondary): the color of an untextured fragment.
+#[inline(always)]
+fn sum_rows(n: usize, (prim, sec): ([&Q; 3], Option<[&Q; 3]>), color: &mut [Q; 3]) {
+    for c in 0..3 {
+        let (o, p) = (&mut color[c][..n], &prim[c][..n]);
+        match sec {
+            Some(sec) => {
+                for ((o, &p), &q) in o.iter_mut().zip(p).zip(&sec[c][..n]) {
+                    *o = p + q;
+                }
+            }
+            None => o.copy_from_slice(p),
+        }
+    }
+}
+
+/// texture·primary + secondary at every queued fragment (texture·primary
+/// without a secondary), the texture in `color`: `modulate`.
+#[inline(always)]
+fn modulate_rows(n: usize, (prim, sec): ([&Q; 3], Option<[&Q; 3]>), color: &mut [Q; 3]) {
+    for c in 0..3 {
+        let (o, p) = (&mut color[c][..n], &prim[c][..n]);
+        match sec {
+            Some(sec) => {
+                for ((o, &p), &q) in o.iter_mut().zip(p).zip(&sec[c][..n]) {
+                    *o = *o * p + q;
+                }
+            }
+            None => {
+                for (o, &p) in o.iter_mut().zip(p) {
+                    *o *= p;
+                }
+            }
+        }
+    }
+}
+
+/// clamp_color, then Vec3::lerp toward the env map's color `env` by
+/// `k_env`, at every queued fragment.
+#[inline(always)]
+fn blend_env(n: usize, k_env: f32, env: &[Q; 3], color: &mut [Q; 3]) {
+    for c in 0..3 {
+        for k in 0..n {
+            let v = clamp_channel(color[c][k]);
+            color[c][k] = v * (1.0 - k_env) + env[c][k] * k_env;
+        }
+    }
+}
+
 /// (x, y, z)/w with w = 1, or the point at infinity (w = 0) as it is.
 #[inline]
 fn dehomogenize(p: Vec4) -> Vec4 {
@@ -619,18 +706,7 @@ impl<'a> TexDraw<'a> {
             let linear = layout.screen_linear & (1 << at) != 0;
             st_from_planes(f, (&p[0], &p[1], &p[2]), (!linear).then_some(&*w), (s, t));
         } else if let Some(at) = layout.texcoord {
-            // The rows taken once (no bounds check in the loop), the queue
-            // in groups of LANES: vectorized at that width, no remainder.
-            let (vs, vt, vq) = (&var[at], &var[at + 1], &var[at + 2]);
-            for g in (0..n).step_by(LANES) {
-                let r = g..g + LANES;
-                let (vs, vt, vq) = (&vs[r.clone()], &vt[r.clone()], &vq[r.clone()]);
-                let (s, t) = (&mut s[r.clone()], &mut t[r]);
-                for k in 0..LANES {
-                    s[k] = div_or_zero(vs[k], vq[k]);
-                    t[k] = div_or_zero(vt[k], vq[k]);
-                }
-            }
+            st_from_rows(var, at, n, (s, t));
         }
         if self.per_pixel {
             let p_at = layout.pos_eye.unwrap_or(0);
@@ -639,12 +715,7 @@ impl<'a> TexDraw<'a> {
             }
             self.normals_queue::<S::W>(var, n, (s, t), m, (sample, tmp));
             if self.env.is_some() {
-                for k in 0..n {
-                    let pos = Vec3::new(var[p_at][k], var[p_at + 1][k], var[p_at + 2][k]);
-                    let pos = pos / var[p_at + 3][k];
-                    let st = sphere_map(pos, Vec3::new(m[0][k], m[1][k], m[2][k]));
-                    (env_st[0][k], env_st[1][k]) = (st.x, st.y);
-                }
+                env_coords_queue(var, p_at, n, m, env_st);
             }
             self.light_queue(
                 tri,
@@ -655,42 +726,10 @@ impl<'a> TexDraw<'a> {
                 (primary, secondary),
             );
         }
-        // The colors and the env map's coordinates: read where they are (the
-        // varyings' rows, or what the per-pixel equation wrote), not copied.
-        // Without a secondary color nothing is added: x + 0 differs from x
-        // only for x = −0, which gives the same byte.
-        let (prim, sec, env_rows): ([&Q; 3], Option<[&Q; 3]>, [&Q; 2]) = if self.per_pixel {
-            (
-                [&primary[0], &primary[1], &primary[2]],
-                Some([&secondary[0], &secondary[1], &secondary[2]]),
-                [&env_st[0], &env_st[1]],
-            )
-        } else {
-            let c_at = layout.color.unwrap_or(0);
-            let e_at = layout.env.unwrap_or(0);
-            (
-                [&var[c_at], &var[c_at + 1], &var[c_at + 2]],
-                layout
-                    .specular
-                    .filter(|_| !zero_specular)
-                    .map(|at| [&var[at], &var[at + 1], &var[at + 2]]),
-                [&var[e_at], &var[e_at + 1]],
-            )
-        };
+        let (prim, sec, env_rows) =
+            self.color_rows(var, (primary, secondary, env_st), zero_specular);
         match self.texture {
-            None => {
-                for c in 0..3 {
-                    let (o, p) = (&mut color[c][..n], &prim[c][..n]);
-                    match sec {
-                        Some(sec) => {
-                            for ((o, &p), &q) in o.iter_mut().zip(p).zip(&sec[c][..n]) {
-                                *o = p + q;
-                            }
-                        }
-                        None => o.copy_from_slice(p),
-                    }
-                }
-            }
+            None => sum_rows(n, (prim, sec), color),
             Some(tex) => {
                 if S::NEEDS_LOD {
                     self.lods_queue(tex, tri, planes, f, lambda);
@@ -707,36 +746,49 @@ impl<'a> TexDraw<'a> {
                         modulate_from_planes(f, pc, ps, w, o);
                     }
                 } else if self.mode == TextureMode::Modulate {
-                    for c in 0..3 {
-                        let (o, p) = (&mut color[c][..n], &prim[c][..n]);
-                        match sec {
-                            Some(sec) => {
-                                for ((o, &p), &q) in o.iter_mut().zip(p).zip(&sec[c][..n]) {
-                                    *o = *o * p + q;
-                                }
-                            }
-                            None => {
-                                for (o, &p) in o.iter_mut().zip(p) {
-                                    *o *= p;
-                                }
-                            }
-                        }
-                    }
+                    modulate_rows(n, (prim, sec), color);
                 }
             }
         }
         if let Some((env, k_env)) = self.env {
-            // clamp_color, then Vec3::lerp toward the env map's color.
             S::sample_queue(env, n, (env_rows[0], env_rows[1]), lambda, sample, tmp);
-            for c in 0..3 {
-                for k in 0..n {
-                    let v = clamp_channel(color[c][k]);
-                    color[c][k] = v * (1.0 - k_env) + tmp[c][k] * k_env;
-                }
-            }
+            blend_env(n, k_env, tmp, color);
         }
         // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
         f.write_colors(color, bytes, colors);
+    }
+
+    /// The rows of a queue's primary and secondary colors and env map
+    /// coordinates: read where they are (the varyings' rows, or per pixel
+    /// what the equation wrote), not copied. Without a secondary color (or
+    /// with `zero_specular`) none: nothing is added, and x + 0 differs from
+    /// x only for x = −0, which gives the same byte.
+    #[inline(always)]
+    #[allow(clippy::type_complexity)]
+    fn color_rows<'q>(
+        &self,
+        var: &'q [Q; MAX_VARYINGS],
+        (primary, secondary, env_st): (&'q [Q; 3], &'q [Q; 3], &'q [Q; 2]),
+        zero_specular: bool,
+    ) -> ([&'q Q; 3], Option<[&'q Q; 3]>, [&'q Q; 2]) {
+        if self.per_pixel {
+            return (
+                [&primary[0], &primary[1], &primary[2]],
+                Some([&secondary[0], &secondary[1], &secondary[2]]),
+                [&env_st[0], &env_st[1]],
+            );
+        }
+        let layout = &self.layout;
+        let c_at = layout.color.unwrap_or(0);
+        let e_at = layout.env.unwrap_or(0);
+        (
+            [&var[c_at], &var[c_at + 1], &var[c_at + 2]],
+            layout
+                .specular
+                .filter(|_| !zero_specular)
+                .map(|at| [&var[at], &var[at + 1], &var[at + 2]]),
+            [&var[e_at], &var[e_at + 1]],
+        )
     }
 
     /// The unit normals of a queue, before two-sided flipping, as
