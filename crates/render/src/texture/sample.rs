@@ -417,40 +417,42 @@ pub fn trilinear_queue<W: Wrap>(
     for (i, l) in levels.iter().take(64).enumerate() {
         (lw[i], lh[i]) = (l.width as i32, l.height as i32);
     }
-    let dims = |lv: &[u32; QUEUE], w: &mut [i32; QUEUE], h: &mut [i32; QUEUE]| {
-        for k in 0..n {
-            let i = lv[k] as usize % 64;
-            (w[k], h[k]) = (lw[i], lh[i]);
+    // Each fragment's level size: one fill when the queue is on one
+    // level, else read from the table.
+    #[inline(always)]
+    fn dims_of<'t>(
+        levels: &'t [Level],
+        (lv, n): (&'t [u32; QUEUE], usize),
+        (lw, lh): (&[i32; 64], &[i32; 64]),
+        (w, h): (&mut [i32; QUEUE], &mut [i32; QUEUE]),
+    ) -> Levels<'t> {
+        let of = Levels::of(levels, lv, n);
+        match of {
+            Levels::One(l) => {
+                w[..n].fill(l.width as i32);
+                h[..n].fill(l.height as i32);
+            }
+            Levels::PerFrag(..) => {
+                for k in 0..n {
+                    let i = lv[k] as usize % 64;
+                    (w[k], h[k]) = (lw[i], lh[i]);
+                }
+            }
         }
-    };
-    dims(lo, w, h);
+        of
+    }
     let lo = &*lo;
-    bilinear_queue::<W>(
-        n,
-        s,
-        t,
-        (w, h),
-        Levels::of(levels, lo, n),
-        (taps, texels),
-        out,
-    );
+    let of = dims_of(levels, (lo, n), (&lw, &lh), (w, h));
+    bilinear_queue::<W>(n, s, t, (w, h), of, (taps, texels), out);
     if !mix[..n].contains(&true) {
         return;
     }
     for k in 0..n {
         hi[k] = (lo[k] + mix[k] as u32).min(last as u32);
     }
-    dims(hi, w, h);
     let hi = &*hi;
-    bilinear_queue::<W>(
-        n,
-        s,
-        t,
-        (w, h),
-        Levels::of(levels, hi, n),
-        (taps, texels),
-        next,
-    );
+    let of = dims_of(levels, (hi, n), (&lw, &lh), (w, h));
+    bilinear_queue::<W>(n, s, t, (w, h), of, (taps, texels), next);
     for k in 0..n {
         if mix[k] {
             let f = frac[k];
