@@ -152,9 +152,9 @@ pub fn screen_vertices(
     size: (u32, u32),
     out: &mut Vec<ScreenVertex>,
 ) {
-    // Every entry is written below: last frame's are not cleared first.
+    // Every entry is written below: last frame's are not cleared first
+    // (`resize` keeps them, and only fills what it adds).
     out.resize(n, ScreenVertex::default());
-    out.truncate(n);
     let run = |start: usize, part: &mut [ScreenVertex]| {
         for (k, s) in part.iter_mut().enumerate() {
             *s = screen_vertex(position(start + k), size);

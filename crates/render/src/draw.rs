@@ -145,7 +145,7 @@ fn prepare_draw<'a>(spec: DrawSpec<'a>, (mut vertices, mut screen): VertexBuffer
         frame.clip_from_eye,
         per_vertex.then_some(&lighting),
         &mut vertices,
-        Some((&mut screen, size)),
+        (&mut screen, size),
     );
     if let Some(t) = &mut texturing {
         t.light_vertices(&vertices);

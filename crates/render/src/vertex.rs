@@ -99,29 +99,31 @@ pub fn transform_vertices(
     clip_from_eye: Mat4,
     lighting: Option<&VertexLighting>,
 ) -> Vec<EyeVertex> {
-    let mut out = Vec::new();
+    let (mut out, mut screen) = (Vec::new(), Vec::new());
+    // Its callers read no screen vertices (any size would do).
+    let size = (1, 1);
     transform_vertices_into(
         mesh,
         eye_from_object,
         clip_from_eye,
         lighting,
         &mut out,
-        None,
+        (&mut screen, size),
     );
     out
 }
 
 /// As [`transform_vertices`], into `out` (its memory reused from frame to
-/// frame); with `screen`, also each vertex's screen vertex
-/// (`assembly::screen_vertex`) for a target of that size, computed run by
-/// run while the run's vertices are still in cache.
+/// frame), and each vertex's screen vertex (`assembly::screen_vertex`) for
+/// a target of the given size into `screen`, computed run by run while the
+/// run's vertices are still in cache.
 pub fn transform_vertices_into(
     mesh: &Mesh,
     eye_from_object: Mat4,
     clip_from_eye: Mat4,
     lighting: Option<&VertexLighting>,
     out: &mut Vec<EyeVertex>,
-    screen: Option<(&mut Vec<ScreenVertex>, (u32, u32))>,
+    (screen, size): (&mut Vec<ScreenVertex>, (u32, u32)),
 ) {
     let matrices = Matrices {
         eye_from_object,
@@ -174,33 +176,23 @@ pub fn transform_vertices_into(
     };
     let n = mesh.positions.len();
     // Every vertex is written whole below: last frame's values are not
-    // cleared first (a mesh's ~100 MB of vertices would be written twice).
+    // cleared first (a mesh's ~100 MB of vertices would be written twice;
+    // `resize` keeps them, and only fills what it adds).
     out.resize(n, EyeVertex::default());
-    out.truncate(n);
-    const RUN: usize = 1024;
-    match screen {
-        None if n >= PAR_THRESHOLD => out
-            .par_chunks_mut(RUN)
-            .enumerate()
-            .for_each(|(c, chunk)| run(c * RUN, chunk)),
-        None => run(0, out),
-        Some((screen, size)) => {
-            screen.resize(n, ScreenVertex::default());
-            screen.truncate(n);
-            let both = |start: usize, v: &mut [EyeVertex], s: &mut [ScreenVertex]| {
-                run(start, v);
-                for (s, v) in s.iter_mut().zip(v.iter()) {
-                    *s = screen_vertex(v.pos_clip, size);
-                }
-            };
-            if n >= PAR_THRESHOLD {
-                out.par_chunks_mut(RUN)
-                    .zip(screen.par_chunks_mut(RUN))
-                    .enumerate()
-                    .for_each(|(c, (v, s))| both(c * RUN, v, s));
-            } else {
-                both(0, out, screen);
-            }
+    screen.resize(n, ScreenVertex::default());
+    let both = |start: usize, v: &mut [EyeVertex], s: &mut [ScreenVertex]| {
+        run(start, v);
+        for (s, v) in s.iter_mut().zip(v.iter()) {
+            *s = screen_vertex(v.pos_clip, size);
         }
+    };
+    const RUN: usize = 1024;
+    if n >= PAR_THRESHOLD {
+        out.par_chunks_mut(RUN)
+            .zip(screen.par_chunks_mut(RUN))
+            .enumerate()
+            .for_each(|(c, (v, s))| both(c * RUN, v, s));
+    } else {
+        both(0, out, screen);
     }
 }
