@@ -317,23 +317,6 @@ fn env_coords_queue(
     }
 }
 
-/// primary + secondary at every queued fragment (primary alone without a
-/// secondary): the color of an untextured fragment.
-#[inline(always)]
-fn sum_rows(n: usize, (prim, sec): ([&Q; 3], Option<[&Q; 3]>), color: &mut [Q; 3]) {
-    for c in 0..3 {
-        let (o, p) = (&mut color[c][..n], &prim[c][..n]);
-        match sec {
-            Some(sec) => {
-                for ((o, &p), &q) in o.iter_mut().zip(p).zip(&sec[c][..n]) {
-                    *o = p + q;
-                }
-            }
-            None => o.copy_from_slice(p),
-        }
-    }
-}
-
 /// texture·primary + secondary at every queued fragment (texture·primary
 /// without a secondary), the texture in `color`: `modulate`.
 #[inline(always)]
@@ -729,7 +712,14 @@ impl<'a> TexDraw<'a> {
         let (prim, sec, env_rows) =
             self.color_rows(var, (primary, secondary, env_st), zero_specular);
         match self.texture {
-            None => sum_rows(n, (prim, sec), color),
+            None => {
+                // primary + secondary, as `modulate_rows` of a white
+                // texture: 1·p is p exactly.
+                for c in color.iter_mut() {
+                    c[..n].fill(1.0);
+                }
+                modulate_rows(n, (prim, sec), color);
+            }
             Some(tex) => {
                 if S::NEEDS_LOD {
                     self.lods_queue(tex, tri, planes, f, lambda);
