@@ -10,11 +10,12 @@ use tiler_scene::{MaterialPair, ShadeModel};
 use crate::framebuffer::to_unorm8;
 use crate::framebuffer::{pack, Rgbx, TileBuffer};
 use crate::lanes::LANES;
-use crate::lanes::{normalize_or_zero1, shade_soa_body, SoaLight, SoaPoints};
+use crate::lanes::{shade_soa_body, SoaLight, SoaPoints};
+use crate::lighting::normalize_or_zero1;
 use crate::lighting::{clamp_color, shade, sum};
 use crate::raster::tile::{
-    fill_triangle, fill_triangle_flat, fill_triangle_in_place, fill_triangle_queued, pack_unorm8,
-    Frags, Group, QUEUE,
+    fill_triangle, fill_triangle_flat, fill_triangle_in_place, fill_triangle_queued, group_plane,
+    group_w, pack_unorm8, Frags, Group, QUEUE,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{FrameShadows, VertexTerms};
@@ -136,23 +137,10 @@ fn fill_gouraud_body(tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane], lay
         t,
         #[inline(always)]
         |g: &Group, out: &mut [Rgbx; LANES]| {
-            // Plane::at then the product by w, lane by lane, as
-            // `interpolate`.
-            let mut w = [0.0; LANES];
-            for (w, &x) in w.iter_mut().zip(&g.fx) {
-                *w = 1.0 / t.inv_w.at(x, g.fy);
-            }
+            let w = group_w(t, g);
             let mut c = [[0.0; LANES]; 3];
             for (ch, c) in c.iter_mut().enumerate() {
-                let p = &planes[base + ch];
-                for (c, &x) in c.iter_mut().zip(&g.fx) {
-                    *c = p.at(x, g.fy);
-                }
-                if !linear(ch) {
-                    for (c, &w) in c.iter_mut().zip(&w) {
-                        *c *= w;
-                    }
-                }
+                group_plane(&planes[base + ch], g, (!linear(ch)).then_some(&w), c);
             }
             let [r, gr, b] = &c;
             for (((o, &r), &gr), &b) in out.iter_mut().zip(r).zip(gr).zip(b) {

@@ -1,19 +1,22 @@
-//! The lighting equation of `lighting` for eight points at once, in
+//! The lighting equation of `lighting` for many points at once, in
 //! structure-of-arrays form so that the compiler vectorizes it: the vertex
-//! stage lights a dense mesh eight vertices at a time.
+//! stage lights a dense mesh eight vertices at a time, the per-pixel
+//! programs a queue of fragments at a time.
 //!
-//! Every operation is the scalar one of `lighting::light_terms` and
-//! `lighting::shade` in the same order (the same products, the same
-//! reciprocal square roots, the same `pow01`), so a lane gives the same
-//! bits as the scalar code; `tests::lanes_equal_scalar` checks it. Points
-//! at infinity (w = 0) are not handled here: callers use the scalar path
-//! for them.
+//! The terms of each light are `lighting::point_terms`, the one writing of
+//! the equation, evaluated with `lighting::Lanes` (selects where the
+//! scalar `lighting::OnePoint` branches): the same operations in the same
+//! order, so a lane gives the same bits as the scalar code;
+//! `tests::lanes_equal_scalar` checks it. Points at infinity (w = 0) are
+//! not handled here: callers use the scalar path for them.
 
 use glam::{Vec3, Vec4};
 use tiler_scene::{Material, SpecularModel};
 
-use crate::lighting::{base_color, exp2_poly, exponent_mantissa, log2_series};
-use crate::state::{EyeLight, LightingState};
+#[cfg(test)]
+use crate::lighting::pow01_select;
+use crate::lighting::{base_color, normalize_or_zero1, point_terms, toward, Lanes, LightConsts};
+use crate::state::LightingState;
 
 /// Points per batch.
 pub const LANES: usize = 8;
@@ -36,42 +39,9 @@ fn pow01_lanes(x: &L, f: f32) -> L {
     }
     let mut out = splat(0.0);
     for k in 0..LANES {
-        out[k] = pow01_one(x[k], f);
+        out[k] = pow01_select(x[k], f);
     }
     out
-}
-
-/// `lighting::pow01` (f ≠ 0) without branches: the same operations as the
-/// scalar function, with selects in place of its early returns (so that a
-/// loop of it vectorizes).
-#[inline(always)]
-fn pow01_one(x: f32, f: f32) -> f32 {
-    let xk = x.clamp(0.0, 1.0);
-    // log2, as lighting::log2 (on a safe input where xk is 0).
-    let safe = if xk == 0.0 { 1.0 } else { xk };
-    let (e0, m0) = exponent_mantissa(safe);
-    let big = m0 > std::f32::consts::SQRT_2;
-    let m = if big { m0 * 0.5 } else { m0 };
-    let e = if big { e0 + 1 } else { e0 };
-    let log = log2_series(e, m);
-    // exp2, as lighting::exp2.
-    let y = f * log;
-    let under = y < -126.0;
-    let ys = if under { 0.0 } else { y };
-    // floor(ys) for ys in [−126, 0] without a float→int conversion:
-    // round through 1.5·2^23, step down, read the integer off the bits.
-    const BIG: f32 = 12_582_912.0;
-    let rn = (ys + BIG) - BIG;
-    let fl = if rn > ys { rn - 1.0 } else { rn };
-    let kf = ((fl + BIG).to_bits() as i32) - 0x4b40_0000;
-    let r = exp2_poly(kf, ys - fl);
-    let r = if under { 0.0 } else { r };
-    let r = if xk == 1.0 { 1.0 } else { r };
-    if xk == 0.0 {
-        0.0
-    } else {
-        r
-    }
 }
 
 /// The unclamped equation at eight finite eye-space points `pos` with unit
@@ -239,45 +209,6 @@ pub fn shade_soa_body<const N: usize>(
     }
 }
 
-/// A light's and the material's values, read once before a loop (so that
-/// no load in the loop can alias its stores).
-struct LightConsts {
-    lp: Vec3,
-    du: Vec3,
-    att: [f32; 3],
-    cos_cutoff: f32,
-    spot_exponent: f32,
-    sd: Vec3,
-    la: Vec3,
-    ld: Vec3,
-    ls: Vec3,
-    amb: Vec3,
-    dif: Vec3,
-    spe: Vec3,
-    f: f32,
-}
-
-impl LightConsts {
-    #[inline(always)]
-    fn new(light: &EyeLight, material: &Material) -> LightConsts {
-        LightConsts {
-            lp: light.position.truncate() / light.position.w,
-            du: light.direction_unit,
-            att: light.attenuation,
-            cos_cutoff: light.spot_cos_cutoff.unwrap_or(0.0),
-            spot_exponent: light.spot_exponent,
-            sd: light.spot_direction,
-            la: light.ambient,
-            ld: light.diffuse,
-            ls: light.specular,
-            amb: material.ambient,
-            dif: material.diffuse,
-            spe: material.specular,
-            f: material.shininess,
-        }
-    }
-}
-
 /// One light's terms added at every point, its kind (`DIR` directional,
 /// `SPOT`), the specular model (`BLINN`) and `SEP` fixed.
 #[inline(always)]
@@ -293,21 +224,8 @@ fn light_loop<
     out: &mut SoaLight<N>,
 ) {
     let n = pts.n.min(N);
-    let LightConsts {
-        lp,
-        du,
-        att: [kc, kl, kq],
-        cos_cutoff,
-        spot_exponent,
-        sd,
-        la,
-        ld,
-        ls,
-        amb,
-        dif,
-        spe,
-        f,
-    } = *l;
+    // A copy: read before the loop (no load in it can alias its stores).
+    let l = *l;
     let [px, py, pz] = &pts.p;
     let [mx, my, mz] = &pts.m;
     let SoaLight {
@@ -316,52 +234,22 @@ fn light_loop<
         view: [vx, vy, vz],
     } = out;
     for k in 0..n {
-        // The unit vector s to the light, and its attenuation.
-        let (sx, sy, sz, att) = if DIR {
-            (du.x, du.y, du.z, 1.0)
+        let to_light = if DIR {
+            (l.du.to_array(), 1.0)
         } else {
-            let (dx, dy, dz) = (lp.x - px[k], lp.y - py[k], lp.z - pz[k]);
-            let dist = ((dx * dx) + (dy * dy) + (dz * dz)).sqrt();
-            let pos_dist = dist > 0.0;
-            (
-                if pos_dist { dx / dist } else { 0.0 },
-                if pos_dist { dy / dist } else { 0.0 },
-                if pos_dist { dz / dist } else { 0.0 },
-                1.0 / (kc + kl * dist + kq * dist * dist),
-            )
+            toward::<Lanes>(l.lp, l.att, [px[k], py[k], pz[k]])
         };
-        let kk = if SPOT {
-            let c = ((-sx) * sd.x) + ((-sy) * sd.y) + ((-sz) * sd.z);
-            let power = pow01_1(c, spot_exponent);
-            att * if c < cos_cutoff { 0.0 } else { power }
-        } else {
-            att
-        };
-        let (nx, ny, nz) = (mx[k], my[k], mz[k]);
-        let ndotl = (nx * sx) + (ny * sy) + (nz * sz);
-        let cos = if BLINN {
-            let (hx, hy, hz) = normalize_or_zero1(sx + vx[k], sy + vy[k], sz + vz[k]);
-            (nx * hx) + (ny * hy) + (nz * hz)
-        } else {
-            let t = 2.0 * ndotl;
-            let (rx, ry, rz) = (-sx + t * nx, -sy + t * ny, -sz + t * nz);
-            (rx * vx[k]) + (ry * vy[k]) + (rz * vz[k])
-        };
-        let power = pow01_1(cos, f);
-        let lambert = ndotl.max(0.0);
-        let sp = if ndotl > 0.0 { power } else { 0.0 };
-        let (kd, ks) = (kk * lambert, kk * sp);
-        // Per channel: (k·ρa)·Ia + ((k·lambert)·ρd)·Id + ((k·phong^f)·ρs)·Is.
-        let ad = [
-            ((kk * amb.x) * la.x) + ((kd * dif.x) * ld.x),
-            ((kk * amb.y) * la.y) + ((kd * dif.y) * ld.y),
-            ((kk * amb.z) * la.z) + ((kd * dif.z) * ld.z),
-        ];
-        let sp = [
-            (ks * spe.x) * ls.x,
-            (ks * spe.y) * ls.y,
-            (ks * spe.z) * ls.z,
-        ];
+        let m = [mx[k], my[k], mz[k]];
+        let t = point_terms::<Lanes>(
+            &l,
+            (SPOT, BLINN),
+            to_light,
+            m,
+            #[inline(always)]
+            || [vx[k], vy[k], vz[k]],
+        );
+        let (a, d, sp) = (t.ambient, t.diffuse, t.specular);
+        let ad = [a[0] + d[0], a[1] + d[1], a[2] + d[2]];
         if SEP {
             cr[k] += ad[0];
             cg[k] += ad[1];
@@ -377,35 +265,12 @@ fn light_loop<
     }
 }
 
-/// 1/|v| then v·(1/|v|) where that is finite and positive, else 0 (glam's
-/// `normalize_or_zero`).
-#[inline(always)]
-pub fn normalize_or_zero1(x: f32, y: f32, z: f32) -> (f32, f32, f32) {
-    let len = ((x * x) + (y * y) + (z * z)).sqrt();
-    let rcp = 1.0 / len;
-    let ok = rcp.is_finite() && rcp > 0.0;
-    (
-        if ok { x * rcp } else { 0.0 },
-        if ok { y * rcp } else { 0.0 },
-        if ok { z * rcp } else { 0.0 },
-    )
-}
-
-/// `lighting::pow01`, vectorizable (the same bits).
-#[inline(always)]
-fn pow01_1(x: f32, f: f32) -> f32 {
-    if f == 0.0 {
-        1.0
-    } else {
-        pow01_one(x, f)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::lighting::shade_separate;
     use crate::lighting::{pow01, shade};
+    use crate::state::EyeLight;
 
     fn lights() -> Vec<EyeLight> {
         let l = |position: Vec4, cut: Option<f32>, att: [f32; 3]| EyeLight {

@@ -116,8 +116,277 @@ pub(crate) fn exp2_poly(k: i32, t: f32) -> f32 {
     p * f32::from_bits(((k + 127) as u32) << 23)
 }
 
+/// A light's and the material's values in the equation, read once per
+/// light (in a loop over points, so that no load can alias its stores).
+#[derive(Clone, Copy)]
+pub(crate) struct LightConsts {
+    /// The light's position divided by its w (a local light).
+    pub lp: Vec3,
+    /// The unit direction toward a directional light.
+    pub du: Vec3,
+    /// kc, kl, kq.
+    pub att: [f32; 3],
+    pub cos_cutoff: f32,
+    pub spot_exponent: f32,
+    pub sd: Vec3,
+    pub la: Vec3,
+    pub ld: Vec3,
+    pub ls: Vec3,
+    pub amb: Vec3,
+    pub dif: Vec3,
+    pub spe: Vec3,
+    pub f: f32,
+}
+
+impl LightConsts {
+    #[inline(always)]
+    pub(crate) fn new(light: &EyeLight, material: &Material) -> LightConsts {
+        LightConsts {
+            lp: light.position.truncate() / light.position.w,
+            du: light.direction_unit,
+            att: light.attenuation,
+            cos_cutoff: light.spot_cos_cutoff.unwrap_or(0.0),
+            spot_exponent: light.spot_exponent,
+            sd: light.spot_direction,
+            la: light.ambient,
+            ld: light.diffuse,
+            ls: light.specular,
+            amb: material.ambient,
+            dif: material.diffuse,
+            spe: material.specular,
+            f: material.shininess,
+        }
+    }
+}
+
+/// How the equation evaluates its choices. At one point ([`OnePoint`]) a
+/// choice is a branch, and the side not taken is not computed; in a loop
+/// over points that the compiler vectorizes ([`Lanes`]) both sides are
+/// computed and one selected. Both give the same values, so the same bits.
+pub(crate) trait Eval {
+    /// x^f, as [`pow01`] gives it.
+    fn pow01(x: f32, f: f32) -> f32;
+    /// `if c { a() } else { b }`.
+    fn pick(c: bool, a: impl FnOnce() -> f32, b: f32) -> f32;
+    /// v·(1/|v|) where 1/|v| is finite and positive, else 0 (glam's
+    /// `normalize_or_zero`).
+    fn normalize_or_zero(v: [f32; 3]) -> [f32; 3];
+    /// v/d where d > 0, else 0.
+    fn div_or_zero(v: [f32; 3], d: f32) -> [f32; 3];
+}
+
+/// The equation at one point (branches).
+pub(crate) struct OnePoint;
+
+impl Eval for OnePoint {
+    #[inline(always)]
+    fn pow01(x: f32, f: f32) -> f32 {
+        pow01(x, f)
+    }
+    #[inline(always)]
+    fn pick(c: bool, a: impl FnOnce() -> f32, b: f32) -> f32 {
+        if c {
+            a()
+        } else {
+            b
+        }
+    }
+    #[inline(always)]
+    fn normalize_or_zero(v: [f32; 3]) -> [f32; 3] {
+        Vec3::from_array(v).normalize_or_zero().to_array()
+    }
+    #[inline(always)]
+    fn div_or_zero(v: [f32; 3], d: f32) -> [f32; 3] {
+        if d > 0.0 {
+            (Vec3::from_array(v) / d).to_array()
+        } else {
+            [0.0; 3]
+        }
+    }
+}
+
+/// The equation in a loop over lanes (selects).
+pub(crate) struct Lanes;
+
+impl Eval for Lanes {
+    #[inline(always)]
+    fn pow01(x: f32, f: f32) -> f32 {
+        if f == 0.0 {
+            1.0
+        } else {
+            pow01_select(x, f)
+        }
+    }
+    #[inline(always)]
+    fn pick(c: bool, a: impl FnOnce() -> f32, b: f32) -> f32 {
+        let a = a();
+        if c {
+            a
+        } else {
+            b
+        }
+    }
+    #[inline(always)]
+    fn normalize_or_zero([x, y, z]: [f32; 3]) -> [f32; 3] {
+        let (x, y, z) = normalize_or_zero1(x, y, z);
+        [x, y, z]
+    }
+    #[inline(always)]
+    fn div_or_zero(v: [f32; 3], d: f32) -> [f32; 3] {
+        let ok = d > 0.0;
+        v.map(|x| if ok { x / d } else { 0.0 })
+    }
+}
+
+/// [`pow01`] (f ≠ 0) without branches: the same operations as the scalar
+/// function, with selects in place of its early returns (so that a loop of
+/// it vectorizes).
+#[inline(always)]
+pub(crate) fn pow01_select(x: f32, f: f32) -> f32 {
+    let xk = x.clamp(0.0, 1.0);
+    // log2, as `log2` (on a safe input where xk is 0).
+    let safe = if xk == 0.0 { 1.0 } else { xk };
+    let (e0, m0) = exponent_mantissa(safe);
+    let big = m0 > std::f32::consts::SQRT_2;
+    let m = if big { m0 * 0.5 } else { m0 };
+    let e = if big { e0 + 1 } else { e0 };
+    let log = log2_series(e, m);
+    // exp2, as `exp2`.
+    let y = f * log;
+    let under = y < -126.0;
+    let ys = if under { 0.0 } else { y };
+    // floor(ys) for ys in [−126, 0] without a float→int conversion:
+    // round through 1.5·2^23, step down, read the integer off the bits.
+    const BIG: f32 = 12_582_912.0;
+    let rn = (ys + BIG) - BIG;
+    let fl = if rn > ys { rn - 1.0 } else { rn };
+    let kf = ((fl + BIG).to_bits() as i32) - 0x4b40_0000;
+    let r = exp2_poly(kf, ys - fl);
+    let r = if under { 0.0 } else { r };
+    let r = if xk == 1.0 { 1.0 } else { r };
+    if xk == 0.0 {
+        0.0
+    } else {
+        r
+    }
+}
+
+/// 1/|v| then v·(1/|v|) where that is finite and positive, else 0 (glam's
+/// `normalize_or_zero`, component by component).
+#[inline(always)]
+pub fn normalize_or_zero1(x: f32, y: f32, z: f32) -> (f32, f32, f32) {
+    let len = ((x * x) + (y * y) + (z * z)).sqrt();
+    let rcp = 1.0 / len;
+    let ok = rcp.is_finite() && rcp > 0.0;
+    (
+        if ok { x * rcp } else { 0.0 },
+        if ok { y * rcp } else { 0.0 },
+        if ok { z * rcp } else { 0.0 },
+    )
+}
+
+/// The unit vector s from the finite point `p` toward a local light at
+/// `lp`, and the light's attenuation 1/(kc + kl·d + kq·d²) there.
+#[inline(always)]
+pub(crate) fn toward<E: Eval>(lp: Vec3, [kc, kl, kq]: [f32; 3], p: [f32; 3]) -> ([f32; 3], f32) {
+    let (dx, dy, dz) = (lp.x - p[0], lp.y - p[1], lp.z - p[2]);
+    let dist = ((dx * dx) + (dy * dy) + (dz * dz)).sqrt();
+    (
+        E::div_or_zero([dx, dy, dz], dist),
+        1.0 / (kc + kl * dist + kq * dist * dist),
+    )
+}
+
+/// One light's share of the equation at a point, per channel.
+#[derive(Clone, Copy)]
+pub(crate) struct PointTerms {
+    pub lambert: f32,
+    pub specular_power: f32,
+    pub spot: f32,
+    pub ambient: [f32; 3],
+    pub diffuse: [f32; 3],
+    pub specular: [f32; 3],
+}
+
+/// The equation's terms for one light (`l`) at one point, written once for
+/// every caller: s the unit vector toward the light and `att` its
+/// attenuation at the point, m the unit normal, `view` the unit vector
+/// toward the viewer (asked for only where the specular term is computed).
+/// `spot` and `blinn` fixed for a loop of points; `E` how choices are made.
+#[inline(always)]
+pub(crate) fn point_terms<E: Eval>(
+    l: &LightConsts,
+    (spot, blinn): (bool, bool),
+    ([sx, sy, sz], att): ([f32; 3], f32),
+    [nx, ny, nz]: [f32; 3],
+    view: impl FnOnce() -> [f32; 3],
+) -> PointTerms {
+    let spot = if spot {
+        let sd = l.sd;
+        let c = ((-sx) * sd.x) + ((-sy) * sd.y) + ((-sz) * sd.z);
+        // 0 outside the cone (c < cos cutoff), else c^ε (a NaN c inside:
+        // hence the negation, not c >= cos cutoff).
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        E::pick(
+            !(c < l.cos_cutoff),
+            #[inline(always)]
+            || E::pow01(c, l.spot_exponent),
+            0.0,
+        )
+    } else {
+        1.0
+    };
+    let kk = att * spot;
+    let ndotl = (nx * sx) + (ny * sy) + (nz * sz);
+    // (Closures inlined always: a call left in a loop of lanes would keep
+    // it from being vectorized.)
+    let specular_power = E::pick(
+        ndotl > 0.0,
+        #[inline(always)]
+        || {
+            let [vx, vy, vz] = view();
+            let cos = if blinn {
+                let [hx, hy, hz] = E::normalize_or_zero([sx + vx, sy + vy, sz + vz]);
+                (nx * hx) + (ny * hy) + (nz * hz)
+            } else {
+                let t = 2.0 * ndotl;
+                let (rx, ry, rz) = (-sx + t * nx, -sy + t * ny, -sz + t * nz);
+                (rx * vx) + (ry * vy) + (rz * vz)
+            };
+            E::pow01(cos, l.f)
+        },
+        0.0,
+    );
+    let lambert = ndotl.max(0.0);
+    let (kd, ks) = (kk * lambert, kk * specular_power);
+    let (amb, dif, spe) = (l.amb, l.dif, l.spe);
+    let (la, ld, ls) = (l.la, l.ld, l.ls);
+    // Per channel: (k·ρa)·Ia, ((k·lambert)·ρd)·Id, ((k·phong^f)·ρs)·Is.
+    PointTerms {
+        lambert,
+        specular_power,
+        spot,
+        ambient: [
+            (kk * amb.x) * la.x,
+            (kk * amb.y) * la.y,
+            (kk * amb.z) * la.z,
+        ],
+        diffuse: [
+            (kd * dif.x) * ld.x,
+            (kd * dif.y) * ld.y,
+            (kd * dif.z) * ld.z,
+        ],
+        specular: [
+            (ks * spe.x) * ls.x,
+            (ks * spe.y) * ls.y,
+            (ks * spe.z) * ls.z,
+        ],
+    }
+}
+
 /// The factors for one light at eye-space point `pos` (homogeneous) with
-/// unit normal `m`.
+/// unit normal `m`: [`point_terms`] at one point, with OpenGL's rules for a
+/// point at infinity (w = 0: s = −D, d = ∞).
 #[inline]
 pub fn light_terms(
     state: &LightingState,
@@ -126,6 +395,7 @@ pub fn light_terms(
     pos: Vec4,
     m: Vec3,
 ) -> LightTerms {
+    let l = LightConsts::new(light, material);
     let finite = pos.w != 0.0;
     let p = if finite {
         pos.truncate() / pos.w
@@ -133,13 +403,9 @@ pub fn light_terms(
         pos.truncate()
     };
     let (s, attenuation) = if light.position.w == 0.0 {
-        (light.direction_unit, 1.0)
+        (light.direction_unit.to_array(), 1.0)
     } else if finite {
-        let d = light.position.truncate() / light.position.w - p;
-        let dist = d.length();
-        let [kc, kl, kq] = light.attenuation;
-        let s = if dist > 0.0 { d / dist } else { Vec3::ZERO };
-        (s, 1.0 / (kc + kl * dist + kq * dist * dist))
+        toward::<OnePoint>(l.lp, l.att, p.to_array())
     } else {
         let [kc, kl, kq] = light.attenuation;
         let att = if kl == 0.0 && kq == 0.0 {
@@ -147,47 +413,31 @@ pub fn light_terms(
         } else {
             0.0
         };
-        (-p.normalize_or_zero(), att)
+        ((-p.normalize_or_zero()).to_array(), att)
     };
-    let spot = match light.spot_cos_cutoff {
-        None => 1.0,
-        Some(cos_cutoff) => {
-            let c = (-s).dot(light.spot_direction);
-            if c < cos_cutoff {
-                0.0
-            } else {
-                pow01(c, light.spot_exponent)
-            }
+    let view = || {
+        if !state.local_viewer {
+            [0.0, 0.0, 1.0]
+        } else if finite {
+            (-p).normalize_or_zero().to_array()
+        } else {
+            (-p.normalize_or_zero()).to_array()
         }
     };
-    let k = attenuation * spot;
-    let ndotl = m.dot(s);
-    let lambert = ndotl.max(0.0);
-    let specular_power = if ndotl > 0.0 {
-        let v = if !state.local_viewer {
-            Vec3::Z
-        } else if finite {
-            (-p).normalize_or_zero()
-        } else {
-            -p.normalize_or_zero()
-        };
-        let cos = match state.specular_model {
-            SpecularModel::Blinn => m.dot((s + v).normalize_or_zero()),
-            SpecularModel::Mirror => (-s + 2.0 * ndotl * m).dot(v),
-        };
-        pow01(cos, material.shininess)
-    } else {
-        0.0
-    };
+    let kind = (
+        light.spot_cos_cutoff.is_some(),
+        state.specular_model == SpecularModel::Blinn,
+    );
+    let t = point_terms::<OnePoint>(&l, kind, (s, attenuation), m.to_array(), view);
     LightTerms {
-        s,
-        lambert,
-        specular_power,
+        s: Vec3::from_array(s),
+        lambert: t.lambert,
+        specular_power: t.specular_power,
         attenuation,
-        spot,
-        ambient: k * material.ambient * light.ambient,
-        diffuse: k * lambert * material.diffuse * light.diffuse,
-        specular: k * specular_power * material.specular * light.specular,
+        spot: t.spot,
+        ambient: Vec3::from_array(t.ambient),
+        diffuse: Vec3::from_array(t.diffuse),
+        specular: Vec3::from_array(t.specular),
     }
 }
 

@@ -404,21 +404,32 @@ fn interpolate_lanes_body(
     g: &Group,
     out: &mut LaneVaryings,
 ) {
-    let iw = tri.inv_w;
-    let iwy = iw.dy * g.fy;
-    let w: [f32; LANES] = std::array::from_fn(|k| 1.0 / (iw.a + iw.dx * g.fx[k] + iwy));
+    let w = group_w(tri, g);
     let p = &planes[tri.planes as usize..tri.planes as usize + layout.count];
     for (j, plane) in p.iter().enumerate() {
-        let py = plane.dy * g.fy;
-        let o = &mut out[j];
-        if layout.screen_linear & (1 << j) != 0 {
-            for k in 0..LANES {
-                o[k] = plane.a + plane.dx * g.fx[k] + py;
-            }
-        } else {
-            for k in 0..LANES {
-                o[k] = (plane.a + plane.dx * g.fx[k] + py) * w[k];
-            }
+        let linear = layout.screen_linear & (1 << j) != 0;
+        group_plane(plane, g, (!linear).then_some(&w), &mut out[j]);
+    }
+}
+
+/// w = 1/(1/w) at every lane of a group: the perspective factor of
+/// [`interpolate`] (its plane by [`Plane::at`], then the division).
+#[inline(always)]
+pub fn group_w(tri: &RasterTri, g: &Group) -> [f32; LANES] {
+    std::array::from_fn(|k| 1.0 / tri.inv_w.at(g.fx[k], g.fy))
+}
+
+/// One varying at every lane of a group, as [`interpolate`] gives it: its
+/// plane by [`Plane::at`], times the lane's w (`group_w`) unless the
+/// varying is screen-linear (`w` None).
+#[inline(always)]
+pub fn group_plane(plane: &Plane, g: &Group, w: Option<&[f32; LANES]>, out: &mut [f32; LANES]) {
+    for (o, &x) in out.iter_mut().zip(&g.fx) {
+        *o = plane.at(x, g.fy);
+    }
+    if let Some(w) = w {
+        for (o, &w) in out.iter_mut().zip(w) {
+            *o *= w;
         }
     }
 }

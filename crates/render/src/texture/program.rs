@@ -40,7 +40,8 @@ use super::{ShapeTextures, Texture};
 use crate::clip::ClipVertex;
 use crate::fragment::{with_scratch, Scratch, Work};
 use crate::framebuffer::{pack, to_unorm8, Rgbx, TileBuffer};
-use crate::lanes::{normalize_or_zero1, shade_separate_lanes, shade_soa_body, SoaLight, SoaPoints};
+use crate::lanes::{shade_separate_lanes, shade_soa_body, SoaLight, SoaPoints};
+use crate::lighting::normalize_or_zero1;
 use crate::lighting::{clamp_channel, clamp_color, shade_separate, sum};
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::tile::{
