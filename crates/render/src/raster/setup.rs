@@ -382,6 +382,60 @@ mod tests {
     use super::*;
 
     #[test]
+    fn small_boxes_are_kept_exactly_when_a_center_is_covered() {
+        // The stepped test of `covered` against every center of the box
+        // tested from scratch with the edge functions of `edges`.
+        let mut seed = 0x2545_f491u32;
+        let mut rnd = |n: i64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            (seed % n as u32) as i64
+        };
+        let (mut kept, mut dropped) = (0, 0);
+        for _ in 0..200_000 {
+            let (ox, oy) = (rnd(20 * SUBPIXEL_ONE), rnd(20 * SUBPIXEL_ONE));
+            let span = 1 + rnd(5 * SUBPIXEL_ONE);
+            let x = [ox + rnd(span), ox + rnd(span), ox + rnd(span)];
+            let y = [oy + rnd(span), oy + rnd(span), oy + rnd(span)];
+            let got = bound_snapped(x, y, 64, 64);
+            let (mut xo, mut yo) = (x, y);
+            let want = orient(&mut xo, &mut yo) && {
+                let e = edges(&xo, &yo);
+                let (x0, x1) = (
+                    first_pixel(*xo.iter().min().unwrap()),
+                    last_pixel(*xo.iter().max().unwrap()),
+                );
+                let (y0, y1) = (
+                    first_pixel(*yo.iter().min().unwrap()),
+                    last_pixel(*yo.iter().max().unwrap()),
+                );
+                (y0.max(0)..=y1.min(63)).any(|py| {
+                    (x0.max(0)..=x1.min(63)).any(|px| {
+                        let (cx, cy) = (pixel_center(px), pixel_center(py));
+                        e.iter().all(|e| e.at(cx, cy) >= 0)
+                    })
+                })
+            };
+            // Big boxes are kept without the test (the tile walk finds
+            // their centers): compare the small ones only.
+            let small = got.is_none_or(|(_, _, [a, b, c, d])| (c - a + 1) * (d - b + 1) <= 16);
+            if small {
+                assert_eq!(got.is_some(), want, "{x:?} {y:?}");
+                if want {
+                    kept += 1;
+                } else {
+                    dropped += 1;
+                }
+            }
+        }
+        assert!(
+            kept > 1000 && dropped > 1000,
+            "{kept} kept, {dropped} dropped"
+        );
+    }
+
+    #[test]
     fn pixel_ranges_follow_centers() {
         // Centers at 0.5, 1.5, ...: [0.5, 1.5] covers pixels 0 and 1.
         assert_eq!(first_pixel(128), 0);
