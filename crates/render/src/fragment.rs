@@ -22,6 +22,7 @@ use crate::shadow::{FrameShadows, VertexTerms};
 use crate::state::LightingState;
 use crate::texture::sample::{SampleScratch, Q};
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
+use crate::wide::F32x8;
 
 /// Per-draw state of the fragment stage, fixed for the whole draw.
 pub struct FragmentState<'a> {
@@ -138,13 +139,13 @@ fn fill_gouraud_body(tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane], lay
         #[inline(always)]
         |g: &Group, out: &mut [Rgbx; LANES]| {
             let w = group_w(t, g);
-            let mut c = [[0.0; LANES]; 3];
+            let mut c = [F32x8::default(); 3];
             for (ch, c) in c.iter_mut().enumerate() {
-                group_plane(&planes[base + ch], g, (!linear(ch)).then_some(&w), c);
+                *c = group_plane(&planes[base + ch], g, (!linear(ch)).then_some(w));
             }
             let [r, gr, b] = &c;
-            for (((o, &r), &gr), &b) in out.iter_mut().zip(r).zip(gr).zip(b) {
-                *o = pack_unorm8(r, gr, b);
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = pack_unorm8(r[k], gr[k], b[k]);
             }
         },
     );

@@ -10,6 +10,7 @@
 use crate::framebuffer::{pack, to_unorm8_fast, Rgbx, TileBuffer};
 use crate::raster::setup::{edges, Edge, Plane, PrimInfo, RasterTri, SUBPIXEL_ONE};
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
+use crate::wide::F32x8;
 
 pub const TILE_SIZE: u32 = 64;
 
@@ -19,6 +20,13 @@ impl Plane {
     /// path of the fragment stage uses (so scalar and lane paths agree).
     #[inline(always)]
     pub fn at(&self, dx: f32, dy: f32) -> f32 {
+        self.a + self.dx * dx + self.dy * dy
+    }
+
+    /// [`Plane::at`] on a group's lanes: offsets `dx` and one row `dy`
+    /// (the same operations lane by lane: the same bits).
+    #[inline(always)]
+    pub fn at_lanes(&self, dx: F32x8, dy: f32) -> F32x8 {
         self.a + self.dx * dx + self.dy * dy
     }
 }
@@ -187,7 +195,7 @@ pub struct Group {
     pub py: u32,
     /// Offsets of each lane's pixel center from the triangle's reference
     /// point (lanes past the span hold the values they would have).
-    pub fx: [f32; LANES],
+    pub fx: F32x8,
     pub fy: f32,
     /// Bit k: lane k passed.
     pub pass: u32,
@@ -224,14 +232,11 @@ fn visit<const MASKED: bool, F: FnMut(&Group)>(
     tri: &RasterTri,
     (i, n, cover): (usize, usize, u32),
     (px, py): (i32, i32),
-    fx: [f32; LANES],
+    fx: F32x8,
     fy: f32,
     group: &mut F,
 ) {
-    let z = tri.z;
-    let zy = z.dy * fy;
-    // Plane::at, lane by lane: a + dx·fx + dy·fy in that order.
-    let zs: [f32; LANES] = std::array::from_fn(|k| z.a + z.dx * fx[k] + zy);
+    let zs = tri.z.at_lanes(fx, fy).to_array();
     // A masked group tests a whole group of the depth buffer where it
     // has one (its lanes past `cover` keep their bits: see `depth_test8`).
     let m = if MASKED && i + LANES <= tile.depth.len() {
@@ -300,8 +305,7 @@ where
         let mut px = sx0;
         while px <= sx1 {
             let n = ((sx1 - px + 1) as usize).min(LANES);
-            let fx: [f32; LANES] =
-                std::array::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
+            let fx = F32x8::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
             let i = row + (px as u32 - tile.x0) as usize;
             visit::<false, F>(tile, tri, (i, n, 0), (px, py), fx, fy, &mut group);
             px += n as i32;
@@ -368,7 +372,7 @@ fn walk_narrow<F: FnMut(&Group)>(
         }
     }
     let lanes = (1u32 << n) - 1;
-    let fx: [f32; LANES] = std::array::from_fn(|k| (x0 + k as i32) as f32 + 0.5 - tri.ref_x);
+    let fx = F32x8::from_fn(|k| (x0 + k as i32) as f32 + 0.5 - tri.ref_x);
     for (py, &c) in (y0..=y1).zip(covers.iter()) {
         let cover = c as u32 & lanes;
         if cover == 0 {
@@ -382,7 +386,7 @@ fn walk_narrow<F: FnMut(&Group)>(
 
 /// The varyings of a group's lanes, structure of arrays: `v[k][lane]`,
 /// each lane exactly [`interpolate`]'s value at its pixel.
-pub type LaneVaryings = [[f32; LANES]; MAX_VARYINGS];
+pub type LaneVaryings = [F32x8; MAX_VARYINGS];
 
 crate::simd::dispatch! {
     /// Interpolates the first `layout.count` varyings of `tri` at every
@@ -408,29 +412,26 @@ fn interpolate_lanes_body(
     let p = &planes[tri.planes as usize..tri.planes as usize + layout.count];
     for (j, plane) in p.iter().enumerate() {
         let linear = layout.screen_linear & (1 << j) != 0;
-        group_plane(plane, g, (!linear).then_some(&w), &mut out[j]);
+        out[j] = group_plane(plane, g, (!linear).then_some(w));
     }
 }
 
 /// w = 1/(1/w) at every lane of a group: the perspective factor of
 /// [`interpolate`] (its plane by [`Plane::at`], then the division).
 #[inline(always)]
-pub fn group_w(tri: &RasterTri, g: &Group) -> [f32; LANES] {
-    std::array::from_fn(|k| 1.0 / tri.inv_w.at(g.fx[k], g.fy))
+pub fn group_w(tri: &RasterTri, g: &Group) -> F32x8 {
+    tri.inv_w.at_lanes(g.fx, g.fy).recip()
 }
 
 /// One varying at every lane of a group, as [`interpolate`] gives it: its
 /// plane by [`Plane::at`], times the lane's w (`group_w`) unless the
 /// varying is screen-linear (`w` None).
 #[inline(always)]
-pub fn group_plane(plane: &Plane, g: &Group, w: Option<&[f32; LANES]>, out: &mut [f32; LANES]) {
-    for (o, &x) in out.iter_mut().zip(&g.fx) {
-        *o = plane.at(x, g.fy);
-    }
-    if let Some(w) = w {
-        for (o, &w) in out.iter_mut().zip(w) {
-            *o *= w;
-        }
+pub fn group_plane(plane: &Plane, g: &Group, w: Option<F32x8>) -> F32x8 {
+    let v = plane.at_lanes(g.fx, g.fy);
+    match w {
+        Some(w) => v * w,
+        None => v,
     }
 }
 
@@ -465,7 +466,7 @@ pub fn fill_triangle<F>(
 ) where
     F: FnMut(&PrimInfo, &Varyings, u32, u32) -> [u8; 3],
 {
-    let mut lanes = [[0.0f32; LANES]; MAX_VARYINGS];
+    let mut lanes: LaneVaryings = [F32x8::default(); MAX_VARYINGS];
     let mut var = [0.0f32; MAX_VARYINGS];
     let nvar = layout.count;
     let mut colors = std::mem::take(&mut tile.color);
@@ -820,7 +821,7 @@ pub fn fill_triangle_batched<F>(
 ) where
     F: FnMut(&PrimInfo, &[Varyings; BATCH], usize, &[usize; BATCH], &mut [[u8; 3]; BATCH]),
 {
-    let mut lanes = [[0.0f32; LANES]; MAX_VARYINGS];
+    let mut lanes: LaneVaryings = [F32x8::default(); MAX_VARYINGS];
     let mut vars = [[0.0f32; MAX_VARYINGS]; BATCH];
     let mut at = [0usize; BATCH];
     let mut out = [[0u8; 3]; BATCH];
@@ -972,11 +973,11 @@ mod tests {
                     i: 0,
                     px: 3,
                     py: 5,
-                    fx: std::array::from_fn(|k| (3 + k) as f32 + 0.5 - t.ref_x),
+                    fx: F32x8::from_fn(|k| (3 + k) as f32 + 0.5 - t.ref_x),
                     fy: 5.5 - t.ref_y,
                     pass: 0xff,
                 };
-                let mut lanes = [[0.0; LANES]; MAX_VARYINGS];
+                let mut lanes: LaneVaryings = [F32x8::default(); MAX_VARYINGS];
                 interpolate_lanes(&t, &arena, &layout, &g, &mut lanes);
                 for k in 0..LANES {
                     let mut var = [0.0; MAX_VARYINGS];
@@ -1010,7 +1011,7 @@ mod tests {
                     i,
                     px: 0,
                     py: 0,
-                    fx: [0.0; LANES],
+                    fx: F32x8::splat(0.0),
                     fy: 0.0,
                     pass,
                 };
