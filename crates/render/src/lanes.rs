@@ -237,7 +237,7 @@ fn light_loop<
         let to_light = if DIR {
             (l.du.to_array(), 1.0)
         } else {
-            toward::<Lanes>(l.lp, l.att, [px[k], py[k], pz[k]])
+            toward(l.lp, l.att, [px[k], py[k], pz[k]])
         };
         let m = [mx[k], my[k], mz[k]];
         let t = point_terms::<Lanes>(

@@ -168,11 +168,6 @@ pub(crate) trait Eval {
     fn pow01(x: f32, f: f32) -> f32;
     /// `if c { a() } else { b }`.
     fn pick(c: bool, a: impl FnOnce() -> f32, b: f32) -> f32;
-    /// v·(1/|v|) where 1/|v| is finite and positive, else 0 (glam's
-    /// `normalize_or_zero`).
-    fn normalize_or_zero(v: [f32; 3]) -> [f32; 3];
-    /// v/d where d > 0, else 0.
-    fn div_or_zero(v: [f32; 3], d: f32) -> [f32; 3];
 }
 
 /// The equation at one point (branches).
@@ -189,18 +184,6 @@ impl Eval for OnePoint {
             a()
         } else {
             b
-        }
-    }
-    #[inline(always)]
-    fn normalize_or_zero(v: [f32; 3]) -> [f32; 3] {
-        Vec3::from_array(v).normalize_or_zero().to_array()
-    }
-    #[inline(always)]
-    fn div_or_zero(v: [f32; 3], d: f32) -> [f32; 3] {
-        if d > 0.0 {
-            (Vec3::from_array(v) / d).to_array()
-        } else {
-            [0.0; 3]
         }
     }
 }
@@ -225,16 +208,6 @@ impl Eval for Lanes {
         } else {
             b
         }
-    }
-    #[inline(always)]
-    fn normalize_or_zero([x, y, z]: [f32; 3]) -> [f32; 3] {
-        let (x, y, z) = normalize_or_zero1(x, y, z);
-        [x, y, z]
-    }
-    #[inline(always)]
-    fn div_or_zero(v: [f32; 3], d: f32) -> [f32; 3] {
-        let ok = d > 0.0;
-        v.map(|x| if ok { x / d } else { 0.0 })
     }
 }
 
@@ -288,11 +261,16 @@ pub fn normalize_or_zero1(x: f32, y: f32, z: f32) -> (f32, f32, f32) {
 /// The unit vector s from the finite point `p` toward a local light at
 /// `lp`, and the light's attenuation 1/(kc + kl·d + kq·d²) there.
 #[inline(always)]
-pub(crate) fn toward<E: Eval>(lp: Vec3, [kc, kl, kq]: [f32; 3], p: [f32; 3]) -> ([f32; 3], f32) {
+pub(crate) fn toward(lp: Vec3, [kc, kl, kq]: [f32; 3], p: [f32; 3]) -> ([f32; 3], f32) {
     let (dx, dy, dz) = (lp.x - p[0], lp.y - p[1], lp.z - p[2]);
     let dist = ((dx * dx) + (dy * dy) + (dz * dz)).sqrt();
+    let pos_dist = dist > 0.0;
     (
-        E::div_or_zero([dx, dy, dz], dist),
+        [
+            if pos_dist { dx / dist } else { 0.0 },
+            if pos_dist { dy / dist } else { 0.0 },
+            if pos_dist { dz / dist } else { 0.0 },
+        ],
         1.0 / (kc + kl * dist + kq * dist * dist),
     )
 }
@@ -346,7 +324,7 @@ pub(crate) fn point_terms<E: Eval>(
         || {
             let [vx, vy, vz] = view();
             let cos = if blinn {
-                let [hx, hy, hz] = E::normalize_or_zero([sx + vx, sy + vy, sz + vz]);
+                let (hx, hy, hz) = normalize_or_zero1(sx + vx, sy + vy, sz + vz);
                 (nx * hx) + (ny * hy) + (nz * hz)
             } else {
                 let t = 2.0 * ndotl;
@@ -405,7 +383,7 @@ pub fn light_terms(
     let (s, attenuation) = if light.position.w == 0.0 {
         (light.direction_unit.to_array(), 1.0)
     } else if finite {
-        toward::<OnePoint>(l.lp, l.att, p.to_array())
+        toward(l.lp, l.att, p.to_array())
     } else {
         let [kc, kl, kq] = light.attenuation;
         let att = if kl == 0.0 && kq == 0.0 {
