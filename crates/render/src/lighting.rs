@@ -363,7 +363,7 @@ pub(crate) fn point_terms<E: Eval>(
 }
 
 /// The factors for one light at eye-space point `pos` (homogeneous) with
-/// unit normal `m`: [`point_terms`] at one point, with OpenGL's rules for a
+/// unit normal `m`: `point_terms` at one point, with OpenGL's rules for a
 /// point at infinity (w = 0: s = −D, d = ∞).
 #[inline]
 pub fn light_terms(
