@@ -13,13 +13,11 @@
 use glam::{Vec3, Vec4};
 use tiler_scene::{Material, SpecularModel};
 
-#[cfg(test)]
-use crate::lighting::pow01_select;
 use crate::lighting::{base_color, normalize_or_zero1, point_terms, toward, Lanes, LightConsts};
 use crate::state::LightingState;
 
-/// Points per batch.
-pub const LANES: usize = 8;
+/// Points per batch: the width of the lane type.
+pub const LANES: usize = crate::wide::WIDTH;
 
 type L = [f32; LANES];
 
@@ -28,20 +26,12 @@ fn splat(v: f32) -> L {
     [v; LANES]
 }
 
-/// `lighting::pow01` on eight lanes without branches: every lane computes
-/// the same operations as the scalar function, and selects replace its
-/// early returns (so the compiler can vectorize it).
-#[inline(always)]
+/// The lanes' `pow01` (`lighting::Lanes`) on eight lanes, for the test
+/// against the scalar `lighting::pow01`.
 #[cfg(test)]
 fn pow01_lanes(x: &L, f: f32) -> L {
-    if f == 0.0 {
-        return splat(1.0);
-    }
-    let mut out = splat(0.0);
-    for k in 0..LANES {
-        out[k] = pow01_select(x[k], f);
-    }
-    out
+    use crate::lighting::Eval;
+    x.map(|x| Lanes::pow01(x, f))
 }
 
 /// The unclamped equation at eight finite eye-space points `pos` with unit

@@ -9,7 +9,7 @@
 //! reciprocal, no reduction across lanes: the same bits on every variant.
 //! No `unsafe` here.
 
-use std::ops::{Add, AddAssign, Div, Index, IndexMut, Mul, MulAssign, Neg, Sub};
+use std::ops::{Add, Div, Index, Mul, Neg, Sub};
 
 /// Lanes of an [`F32x8`].
 pub const WIDTH: usize = 8;
@@ -46,12 +46,6 @@ impl F32x8 {
             *o = f(*o);
         }
         F32x8(out)
-    }
-
-    /// `f` on each pair of lanes.
-    #[inline(always)]
-    pub fn zip_map(self, other: F32x8, mut f: impl FnMut(f32, f32) -> f32) -> F32x8 {
-        F32x8::from_fn(|k| f(self.0[k], other.0[k]))
     }
 
     /// The lanes as an array.
@@ -131,39 +125,11 @@ impl Neg for F32x8 {
     }
 }
 
-impl AddAssign for F32x8 {
-    #[inline(always)]
-    fn add_assign(&mut self, rhs: F32x8) {
-        *self = *self + rhs;
-    }
-}
-
-impl MulAssign for F32x8 {
-    #[inline(always)]
-    fn mul_assign(&mut self, rhs: F32x8) {
-        *self = *self * rhs;
-    }
-}
-
 impl Index<usize> for F32x8 {
     type Output = f32;
     #[inline(always)]
     fn index(&self, k: usize) -> &f32 {
         &self.0[k]
-    }
-}
-
-impl IndexMut<usize> for F32x8 {
-    #[inline(always)]
-    fn index_mut(&mut self, k: usize) -> &mut f32 {
-        &mut self.0[k]
-    }
-}
-
-impl From<[f32; WIDTH]> for F32x8 {
-    #[inline(always)]
-    fn from(v: [f32; WIDTH]) -> F32x8 {
-        F32x8(v)
     }
 }
 
