@@ -94,6 +94,10 @@ fn hash_scene(name: &str, scene: &tiler_scene::Scene, got: &mut BTreeMap<String,
     }
 }
 
+/// Every variant, and the scalar per-pixel fragment programs
+/// (`simd::force_per_pixel`) against the queued and lane programs: the
+/// lane paths give the bytes of the scalar path on every scene. One test,
+/// so that the process-wide switches are set by one thread at a time.
 #[test]
 fn every_scene_renders_to_the_recorded_bytes_under_every_simd_variant() {
     let variants = tiler_render::simd::available();
@@ -102,6 +106,15 @@ fn every_scene_renders_to_the_recorded_bytes_under_every_simd_variant() {
         assert!(tiler_render::simd::force(isa));
         check_all_scenes(isa.name());
     }
+    if std::env::var_os("TILER_BLESS_HASHES").is_some() {
+        return;
+    }
+    tiler_render::simd::force_per_pixel(true);
+    for isa in tiler_render::simd::available() {
+        assert!(tiler_render::simd::force(isa));
+        check_all_scenes(&format!("{} per pixel", isa.name()));
+    }
+    tiler_render::simd::force_per_pixel(false);
 }
 
 fn check_all_scenes(variant: &str) {

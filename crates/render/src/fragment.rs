@@ -256,7 +256,8 @@ pub enum Program {
 impl FragmentState<'_> {
     /// The draw's fragment program.
     pub fn program(&self) -> Program {
-        match (self.shade_model, self.shadow.is_some()) {
+        let per_pixel = self.shadow.is_some() || crate::simd::per_pixel_only();
+        match (self.shade_model, per_pixel) {
             (_, true) => Program::PerPixel,
             (ShadeModel::Flat, false) => Program::Flat,
             (ShadeModel::Gouraud, false) => Program::Gouraud,

@@ -25,7 +25,7 @@
 
 #![allow(unsafe_code)]
 
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 
 /// An instruction-set variant of the lane kernels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -132,6 +132,24 @@ pub fn force(isa: Isa) -> bool {
     }
     CHOSEN.store(isa.code(), Ordering::Relaxed);
     true
+}
+
+/// Set: the fragment programs shade pixel by pixel, never a queue or a
+/// group of lanes at a time (`per_pixel_only`).
+static PER_PIXEL: AtomicBool = AtomicBool::new(false);
+
+/// From now on in this process, shade every fragment with the scalar
+/// per-pixel programs (`on`) or, as by default, with the queued and lane
+/// programs where a draw allows them. Both give the same bytes: the tests
+/// render every scene both ways under every variant.
+pub fn force_per_pixel(on: bool) {
+    PER_PIXEL.store(on, Ordering::Relaxed);
+}
+
+/// Whether [`force_per_pixel`] is on.
+#[inline]
+pub(crate) fn per_pixel_only() -> bool {
+    PER_PIXEL.load(Ordering::Relaxed)
 }
 
 /// `f` as an `i32` after clamping it to ±2³⁰ (NaN to −2³⁰) with

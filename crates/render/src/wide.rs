@@ -8,6 +8,11 @@
 //! (`a * b + c` is a product then a sum, each rounded), no approximate
 //! reciprocal, no reduction across lanes: the same bits on every variant.
 //! No `unsafe` here.
+//!
+//! Plain loops of eight are vectorized by LLVM's SLP pass, which gives up
+//! on bodies that look tables up (`log2`, `pow01`, texel fetches): such
+//! kernels stay loops over a whole queue row, which the loop vectorizer
+//! takes (ARCHITECTURE.md, where it describes `wide.rs`).
 
 use std::ops::{Add, Div, Index, Mul, Neg, Sub};
 
@@ -46,6 +51,31 @@ impl F32x8 {
             *o = f(*o);
         }
         F32x8(out)
+    }
+
+    /// `f` on each pair of lanes.
+    #[inline(always)]
+    pub fn map2(self, b: F32x8, mut f: impl FnMut(f32, f32) -> f32) -> F32x8 {
+        let mut out = self.0;
+        for (o, b) in out.iter_mut().zip(b.0) {
+            *o = f(*o, b);
+        }
+        F32x8(out)
+    }
+
+    /// Group `g` of a row of lanes: its entries `g·WIDTH..(g + 1)·WIDTH`
+    /// (a queue row is a run of groups).
+    #[inline(always)]
+    pub fn load(row: &[f32], g: usize) -> F32x8 {
+        let mut out = [0.0; WIDTH];
+        out.copy_from_slice(&row[g * WIDTH..(g + 1) * WIDTH]);
+        F32x8(out)
+    }
+
+    /// Writes the lanes as group `g` of `row` ([`F32x8::load`]).
+    #[inline(always)]
+    pub fn store(self, row: &mut [f32], g: usize) {
+        row[g * WIDTH..(g + 1) * WIDTH].copy_from_slice(&self.0);
     }
 
     /// The lanes as an array.
@@ -170,6 +200,17 @@ mod tests {
     }
 
     #[test]
+    fn groups_are_loaded_and_stored_at_their_entries() {
+        let row: Vec<f32> = (0..3 * WIDTH).map(|i| i as f32).collect();
+        let mut out = vec![-1.0; 3 * WIDTH];
+        let g = F32x8::load(&row, 1);
+        assert_eq!(g[0], WIDTH as f32);
+        g.store(&mut out, 2);
+        assert_eq!(&out[2 * WIDTH..], &row[WIDTH..2 * WIDTH]);
+        assert!(out[..2 * WIDTH].iter().all(|&x| x == -1.0));
+    }
+
+    #[test]
     fn operators_equal_the_scalar_ones_on_every_lane() {
         let v = values();
         for (i, chunk) in v.chunks_exact(WIDTH).enumerate() {
@@ -193,6 +234,7 @@ mod tests {
                 assert!(same((-a)[k], -a[k]));
                 assert!(same(a.sqrt()[k], a[k].sqrt()));
                 assert!(same(a.recip()[k], 1.0 / a[k]));
+                assert!(same(a.map2(b, f32::max)[k], a[k].max(b[k])));
             }
         }
     }

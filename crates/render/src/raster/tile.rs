@@ -29,6 +29,12 @@ impl Plane {
     pub fn at_lanes(&self, dx: F32x8, dy: f32) -> F32x8 {
         self.a + self.dx * dx + self.dy * dy
     }
+
+    /// [`Plane::at`] at eight points anywhere (a group of a queue).
+    #[inline(always)]
+    pub fn at_points(&self, dx: F32x8, dy: F32x8) -> F32x8 {
+        self.a + self.dx * dx + self.dy * dy
+    }
 }
 
 /// Interpolates the varyings of `tri` at pixel center offset (dx, dy) from
@@ -580,22 +586,34 @@ impl Frags {
         self.lanes = lanes;
     }
 
+    /// Groups of [`LANES`] entries the kernels compute: `lanes / LANES`.
+    #[inline(always)]
+    pub fn groups(&self) -> usize {
+        self.lanes / LANES
+    }
+
+    /// The pixel-center offsets of group `g`.
+    #[inline(always)]
+    pub fn xy(&self, g: usize) -> (F32x8, F32x8) {
+        (F32x8::load(&self.fx, g), F32x8::load(&self.fy, g))
+    }
+
     /// Varying `plane` at every fragment (`w`: the perspective factors, or
     /// None for a screen-linear varying): [`Plane::at`] then the product,
     /// as [`interpolate`].
     #[inline(always)]
     pub fn plane(&self, plane: &Plane, w: Option<&[f32; QUEUE]>, out: &mut [f32; QUEUE]) {
-        let n = self.lanes;
-        let (fx, fy) = (&self.fx[..n], &self.fy[..n]);
         match w {
             None => {
-                for ((o, &x), &y) in out[..n].iter_mut().zip(fx).zip(fy) {
-                    *o = plane.at(x, y);
+                for g in 0..self.groups() {
+                    let (x, y) = self.xy(g);
+                    plane.at_points(x, y).store(out, g);
                 }
             }
             Some(w) => {
-                for (((o, &x), &y), &w) in out[..n].iter_mut().zip(fx).zip(fy).zip(&w[..n]) {
-                    *o = plane.at(x, y) * w;
+                for g in 0..self.groups() {
+                    let (x, y) = self.xy(g);
+                    (plane.at_points(x, y) * F32x8::load(w, g)).store(out, g);
                 }
             }
         }
@@ -650,15 +668,16 @@ impl Frags {
         packed: &mut [Rgbx; QUEUE],
         colors: &mut [Rgbx],
     ) {
-        let n = self.lanes;
         let [r, g, b] = color;
-        for (((p, &r), &g), &b) in packed[..n]
-            .iter_mut()
-            .zip(&r[..n])
-            .zip(&g[..n])
-            .zip(&b[..n])
+        for (j, p) in packed
+            .chunks_exact_mut(LANES)
+            .take(self.groups())
+            .enumerate()
         {
-            *p = pack_unorm8(r, g, b);
+            let (r, g, b) = (F32x8::load(r, j), F32x8::load(g, j), F32x8::load(b, j));
+            for k in 0..LANES {
+                p[k] = pack_unorm8(r[k], g[k], b[k]);
+            }
         }
         // The queue's pixels are in walk order (rows left to right, each
         // pixel once), so a whole group of entries whose last pixel is
@@ -686,10 +705,9 @@ impl Frags {
     /// 1/(1/w) at every fragment, as [`interpolate`].
     #[inline(always)]
     pub fn w(&self, tri: &RasterTri, out: &mut [f32; QUEUE]) {
-        let n = self.lanes;
-        let iw = tri.inv_w;
-        for ((o, &x), &y) in out[..n].iter_mut().zip(&self.fx[..n]).zip(&self.fy[..n]) {
-            *o = 1.0 / iw.at(x, y);
+        for g in 0..self.groups() {
+            let (x, y) = self.xy(g);
+            tri.inv_w.at_points(x, y).recip().store(out, g);
         }
     }
 }

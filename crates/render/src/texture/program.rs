@@ -53,6 +53,7 @@ use crate::shadow::{FrameShadows, VertexTerms};
 use crate::state::LightingState;
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 use crate::vertex::EyeVertex;
+use crate::wide::F32x8;
 
 /// What a textured draw's fragment program found at one fragment.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -222,24 +223,21 @@ fn st_from_planes(
     w: Option<&Q>,
     (s, t): (&mut Q, &mut Q),
 ) {
-    let n = f.lanes;
-    let (fx, fy, s, t) = (&f.fx[..n], &f.fy[..n], &mut s[..n], &mut t[..n]);
     match w {
         Some(w) => {
-            let w = &w[..n];
-            for k in 0..n {
-                let (x, y, w) = (fx[k], fy[k], w[k]);
-                let q = pq.at(x, y) * w;
-                s[k] = div_or_zero(ps.at(x, y) * w, q);
-                t[k] = div_or_zero(pt.at(x, y) * w, q);
+            for g in 0..f.groups() {
+                let ((x, y), w) = (f.xy(g), F32x8::load(w, g));
+                let q = pq.at_points(x, y) * w;
+                (ps.at_points(x, y) * w).map2(q, div_or_zero).store(s, g);
+                (pt.at_points(x, y) * w).map2(q, div_or_zero).store(t, g);
             }
         }
         None => {
-            for k in 0..n {
-                let (x, y) = (fx[k], fy[k]);
-                let q = pq.at(x, y);
-                s[k] = div_or_zero(ps.at(x, y), q);
-                t[k] = div_or_zero(pt.at(x, y), q);
+            for g in 0..f.groups() {
+                let (x, y) = f.xy(g);
+                let q = pq.at_points(x, y);
+                ps.at_points(x, y).map2(q, div_or_zero).store(s, g);
+                pt.at_points(x, y).map2(q, div_or_zero).store(t, g);
             }
         }
     }
@@ -251,31 +249,29 @@ fn st_from_planes(
 /// modulated by the vertex colors without rows of them.
 #[inline(always)]
 fn modulate_from_planes(f: &Frags, pc: &Plane, ps: Option<&Plane>, w: Option<&Q>, o: &mut Q) {
-    let n = f.lanes;
-    let (fx, fy, o) = (&f.fx[..n], &f.fy[..n], &mut o[..n]);
     match (w, ps) {
         (Some(w), Some(ps)) => {
-            let w = &w[..n];
-            for k in 0..n {
-                let (x, y, w) = (fx[k], fy[k], w[k]);
-                o[k] = o[k] * (pc.at(x, y) * w) + ps.at(x, y) * w;
+            for g in 0..f.groups() {
+                let ((x, y), w, v) = (f.xy(g), F32x8::load(w, g), F32x8::load(o, g));
+                (v * (pc.at_points(x, y) * w) + ps.at_points(x, y) * w).store(o, g);
             }
         }
         (Some(w), None) => {
-            let w = &w[..n];
-            for k in 0..n {
-                o[k] *= pc.at(fx[k], fy[k]) * w[k];
+            for g in 0..f.groups() {
+                let ((x, y), w, v) = (f.xy(g), F32x8::load(w, g), F32x8::load(o, g));
+                (v * (pc.at_points(x, y) * w)).store(o, g);
             }
         }
         (None, Some(ps)) => {
-            for k in 0..n {
-                let (x, y) = (fx[k], fy[k]);
-                o[k] = o[k] * pc.at(x, y) + ps.at(x, y);
+            for g in 0..f.groups() {
+                let ((x, y), v) = (f.xy(g), F32x8::load(o, g));
+                (v * pc.at_points(x, y) + ps.at_points(x, y)).store(o, g);
             }
         }
         (None, None) => {
-            for k in 0..n {
-                o[k] *= pc.at(fx[k], fy[k]);
+            for g in 0..f.groups() {
+                let ((x, y), v) = (f.xy(g), F32x8::load(o, g));
+                (v * pc.at_points(x, y)).store(o, g);
             }
         }
     }
@@ -285,17 +281,11 @@ fn modulate_from_planes(f: &Frags, pc: &Plane, ps: Option<&Plane>, w: Option<&Q>
 /// coordinates' rows `at..at + 3`, as [`TexDraw::coords`] divides them.
 #[inline(always)]
 fn st_from_rows(var: &[Q; MAX_VARYINGS], at: usize, n: usize, (s, t): (&mut Q, &mut Q)) {
-    // The rows taken once (no bounds check in the loop), the queue in
-    // groups of LANES: vectorized at that width, no remainder.
     let (vs, vt, vq) = (&var[at], &var[at + 1], &var[at + 2]);
-    for g in (0..n).step_by(LANES) {
-        let r = g..g + LANES;
-        let (vs, vt, vq) = (&vs[r.clone()], &vt[r.clone()], &vq[r.clone()]);
-        let (s, t) = (&mut s[r.clone()], &mut t[r]);
-        for k in 0..LANES {
-            s[k] = div_or_zero(vs[k], vq[k]);
-            t[k] = div_or_zero(vt[k], vq[k]);
-        }
+    for g in 0..n / LANES {
+        let q = F32x8::load(vq, g);
+        F32x8::load(vs, g).map2(q, div_or_zero).store(s, g);
+        F32x8::load(vt, g).map2(q, div_or_zero).store(t, g);
     }
 }
 
@@ -323,16 +313,17 @@ fn env_coords_queue(
 #[inline(always)]
 fn modulate_rows(n: usize, (prim, sec): ([&Q; 3], Option<[&Q; 3]>), color: &mut [Q; 3]) {
     for c in 0..3 {
-        let (o, p) = (&mut color[c][..n], &prim[c][..n]);
+        let (o, p) = (&mut color[c], prim[c]);
         match sec {
             Some(sec) => {
-                for ((o, &p), &q) in o.iter_mut().zip(p).zip(&sec[c][..n]) {
-                    *o = *o * p + q;
+                for g in 0..n / LANES {
+                    let v = F32x8::load(o, g) * F32x8::load(p, g) + F32x8::load(sec[c], g);
+                    v.store(o, g);
                 }
             }
             None => {
-                for (o, &p) in o.iter_mut().zip(p) {
-                    *o *= p;
+                for g in 0..n / LANES {
+                    (F32x8::load(o, g) * F32x8::load(p, g)).store(o, g);
                 }
             }
         }
@@ -343,10 +334,10 @@ fn modulate_rows(n: usize, (prim, sec): ([&Q; 3], Option<[&Q; 3]>), color: &mut 
 /// `k_env`, at every queued fragment.
 #[inline(always)]
 fn blend_env(n: usize, k_env: f32, env: &[Q; 3], color: &mut [Q; 3]) {
-    for c in 0..3 {
-        for k in 0..n {
-            let v = clamp_channel(color[c][k]);
-            color[c][k] = v * (1.0 - k_env) + env[c][k] * k_env;
+    for (o, e) in color.iter_mut().zip(env) {
+        for g in 0..n / LANES {
+            let v = F32x8::load(o, g).map(clamp_channel);
+            (v * (1.0 - k_env) + F32x8::load(e, g) * k_env).store(o, g);
         }
     }
 }
@@ -598,10 +589,11 @@ impl<'a> TexDraw<'a> {
 
     fn fill_with<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
         // The queue: everything but shadow buffers and an env map's λ.
-        if self.shadow.is_none() && (self.env.is_none() || !S::NEEDS_LOD) {
+        let queued = !crate::simd::per_pixel_only();
+        if queued && self.shadow.is_none() && (self.env.is_none() || !S::NEEDS_LOD) {
             return self.fill_lanes::<S>(tile, tri, planes);
         }
-        if self.per_pixel && self.shadow.is_none() {
+        if queued && self.per_pixel && self.shadow.is_none() {
             return self.fill_batched::<S>(tile, tri, planes);
         }
         let mut quads = QuadLods::new(tile.x0);
@@ -826,21 +818,23 @@ impl<'a> TexDraw<'a> {
             out: &mut Q,
         ) {
             let (mut ss, mut ts) = ([0.0; QUEUE], [0.0; QUEUE]);
-            for k in 0..n {
-                ss[k] = s[k] + ds;
-                ts[k] = t[k] + dt;
+            for g in 0..n / LANES {
+                (F32x8::load(s, g) + ds).store(&mut ss, g);
+                (F32x8::load(t, g) + dt).store(&mut ts, g);
             }
             linear_queue::<W>(level, n, &ss, &ts, sample, tmp);
-            for k in 0..n {
-                out[k] = (tmp[0][k] + tmp[1][k] + tmp[2][k]) / 3.0;
+            let [r, gr, b] = &*tmp;
+            for g in 0..n / LANES {
+                let sum = F32x8::load(r, g) + F32x8::load(gr, g) + F32x8::load(b, g);
+                (sum / 3.0).store(out, g);
             }
         }
         let (mut g0, mut g1) = ([0.0; QUEUE], [0.0; QUEUE]);
         gray_at::<W>(level, n, (s, t), (du, 0.0), (sample, tmp), &mut g0);
         gray_at::<W>(level, n, (s, t), (-du, -0.0), (sample, tmp), &mut g1);
         let mut tu = [0.0f32; QUEUE];
-        for k in 0..n {
-            tu[k] = strength * (g0[k] - g1[k]) * 0.5 * w;
+        for g in 0..n / LANES {
+            (strength * (F32x8::load(&g0, g) - F32x8::load(&g1, g)) * 0.5 * w).store(&mut tu, g);
         }
         gray_at::<W>(level, n, (s, t), (0.0, dv), (sample, tmp), &mut g0);
         gray_at::<W>(level, n, (s, t), (-0.0, -dv), (sample, tmp), &mut g1);
@@ -877,30 +871,24 @@ impl<'a> TexDraw<'a> {
         pts.n = n;
         // dehomogenize (w ≠ 0 here), and the side lit: a loop a row, over
         // slices of the queue's length (no bounds check, vectorized).
-        let w = &var[p_at + 3][..n];
+        let w = &var[p_at + 3];
         for c in 0..3 {
-            let (p, v) = (&mut pts.p[c][..n], &var[p_at + c][..n]);
-            for ((p, &v), &w) in p.iter_mut().zip(v).zip(w) {
-                *p = v / w;
-            }
-            let (o, i) = (&mut pts.m[c][..n], &m[c][..n]);
-            if back {
-                for (o, &i) in o.iter_mut().zip(i) {
-                    *o = -i;
-                }
-            } else {
-                o.copy_from_slice(i);
+            let (v, i) = (&var[p_at + c], &m[c]);
+            for g in 0..n / LANES {
+                (F32x8::load(v, g) / F32x8::load(w, g)).store(&mut pts.p[c], g);
+                let m = F32x8::load(i, g);
+                if back { -m } else { m }.store(&mut pts.m[c], g);
             }
         }
         shade_soa_body(self.lighting, material, pts, light, true);
         for c in 0..3 {
-            let (p, lp) = (&mut primary[c][..n], &light.primary[c][..n]);
-            for (o, &v) in p.iter_mut().zip(lp) {
-                *o = clamp_channel(v);
-            }
-            let (s, ls) = (&mut secondary[c][..n], &light.secondary[c][..n]);
-            for (o, &v) in s.iter_mut().zip(ls) {
-                *o = clamp_channel(v);
+            for g in 0..n / LANES {
+                F32x8::load(&light.primary[c], g)
+                    .map(clamp_channel)
+                    .store(&mut primary[c], g);
+                F32x8::load(&light.secondary[c], g)
+                    .map(clamp_channel)
+                    .store(&mut secondary[c], g);
             }
         }
     }
