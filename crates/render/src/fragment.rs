@@ -10,7 +10,7 @@ use tiler_scene::{MaterialPair, ShadeModel};
 use crate::framebuffer::to_unorm8;
 use crate::framebuffer::{pack, Rgbx, TileBuffer};
 use crate::lanes::LANES;
-use crate::lanes::{shade_soa_body, SoaLight, SoaPoints};
+use crate::lanes::{shade_soa_body, shade_soa_gated_body, SoaLight, SoaPoints};
 use crate::lighting::normalize_or_zero1;
 use crate::lighting::{clamp_color, shade, sum};
 use crate::raster::tile::{
@@ -231,7 +231,10 @@ fn fill_phong_body(
                     pts.m[c][k] = if back { -m[c] } else { m[c] };
                 }
             }
-            shade_soa_body(state.lighting, material, pts, light, false);
+            match &state.shadow {
+                Some(sh) => shade_soa_gated_body(state.lighting, material, pts, light, sh.maps),
+                None => shade_soa_body(state.lighting, material, pts, light, false),
+            }
             // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
             f.write_colors(&light.primary, bytes, colors);
         },
@@ -246,22 +249,25 @@ pub enum Program {
     Flat,
     /// Gouraud: the interpolated vertex color, lane by lane.
     Gouraud,
-    /// Phong: the equation on a queue of fragments at a time.
+    /// Phong: the equation on a queue of fragments at a time, under
+    /// shadow buffers each light gated by its shadow test.
     PhongBatched,
-    /// Shadow buffers: the equation (or the per-light vertex terms) gated
-    /// per pixel.
+    /// Flat and Gouraud under shadow buffers: the per-light vertex terms
+    /// gated per pixel (and every draw under `simd::force_per_pixel`).
     PerPixel,
 }
 
 impl FragmentState<'_> {
     /// The draw's fragment program.
     pub fn program(&self) -> Program {
-        let per_pixel = self.shadow.is_some() || crate::simd::per_pixel_only();
-        match (self.shade_model, per_pixel) {
+        if crate::simd::per_pixel_only() {
+            return Program::PerPixel;
+        }
+        match (self.shade_model, self.shadow.is_some()) {
+            (ShadeModel::Phong, _) => Program::PhongBatched,
             (_, true) => Program::PerPixel,
             (ShadeModel::Flat, false) => Program::Flat,
             (ShadeModel::Gouraud, false) => Program::Gouraud,
-            (ShadeModel::Phong, false) => Program::PhongBatched,
         }
     }
 

@@ -14,7 +14,8 @@ use glam::{Vec3, Vec4};
 use tiler_scene::{Material, SpecularModel};
 
 use crate::lighting::{base_color, normalize_or_zero1, point_terms, toward, Lanes, LightConsts};
-use crate::state::LightingState;
+use crate::shadow::FrameShadows;
+use crate::state::{EyeLight, LightingState};
 
 /// Points per batch: the width of the lane type.
 pub const LANES: usize = crate::wide::WIDTH;
@@ -118,6 +119,8 @@ pub struct SoaLight<const N: usize> {
     /// With `separate`: the specular sum.
     pub secondary: [[f32; N]; 3],
     view: [[f32; N]; 3],
+    /// [`shade_soa_gated_body`]: a light's visibility at each point.
+    gate: [f32; N],
 }
 
 impl<const N: usize> SoaLight<N> {
@@ -126,6 +129,7 @@ impl<const N: usize> SoaLight<N> {
             primary: [[0.0; N]; 3],
             secondary: [[0.0; N]; 3],
             view: [[0.0; N]; 3],
+            gate: [0.0; N],
         }
     }
 }
@@ -135,6 +139,14 @@ impl<const N: usize> Default for SoaLight<N> {
         SoaLight::new()
     }
 }
+
+/// How [`light_loop`] adds a light's terms at a point.
+const SUM: u8 = 0;
+/// Primary (emission + ambient + diffuse) and secondary (specular) apart.
+const SEPARATE: u8 = 1;
+/// The ambient term into primary, diffuse + specular into secondary, to
+/// be gated by the light's shadow test ([`shade_soa_gated_body`]).
+const GATED: u8 = 2;
 
 /// The unclamped equation at `pts` — `lighting::shade`, or with
 /// `separate` `lighting::shade_separate` (primary and secondary apart) —
@@ -151,6 +163,69 @@ pub fn shade_soa_body<const N: usize>(
     out: &mut SoaLight<N>,
     separate: bool,
 ) {
+    start(state, material, pts, out);
+    for light in &state.lights {
+        let l = LightConsts::new(light, material);
+        if separate {
+            light_of_kind::<N, SEPARATE>(state, light, &l, pts, out);
+        } else {
+            light_of_kind::<N, SUM>(state, light, &l, pts, out);
+        }
+    }
+}
+
+/// The unclamped equation at `pts` with each light's diffuse and specular
+/// gated by its shadow test — `lighting::sum` gated by `maps`, the
+/// whole sum in `out.primary`: per light, its terms at every point (the
+/// lanes' loop), the shadow test where they are not zero (a loop over the
+/// points that calls `FrameShadows::visibility`, as the scalar gate does
+/// only there), then `primary += (d + s)·v` where they are not zero.
+#[inline(always)]
+pub fn shade_soa_gated_body<const N: usize>(
+    state: &LightingState,
+    material: &Material,
+    pts: &SoaPoints<N>,
+    out: &mut SoaLight<N>,
+    maps: &FrameShadows<'_>,
+) {
+    let n = pts.n.min(N);
+    start(state, material, pts, out);
+    for (i, light) in state.lights.iter().enumerate() {
+        let l = LightConsts::new(light, material);
+        light_of_kind::<N, GATED>(state, light, &l, pts, out);
+        let SoaLight {
+            primary: [cr, cg, cb],
+            secondary: [sr, sg, sb],
+            gate,
+            ..
+        } = out;
+        let [px, py, pz] = &pts.p;
+        for k in 0..n {
+            // `ds != Vec3::ZERO`, as the scalar sum tests it.
+            if sr[k] != 0.0 || sg[k] != 0.0 || sb[k] != 0.0 {
+                gate[k] = maps.visibility(i, Vec3::new(px[k], py[k], pz[k]));
+            }
+        }
+        for k in 0..n {
+            let lit = sr[k] != 0.0 || sg[k] != 0.0 || sb[k] != 0.0;
+            let v = gate[k];
+            let (r, g, b) = (cr[k] + sr[k] * v, cg[k] + sg[k] * v, cb[k] + sb[k] * v);
+            cr[k] = if lit { r } else { cr[k] };
+            cg[k] = if lit { g } else { cg[k] };
+            cb[k] = if lit { b } else { cb[k] };
+        }
+    }
+}
+
+/// The sums' starting values (the base color, no specular) and the viewer
+/// direction at every point: (0, 0, 1), or normalize(−p) for a local viewer.
+#[inline(always)]
+fn start<const N: usize>(
+    state: &LightingState,
+    material: &Material,
+    pts: &SoaPoints<N>,
+    out: &mut SoaLight<N>,
+) {
     let n = pts.n.min(N);
     let base = base_color(state, material);
     for (c, b) in out.primary.iter_mut().zip(base.to_array()) {
@@ -159,7 +234,6 @@ pub fn shade_soa_body<const N: usize>(
     for c in out.secondary.iter_mut() {
         c[..n].fill(0.0);
     }
-    // The viewer direction: (0, 0, 1), or normalize(−p) for a local viewer.
     let [px, py, pz] = &pts.p;
     let [vx, vy, vz] = &mut out.view;
     if state.local_viewer {
@@ -171,40 +245,40 @@ pub fn shade_soa_body<const N: usize>(
         vy[..n].fill(0.0);
         vz[..n].fill(1.0);
     }
+}
+
+/// [`light_loop`] for `light`'s kind (directional, spot) and the specular
+/// model, each made a constant.
+#[inline(always)]
+fn light_of_kind<const N: usize, const MODE: u8>(
+    state: &LightingState,
+    light: &EyeLight,
+    l: &LightConsts,
+    pts: &SoaPoints<N>,
+    out: &mut SoaLight<N>,
+) {
+    let directional = light.position.w == 0.0;
+    let spot = light.spot_cos_cutoff.is_some();
     let blinn = state.specular_model == SpecularModel::Blinn;
-    for light in &state.lights {
-        let l = LightConsts::new(light, material);
-        let directional = light.position.w == 0.0;
-        let spot = light.spot_cos_cutoff.is_some();
-        match (separate, directional, spot, blinn) {
-            (false, false, false, false) => {
-                light_loop::<N, false, false, false, false>(&l, pts, out)
-            }
-            (false, false, false, true) => light_loop::<N, false, false, false, true>(&l, pts, out),
-            (false, false, true, false) => light_loop::<N, false, false, true, false>(&l, pts, out),
-            (false, false, true, true) => light_loop::<N, false, false, true, true>(&l, pts, out),
-            (false, true, false, false) => light_loop::<N, false, true, false, false>(&l, pts, out),
-            (false, true, false, true) => light_loop::<N, false, true, false, true>(&l, pts, out),
-            (false, true, true, false) => light_loop::<N, false, true, true, false>(&l, pts, out),
-            (false, true, true, true) => light_loop::<N, false, true, true, true>(&l, pts, out),
-            (true, false, false, false) => light_loop::<N, true, false, false, false>(&l, pts, out),
-            (true, false, false, true) => light_loop::<N, true, false, false, true>(&l, pts, out),
-            (true, false, true, false) => light_loop::<N, true, false, true, false>(&l, pts, out),
-            (true, false, true, true) => light_loop::<N, true, false, true, true>(&l, pts, out),
-            (true, true, false, false) => light_loop::<N, true, true, false, false>(&l, pts, out),
-            (true, true, false, true) => light_loop::<N, true, true, false, true>(&l, pts, out),
-            (true, true, true, false) => light_loop::<N, true, true, true, false>(&l, pts, out),
-            (true, true, true, true) => light_loop::<N, true, true, true, true>(&l, pts, out),
-        }
+    match (directional, spot, blinn) {
+        (false, false, false) => light_loop::<N, MODE, false, false, false>(l, pts, out),
+        (false, false, true) => light_loop::<N, MODE, false, false, true>(l, pts, out),
+        (false, true, false) => light_loop::<N, MODE, false, true, false>(l, pts, out),
+        (false, true, true) => light_loop::<N, MODE, false, true, true>(l, pts, out),
+        (true, false, false) => light_loop::<N, MODE, true, false, false>(l, pts, out),
+        (true, false, true) => light_loop::<N, MODE, true, false, true>(l, pts, out),
+        (true, true, false) => light_loop::<N, MODE, true, true, false>(l, pts, out),
+        (true, true, true) => light_loop::<N, MODE, true, true, true>(l, pts, out),
     }
 }
 
-/// One light's terms added at every point, its kind (`DIR` directional,
-/// `SPOT`), the specular model (`BLINN`) and `SEP` fixed.
+/// One light's terms at every point, added as `MODE` says ([`SUM`],
+/// [`SEPARATE`], [`GATED`]), its kind (`DIR` directional, `SPOT`) and the
+/// specular model (`BLINN`) fixed.
 #[inline(always)]
 fn light_loop<
     const N: usize,
-    const SEP: bool,
+    const MODE: u8,
     const DIR: bool,
     const SPOT: bool,
     const BLINN: bool,
@@ -222,6 +296,7 @@ fn light_loop<
         primary: [cr, cg, cb],
         secondary: [sr, sg, sb],
         view: [vx, vy, vz],
+        ..
     } = out;
     for k in 0..n {
         let to_light = if DIR {
@@ -239,18 +314,28 @@ fn light_loop<
             || [vx[k], vy[k], vz[k]],
         );
         let (a, d, sp) = (t.ambient, t.diffuse, t.specular);
-        let ad = [a[0] + d[0], a[1] + d[1], a[2] + d[2]];
-        if SEP {
-            cr[k] += ad[0];
-            cg[k] += ad[1];
-            cb[k] += ad[2];
-            sr[k] += sp[0];
-            sg[k] += sp[1];
-            sb[k] += sp[2];
-        } else {
-            cr[k] += ad[0] + sp[0];
-            cg[k] += ad[1] + sp[1];
-            cb[k] += ad[2] + sp[2];
+        match MODE {
+            SEPARATE => {
+                cr[k] += a[0] + d[0];
+                cg[k] += a[1] + d[1];
+                cb[k] += a[2] + d[2];
+                sr[k] += sp[0];
+                sg[k] += sp[1];
+                sb[k] += sp[2];
+            }
+            GATED => {
+                cr[k] += a[0];
+                cg[k] += a[1];
+                cb[k] += a[2];
+                sr[k] = d[0] + sp[0];
+                sg[k] = d[1] + sp[1];
+                sb[k] = d[2] + sp[2];
+            }
+            _ => {
+                cr[k] += (a[0] + d[0]) + sp[0];
+                cg[k] += (a[1] + d[1]) + sp[1];
+                cb[k] += (a[2] + d[2]) + sp[2];
+            }
         }
     }
 }
