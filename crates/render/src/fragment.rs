@@ -232,7 +232,9 @@ fn fill_phong_body(
                 }
             }
             match &state.shadow {
-                Some(sh) => shade_soa_gated_body(state.lighting, material, pts, light, sh.maps),
+                Some(sh) => {
+                    shade_soa_gated_body(state.lighting, material, pts, light, (sh.maps, false))
+                }
                 None => shade_soa_body(state.lighting, material, pts, light, false),
             }
             // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).

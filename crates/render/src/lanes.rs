@@ -119,7 +119,11 @@ pub struct SoaLight<const N: usize> {
     /// With `separate`: the specular sum.
     pub secondary: [[f32; N]; 3],
     view: [[f32; N]; 3],
-    /// [`shade_soa_gated_body`]: a light's visibility at each point.
+    /// [`shade_soa_gated_body`]: a light's gated terms at each point
+    /// (diffuse + specular, or with `separate` the diffuse and the
+    /// specular apart) and its visibility.
+    ds: [[f32; N]; 3],
+    sp: [[f32; N]; 3],
     gate: [f32; N],
 }
 
@@ -129,6 +133,8 @@ impl<const N: usize> SoaLight<N> {
             primary: [[0.0; N]; 3],
             secondary: [[0.0; N]; 3],
             view: [[0.0; N]; 3],
+            ds: [[0.0; N]; 3],
+            sp: [[0.0; N]; 3],
             gate: [0.0; N],
         }
     }
@@ -144,9 +150,11 @@ impl<const N: usize> Default for SoaLight<N> {
 const SUM: u8 = 0;
 /// Primary (emission + ambient + diffuse) and secondary (specular) apart.
 const SEPARATE: u8 = 1;
-/// The ambient term into primary, diffuse + specular into secondary, to
-/// be gated by the light's shadow test ([`shade_soa_gated_body`]).
+/// The ambient term into primary, diffuse + specular into `ds`, to be
+/// gated by the light's shadow test ([`shade_soa_gated_body`]).
 const GATED: u8 = 2;
+/// As [`GATED`], the diffuse into `ds` and the specular into `sp` apart.
+const GATED_SEPARATE: u8 = 3;
 
 /// The unclamped equation at `pts` — `lighting::shade`, or with
 /// `separate` `lighting::shade_separate` (primary and secondary apart) —
@@ -175,44 +183,65 @@ pub fn shade_soa_body<const N: usize>(
 }
 
 /// The unclamped equation at `pts` with each light's diffuse and specular
-/// gated by its shadow test — `lighting::sum` gated by `maps`, the
-/// whole sum in `out.primary`: per light, its terms at every point (the
-/// lanes' loop), the shadow test where they are not zero (a loop over the
-/// points that calls `FrameShadows::visibility`, as the scalar gate does
-/// only there), then `primary += (d + s)·v` where they are not zero.
+/// gated by its shadow test — `lighting::sum` gated by `maps`, the whole
+/// sum in `out.primary` (with `separate`, the specular terms apart in
+/// `out.secondary`): per light, its terms at every point (the lanes'
+/// loop), the shadow test where they are not zero (a loop over the points
+/// that calls `FrameShadows::visibility`, as the scalar gate does only
+/// there), then the terms times the visibility added where they are not
+/// zero.
 #[inline(always)]
 pub fn shade_soa_gated_body<const N: usize>(
     state: &LightingState,
     material: &Material,
     pts: &SoaPoints<N>,
     out: &mut SoaLight<N>,
-    maps: &FrameShadows<'_>,
+    (maps, separate): (&FrameShadows<'_>, bool),
 ) {
     let n = pts.n.min(N);
     start(state, material, pts, out);
     for (i, light) in state.lights.iter().enumerate() {
         let l = LightConsts::new(light, material);
-        light_of_kind::<N, GATED>(state, light, &l, pts, out);
+        if separate {
+            light_of_kind::<N, GATED_SEPARATE>(state, light, &l, pts, out);
+        } else {
+            light_of_kind::<N, GATED>(state, light, &l, pts, out);
+        }
         let SoaLight {
             primary: [cr, cg, cb],
             secondary: [sr, sg, sb],
+            ds: [dr, dg, db],
+            sp: [pr, pg, pb],
             gate,
             ..
         } = out;
         let [px, py, pz] = &pts.p;
+        // `ds != Vec3::ZERO` (separate: `d != 0 || s != 0`), as the scalar
+        // sum tests it.
+        // A function, inlined: a closure is compiled for the features of
+        // the function it is written in, not the dispatched variant's.
+        #[inline(always)]
+        fn nonzero(r: &[f32], g: &[f32], b: &[f32], k: usize) -> bool {
+            r[k] != 0.0 || g[k] != 0.0 || b[k] != 0.0
+        }
+        let lit = |k| nonzero(dr, dg, db, k) || (separate && nonzero(pr, pg, pb, k));
         for k in 0..n {
-            // `ds != Vec3::ZERO`, as the scalar sum tests it.
-            if sr[k] != 0.0 || sg[k] != 0.0 || sb[k] != 0.0 {
+            if lit(k) {
                 gate[k] = maps.visibility(i, Vec3::new(px[k], py[k], pz[k]));
             }
         }
         for k in 0..n {
-            let lit = sr[k] != 0.0 || sg[k] != 0.0 || sb[k] != 0.0;
-            let v = gate[k];
-            let (r, g, b) = (cr[k] + sr[k] * v, cg[k] + sg[k] * v, cb[k] + sb[k] * v);
+            let (lit, v) = (lit(k), gate[k]);
+            let (r, g, b) = (cr[k] + dr[k] * v, cg[k] + dg[k] * v, cb[k] + db[k] * v);
             cr[k] = if lit { r } else { cr[k] };
             cg[k] = if lit { g } else { cg[k] };
             cb[k] = if lit { b } else { cb[k] };
+            if separate {
+                let (r, g, b) = (sr[k] + pr[k] * v, sg[k] + pg[k] * v, sb[k] + pb[k] * v);
+                sr[k] = if lit { r } else { sr[k] };
+                sg[k] = if lit { g } else { sg[k] };
+                sb[k] = if lit { b } else { sb[k] };
+            }
         }
     }
 }
@@ -296,6 +325,8 @@ fn light_loop<
         primary: [cr, cg, cb],
         secondary: [sr, sg, sb],
         view: [vx, vy, vz],
+        ds: [dr, dg, db],
+        sp: [pr, pg, pb],
         ..
     } = out;
     for k in 0..n {
@@ -327,9 +358,16 @@ fn light_loop<
                 cr[k] += a[0];
                 cg[k] += a[1];
                 cb[k] += a[2];
-                sr[k] = d[0] + sp[0];
-                sg[k] = d[1] + sp[1];
-                sb[k] = d[2] + sp[2];
+                dr[k] = d[0] + sp[0];
+                dg[k] = d[1] + sp[1];
+                db[k] = d[2] + sp[2];
+            }
+            GATED_SEPARATE => {
+                cr[k] += a[0];
+                cg[k] += a[1];
+                cb[k] += a[2];
+                (dr[k], dg[k], db[k]) = (d[0], d[1], d[2]);
+                (pr[k], pg[k], pb[k]) = (sp[0], sp[1], sp[2]);
             }
             _ => {
                 cr[k] += (a[0] + d[0]) + sp[0];

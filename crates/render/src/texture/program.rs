@@ -20,7 +20,8 @@
 //!
 //! Under `shadows buffer` (scene-format.md "Shadows") each light's diffuse
 //! and specular are gated by its shadow test: per pixel with
-//! [`crate::lighting::sum`] gated by the frame's shadows; per vertex (flat, Gouraud) the colors are
+//! [`crate::lighting::sum`] gated by the frame's shadows (a queue at a
+//! time: `lanes::shade_soa_gated_body`); per vertex (flat, Gouraud) the colors are
 //! replaced by [`VertexTerms`] — each light's terms per vertex, primary and
 //! secondary apart under `modulate` — read at the pixel's barycentrics (the
 //! `layout.shadow` varyings, plus screen-linear weights under
@@ -40,7 +41,9 @@ use super::{ShapeTextures, Texture};
 use crate::clip::ClipVertex;
 use crate::fragment::{with_scratch, Scratch, Work};
 use crate::framebuffer::{pack, to_unorm8, Rgbx, TileBuffer};
-use crate::lanes::{shade_separate_lanes, shade_soa_body, SoaLight, SoaPoints};
+use crate::lanes::{
+    shade_separate_lanes, shade_soa_body, shade_soa_gated_body, SoaLight, SoaPoints,
+};
 use crate::lighting::normalize_or_zero1;
 use crate::lighting::{clamp_channel, clamp_color, shade_separate, sum};
 use crate::raster::line::{draw_line, RasterLine};
@@ -374,9 +377,9 @@ crate::simd::dispatch_generic! {
     ) = fill_queued_body;
 }
 
-/// The queued fill of a texture without env map, bump map or shadow
-/// buffers: walk, depth and [`TexDraw::shade_queue`], all inlined into one
-/// function per `simd` variant.
+/// The queued fill ([`TexDraw::fill_lanes`]): walk, depth and
+/// [`TexDraw::shade_queue`], all inlined into one function per `simd`
+/// variant.
 #[inline(always)]
 fn fill_queued_body<S: Sampler>(
     draw: &TexDraw<'_>,
@@ -588,9 +591,11 @@ impl<'a> TexDraw<'a> {
     }
 
     fn fill_with<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
-        // The queue: everything but shadow buffers and an env map's λ.
+        // The queue: everything but an env map's λ and shadow buffers
+        // under flat and Gouraud (their per-vertex terms).
         let queued = !crate::simd::per_pixel_only();
-        if queued && self.shadow.is_none() && (self.env.is_none() || !S::NEEDS_LOD) {
+        let shadows_ok = self.shadow.is_none() || self.per_pixel;
+        if queued && shadows_ok && (self.env.is_none() || !S::NEEDS_LOD) {
             return self.fill_lanes::<S>(tile, tri, planes);
         }
         if queued && self.per_pixel && self.shadow.is_none() {
@@ -603,9 +608,11 @@ impl<'a> TexDraw<'a> {
         });
     }
 
-    /// Texture (or none) without env map, bump map or shadow buffers: the
-    /// whole triangle compiled for the `simd` variant in use, its
-    /// fragments shaded a queue at a time ([`Self::shade_queue`]).
+    /// Every draw but an env map with `mipmap` and flat or Gouraud shapes
+    /// under shadow buffers: the whole triangle compiled for the `simd`
+    /// variant in use, its fragments shaded a queue at a time
+    /// ([`Self::shade_queue`]; per pixel under shadow buffers, each light
+    /// gated by its shadow test).
     fn fill_lanes<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
         with_scratch(|scratch| fill_queued_isa::<S>(self, tile, tri, planes, scratch));
     }
@@ -880,7 +887,10 @@ impl<'a> TexDraw<'a> {
                 if back { -m } else { m }.store(&mut pts.m[c], g);
             }
         }
-        shade_soa_body(self.lighting, material, pts, light, true);
+        match &self.shadow {
+            Some(sh) => shade_soa_gated_body(self.lighting, material, pts, light, (sh.maps, true)),
+            None => shade_soa_body(self.lighting, material, pts, light, true),
+        }
         for c in 0..3 {
             for g in 0..n / LANES {
                 F32x8::load(&light.primary[c], g)
