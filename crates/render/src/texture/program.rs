@@ -49,7 +49,7 @@ use crate::lighting::{clamp_channel, clamp_color, shade_separate, sum};
 use crate::raster::line::{draw_line, RasterLine};
 use crate::raster::tile::{
     fill_triangle, fill_triangle_batched, fill_triangle_queued, interpolate, Frags, BATCH, LANES,
-    QUEUE,
+    QUEUE, TILE_SIZE,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{FrameShadows, VertexTerms};
@@ -135,14 +135,18 @@ struct Coords {
     m: Vec3,
 }
 
+/// Quads in a row of a tile.
+const ROW_QUADS: usize = TILE_SIZE as usize / 2;
+const _: () = assert!(ROW_QUADS <= 64, "QuadLods::valid has a bit per quad");
+
 /// λ belongs to a 2×2 quad: computed once per quad and kept for the quad's
 /// other pixels. The row below comes after the whole row, so one row of a
-/// 64-pixel tile's quads is kept.
+/// tile's quads is kept.
 struct QuadLods {
     x0: u32,
     row_qy: u32,
     valid: u64,
-    row: [(f32, f32); 64],
+    row: [(f32, f32); ROW_QUADS],
 }
 
 impl QuadLods {
@@ -151,13 +155,13 @@ impl QuadLods {
             x0,
             row_qy: u32::MAX,
             valid: 0,
-            row: [(0.0, 0.0); 64],
+            row: [(0.0, 0.0); ROW_QUADS],
         }
     }
 
     #[inline]
     fn get(&mut self, px: u32, py: u32, compute: impl FnOnce() -> (f32, f32)) -> (f32, f32) {
-        let (qy, k) = (py / 2, ((px - self.x0) / 2) as usize % 64);
+        let (qy, k) = (py / 2, ((px - self.x0) / 2) as usize % ROW_QUADS);
         if qy != self.row_qy {
             self.row_qy = qy;
             self.valid = 0;
