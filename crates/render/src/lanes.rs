@@ -216,14 +216,14 @@ pub fn shade_soa_gated_body<const N: usize>(
             ..
         } = out;
         let [px, py, pz] = &pts.p;
-        // `ds != Vec3::ZERO` (separate: `d != 0 || s != 0`), as the scalar
-        // sum tests it.
         // A function, inlined: a closure is compiled for the features of
         // the function it is written in, not the dispatched variant's.
         #[inline(always)]
         fn nonzero(r: &[f32], g: &[f32], b: &[f32], k: usize) -> bool {
             r[k] != 0.0 || g[k] != 0.0 || b[k] != 0.0
         }
+        // `ds != Vec3::ZERO` (separate: `d != 0 || s != 0`), as the scalar
+        // sum tests it.
         let lit = |k| nonzero(dr, dg, db, k) || (separate && nonzero(pr, pg, pb, k));
         for k in 0..n {
             if lit(k) {
@@ -302,7 +302,7 @@ fn light_of_kind<const N: usize, const MODE: u8>(
 }
 
 /// One light's terms at every point, added as `MODE` says ([`SUM`],
-/// [`SEPARATE`], [`GATED`]), its kind (`DIR` directional, `SPOT`) and the
+/// [`SEPARATE`], [`GATED`], [`GATED_SEPARATE`]), its kind (`DIR` directional, `SPOT`) and the
 /// specular model (`BLINN`) fixed.
 #[inline(always)]
 fn light_loop<

@@ -615,8 +615,9 @@ impl<'a> TexDraw<'a> {
     /// Every draw but an env map with `mipmap` and flat or Gouraud shapes
     /// under shadow buffers: the whole triangle compiled for the `simd`
     /// variant in use, its fragments shaded a queue at a time
-    /// ([`Self::shade_queue`]; per pixel under shadow buffers, each light
-    /// gated by its shadow test).
+    /// ([`Self::shade_queue`]; under shadow buffers the per-pixel
+    /// lighting of Phong and bump maps, each light gated by its shadow
+    /// test).
     fn fill_lanes<S: Sampler>(&self, tile: &mut TileBuffer, tri: &RasterTri, planes: &[Plane]) {
         with_scratch(|scratch| fill_queued_isa::<S>(self, tile, tri, planes, scratch));
     }
