@@ -10,7 +10,7 @@ use tiler_scene::{MaterialPair, ShadeModel};
 use crate::framebuffer::to_unorm8;
 use crate::framebuffer::{pack, Rgbx, TileBuffer};
 use crate::lanes::LANES;
-use crate::lanes::{shade_soa_body, shade_soa_gated_body, SoaLight, SoaPoints};
+use crate::lanes::{shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::normalize_or_zero1;
 use crate::lighting::{clamp_color, shade, sum};
 use crate::raster::tile::{
@@ -231,12 +231,8 @@ fn fill_phong_body(
                     pts.m[c][k] = if back { -m[c] } else { m[c] };
                 }
             }
-            match &state.shadow {
-                Some(sh) => {
-                    shade_soa_gated_body(state.lighting, material, pts, light, (sh.maps, false))
-                }
-                None => shade_soa_body(state.lighting, material, pts, light, false),
-            }
+            let shadows = state.shadow.as_ref().map(|sh| sh.maps);
+            shade_soa_body(state.lighting, material, pts, light, (shadows, false));
             // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
             f.write_colors(&light.primary, bytes, colors);
         },

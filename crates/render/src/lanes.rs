@@ -96,7 +96,7 @@ fn shade_lanes_body(
         pts.m[2][k] = m[k].z;
     }
     let mut out = SoaLight::new();
-    shade_soa_body(state, material, &pts, &mut out, separate);
+    shade_soa_body(state, material, &pts, &mut out, (None, separate));
     let (c, s) = (&out.primary, &out.secondary);
     (
         std::array::from_fn(|k| Vec3::new(c[0][k], c[1][k], c[2][k])),
@@ -119,7 +119,7 @@ pub struct SoaLight<const N: usize> {
     /// With `separate`: the specular sum.
     pub secondary: [[f32; N]; 3],
     view: [[f32; N]; 3],
-    /// [`shade_soa_gated_body`]: a light's gated terms at each point
+    /// [`gate_light`]: a light's gated terms at each point
     /// (diffuse + specular, or with `separate` the diffuse and the
     /// specular apart) and its visibility.
     ds: [[f32; N]; 3],
@@ -151,55 +151,39 @@ const SUM: u8 = 0;
 /// Primary (emission + ambient + diffuse) and secondary (specular) apart.
 const SEPARATE: u8 = 1;
 /// The ambient term into primary, diffuse + specular into `ds`, to be
-/// gated by the light's shadow test ([`shade_soa_gated_body`]).
+/// gated by the light's shadow test ([`gate_light`]).
 const GATED: u8 = 2;
 /// As [`GATED`], the diffuse into `ds` and the specular into `sp` apart.
 const GATED_SEPARATE: u8 = 3;
 
 /// The unclamped equation at `pts` — `lighting::shade`, or with
-/// `separate` `lighting::shade_separate` (primary and secondary apart) —
-/// as one loop over the points per light, whose body is the scalar
-/// equation of one point without a branch (the light's kind and the
-/// specular model are fixed per loop): the compiler vectorizes it at the
-/// width of the `simd` variant it is compiled for. The same operations in
-/// the same order as the scalar code, so the same bits.
+/// `separate` `lighting::shade_separate` (primary and secondary apart),
+/// or with `shadows` `lighting::sum` gated by them — as one loop over the
+/// points per light, whose body is the scalar equation of one point
+/// without a branch (the light's kind and the specular model are fixed
+/// per loop): the compiler vectorizes it at the width of the `simd`
+/// variant it is compiled for. The same operations in the same order as
+/// the scalar code, so the same bits.
 #[inline(always)]
 pub fn shade_soa_body<const N: usize>(
     state: &LightingState,
     material: &Material,
     pts: &SoaPoints<N>,
     out: &mut SoaLight<N>,
-    separate: bool,
+    (shadows, separate): (Option<&FrameShadows<'_>>, bool),
 ) {
     start(state, material, pts, out);
-    for light in &state.lights {
-        let l = LightConsts::new(light, material);
-        if separate {
-            light_of_kind::<N, SEPARATE>(state, light, &l, pts, out);
-        } else {
-            light_of_kind::<N, SUM>(state, light, &l, pts, out);
+    let Some(maps) = shadows else {
+        for light in &state.lights {
+            let l = LightConsts::new(light, material);
+            if separate {
+                light_of_kind::<N, SEPARATE>(state, light, &l, pts, out);
+            } else {
+                light_of_kind::<N, SUM>(state, light, &l, pts, out);
+            }
         }
-    }
-}
-
-/// The unclamped equation at `pts` with each light's diffuse and specular
-/// gated by its shadow test — `lighting::sum` gated by `maps`, the whole
-/// sum in `out.primary` (with `separate`, the specular terms apart in
-/// `out.secondary`): per light, its terms at every point (the lanes'
-/// loop), the shadow test where they are not zero (a loop over the points
-/// that calls `FrameShadows::visibility`, as the scalar gate does only
-/// there), then the terms times the visibility added where they are not
-/// zero.
-#[inline(always)]
-pub fn shade_soa_gated_body<const N: usize>(
-    state: &LightingState,
-    material: &Material,
-    pts: &SoaPoints<N>,
-    out: &mut SoaLight<N>,
-    (maps, separate): (&FrameShadows<'_>, bool),
-) {
-    let n = pts.n.min(N);
-    start(state, material, pts, out);
+        return;
+    };
     for (i, light) in state.lights.iter().enumerate() {
         let l = LightConsts::new(light, material);
         if separate {
@@ -207,41 +191,58 @@ pub fn shade_soa_gated_body<const N: usize>(
         } else {
             light_of_kind::<N, GATED>(state, light, &l, pts, out);
         }
-        let SoaLight {
-            primary: [cr, cg, cb],
-            secondary: [sr, sg, sb],
-            ds: [dr, dg, db],
-            sp: [pr, pg, pb],
-            gate,
-            ..
-        } = out;
-        let [px, py, pz] = &pts.p;
-        // A function, inlined: a closure is compiled for the features of
-        // the function it is written in, not the dispatched variant's.
-        #[inline(always)]
-        fn nonzero(r: &[f32], g: &[f32], b: &[f32], k: usize) -> bool {
-            r[k] != 0.0 || g[k] != 0.0 || b[k] != 0.0
+        gate_light(i, maps, separate, pts, out);
+    }
+}
+
+/// Light `i`'s gated terms (`out.ds`, with `separate` `out.sp`) added as
+/// `lighting::sum` adds them: the shadow test where they are not zero (a
+/// loop over the points that calls `FrameShadows::visibility`, as the
+/// scalar gate does only there), then the terms times the visibility
+/// added where they are not zero (selects).
+#[inline(always)]
+fn gate_light<const N: usize>(
+    i: usize,
+    maps: &FrameShadows<'_>,
+    separate: bool,
+    pts: &SoaPoints<N>,
+    out: &mut SoaLight<N>,
+) {
+    let n = pts.n.min(N);
+    let SoaLight {
+        primary: [cr, cg, cb],
+        secondary: [sr, sg, sb],
+        ds: [dr, dg, db],
+        sp: [pr, pg, pb],
+        gate,
+        ..
+    } = out;
+    let [px, py, pz] = &pts.p;
+    // A function, inlined: a closure is compiled for the features of the
+    // function it is written in, not the dispatched variant's.
+    #[inline(always)]
+    fn nonzero(r: &[f32], g: &[f32], b: &[f32], k: usize) -> bool {
+        r[k] != 0.0 || g[k] != 0.0 || b[k] != 0.0
+    }
+    // `ds != Vec3::ZERO` (separate: `d != 0 || s != 0`), as the scalar sum
+    // tests it.
+    let lit = |k| nonzero(dr, dg, db, k) || (separate && nonzero(pr, pg, pb, k));
+    for k in 0..n {
+        if lit(k) {
+            gate[k] = maps.visibility(i, Vec3::new(px[k], py[k], pz[k]));
         }
-        // `ds != Vec3::ZERO` (separate: `d != 0 || s != 0`), as the scalar
-        // sum tests it.
-        let lit = |k| nonzero(dr, dg, db, k) || (separate && nonzero(pr, pg, pb, k));
-        for k in 0..n {
-            if lit(k) {
-                gate[k] = maps.visibility(i, Vec3::new(px[k], py[k], pz[k]));
-            }
-        }
-        for k in 0..n {
-            let (lit, v) = (lit(k), gate[k]);
-            let (r, g, b) = (cr[k] + dr[k] * v, cg[k] + dg[k] * v, cb[k] + db[k] * v);
-            cr[k] = if lit { r } else { cr[k] };
-            cg[k] = if lit { g } else { cg[k] };
-            cb[k] = if lit { b } else { cb[k] };
-            if separate {
-                let (r, g, b) = (sr[k] + pr[k] * v, sg[k] + pg[k] * v, sb[k] + pb[k] * v);
-                sr[k] = if lit { r } else { sr[k] };
-                sg[k] = if lit { g } else { sg[k] };
-                sb[k] = if lit { b } else { sb[k] };
-            }
+    }
+    for k in 0..n {
+        let (lit, v) = (lit(k), gate[k]);
+        let (r, g, b) = (cr[k] + dr[k] * v, cg[k] + dg[k] * v, cb[k] + db[k] * v);
+        cr[k] = if lit { r } else { cr[k] };
+        cg[k] = if lit { g } else { cg[k] };
+        cb[k] = if lit { b } else { cb[k] };
+        if separate {
+            let (r, g, b) = (sr[k] + pr[k] * v, sg[k] + pg[k] * v, sb[k] + pb[k] * v);
+            sr[k] = if lit { r } else { sr[k] };
+            sg[k] = if lit { g } else { sg[k] };
+            sb[k] = if lit { b } else { sb[k] };
         }
     }
 }

@@ -27,7 +27,7 @@ impl Plane {
     /// (the same operations lane by lane: the same bits).
     #[inline(always)]
     pub fn at_lanes(&self, dx: F32x8, dy: f32) -> F32x8 {
-        self.a + self.dx * dx + self.dy * dy
+        self.at_points(dx, F32x8::splat(dy))
     }
 
     /// [`Plane::at`] at eight points anywhere (a group of a queue).

@@ -21,7 +21,7 @@
 //! Under `shadows buffer` (scene-format.md "Shadows") each light's diffuse
 //! and specular are gated by its shadow test: per pixel with
 //! [`crate::lighting::sum`] gated by the frame's shadows (a queue at a
-//! time: `lanes::shade_soa_gated_body`); per vertex (flat, Gouraud) the colors are
+//! time: `lanes::shade_soa_body` with the shadows); per vertex (flat, Gouraud) the colors are
 //! replaced by [`VertexTerms`] — each light's terms per vertex, primary and
 //! secondary apart under `modulate` — read at the pixel's barycentrics (the
 //! `layout.shadow` varyings, plus screen-linear weights under
@@ -41,9 +41,7 @@ use super::{ShapeTextures, Texture};
 use crate::clip::ClipVertex;
 use crate::fragment::{with_scratch, Scratch, Work};
 use crate::framebuffer::{pack, to_unorm8, Rgbx, TileBuffer};
-use crate::lanes::{
-    shade_separate_lanes, shade_soa_body, shade_soa_gated_body, SoaLight, SoaPoints,
-};
+use crate::lanes::{shade_separate_lanes, shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::normalize_or_zero1;
 use crate::lighting::{clamp_channel, clamp_color, shade_separate, sum};
 use crate::raster::line::{draw_line, RasterLine};
@@ -892,10 +890,8 @@ impl<'a> TexDraw<'a> {
                 if back { -m } else { m }.store(&mut pts.m[c], g);
             }
         }
-        match &self.shadow {
-            Some(sh) => shade_soa_gated_body(self.lighting, material, pts, light, (sh.maps, true)),
-            None => shade_soa_body(self.lighting, material, pts, light, true),
-        }
+        let shadows = self.shadow.as_ref().map(|sh| sh.maps);
+        shade_soa_body(self.lighting, material, pts, light, (shadows, true));
         for c in 0..3 {
             for g in 0..n / LANES {
                 F32x8::load(&light.primary[c], g)
