@@ -769,9 +769,12 @@ fn write_passing(out: &mut [Rgbx; LANES], c: &[Rgbx; LANES], pass: u32) {
         *out = *c;
         return;
     }
+    // A lane mask (all ones where lane k passed) and a bitwise select, in
+    // integers: one vector blend (a select on `bool`s is compiled lane by
+    // lane).
     for (k, (o, &c)) in out.iter_mut().zip(c).enumerate() {
-        let take = (pass >> k) & 1 != 0;
-        *o = if take { c } else { *o };
+        let take = 0u32.wrapping_sub((pass >> k) & 1);
+        *o = (c & take) | (*o & !take);
     }
 }
 
