@@ -163,6 +163,7 @@ pub fn screen_vertices(
     if n > SCREEN_RUN {
         out.par_chunks_mut(SCREEN_RUN)
             .enumerate()
+            .with_max_len(1)
             .for_each(|(c, part)| run(c * SCREEN_RUN, part));
     } else {
         run(0, out);
@@ -227,9 +228,11 @@ pub fn assemble<'c, P: Primitives>(
         chunks.resize_with(jobs.len(), Chunk::default);
     }
     let chunks = &mut chunks[..jobs.len()];
+    // Each chunk its own unit of work (see `tiles::draw_waves_into`).
     chunks
         .par_iter_mut()
         .zip(jobs)
+        .with_max_len(1)
         .for_each(|(chunk, (d, range))| {
             chunk.clear(grid);
             assemble_chunk_isa(*d as u32, &draws[*d], range.clone(), (width, height), chunk);

@@ -425,6 +425,7 @@ pub fn draw_frame(
     let draws: Vec<Draw> = specs
         .into_par_iter()
         .zip(buffers)
+        .with_max_len(1)
         .map(|(spec, buffers)| prepare_draw(spec, buffers))
         .collect();
     let bg = scene.settings.background;

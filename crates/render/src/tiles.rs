@@ -119,6 +119,10 @@ where
             true => picture.take(),
             false => None,
         };
+        // Every tile its own unit of work (`with_max_len(1)`): rayon
+        // otherwise cuts the tiles into a few ranges, each filled by one
+        // thread from start to end, and a range holding the busy tiles
+        // leaves the other thread idle (in a small scene, half the fill).
         // The tiles filled with this wave while the next is assembled: the
         // fill of a wave is unbalanced (its triangles, in submission
         // order, often cover a few tiles), the assembly fills the gaps.
@@ -127,6 +131,7 @@ where
                 None => tiles
                     .par_iter_mut()
                     .enumerate()
+                    .with_max_len(1)
                     .for_each(|(k, slot)| fill(k, slot)),
                 Some(out) => {
                     let mut rows = tile_rows(out, (width, height));
@@ -134,6 +139,7 @@ where
                         .par_iter_mut()
                         .zip(rows.par_chunks_mut(ts))
                         .enumerate()
+                        .with_max_len(1)
                         .for_each(|(k, (slot, rows))| {
                             fill(k, slot);
                             write_tile(rows, slot.as_ref().map(|(t, _)| t), clear);

@@ -191,6 +191,7 @@ pub fn transform_vertices_into(
         out.par_chunks_mut(RUN)
             .zip(screen.par_chunks_mut(RUN))
             .enumerate()
+            .with_max_len(1)
             .for_each(|(c, (v, s))| both(c * RUN, v, s));
     } else {
         both(0, out, screen);
