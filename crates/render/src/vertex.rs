@@ -55,7 +55,10 @@ pub fn normal_matrix(eye_from_object: Mat4) -> Mat3 {
     m.inverse().transpose()
 }
 
-const PAR_THRESHOLD: usize = 8192;
+/// Vertices from which a draw's vertex stage is cut into runs of 1024 that
+/// threads share (a small scene's one big mesh, a teapot of a few thousand
+/// vertices, was otherwise one thread's work while the other waited).
+const PAR_THRESHOLD: usize = 2048;
 
 /// The matrices of [`unlit_run`].
 struct Matrices {

@@ -343,12 +343,13 @@ pub fn setup_snapped_at(
     if det == 0.0 {
         return false;
     }
+    let inv_det = 1.0 / det;
     let plane = |a0: f64, a1: f64, a2: f64| {
         let (d1, d2) = (a1 - a0, a2 - a0);
         Plane {
             a: a0 as f32,
-            dx: ((d1 * e2y - d2 * e1y) / det) as f32,
-            dy: ((d2 * e1x - d1 * e2x) / det) as f32,
+            dx: ((d1 * e2y - d2 * e1y) * inv_det) as f32,
+            dy: ((d2 * e1x - d1 * e2x) * inv_det) as f32,
         }
     };
     let planes = arena.len() as u32;
