@@ -233,35 +233,48 @@ fn covered(x: [i64; 3], y: [i64; 3], [min_x, min_y, max_x, max_y]: [i64; 4]) -> 
             (dx, dy, x0, y0, if top_left { 0 } else { -1 })
         }
         #[inline(always)]
-        fn at((dx, dy, x0, y0, bias): (i64, i64, i64, i64, i64), cx: i64, cy: i64) -> bool {
-            dx * (cy - y0) - dy * (cx - x0) + bias >= 0
+        fn at((dx, dy, x0, y0, bias): (i64, i64, i64, i64, i64), cx: i64, cy: i64) -> i64 {
+            dx * (cy - y0) - dy * (cx - x0) + bias
         }
         let e = [
             edge(x[0], y[0], x[1], y[1]),
             edge(x[1], y[1], x[2], y[2]),
             edge(x[2], y[2], x[0], y[0]),
         ];
-        let inside = |cx: i64, cy: i64| at(e[0], cx, cy) & at(e[1], cx, cy) & at(e[2], cx, cy);
-        // One center, the usual case of a tiny triangle; else plain loops
-        // (an inclusive range's iterator costs more than the test).
+        // The three values at the first center; a center is covered when
+        // none is negative (the sign of their `|`).
+        let (cx, cy) = (pixel_center(min_x), pixel_center(min_y));
+        let first = e.map(|e| at(e, cx, cy));
+        // One center, the usual case of a tiny triangle; else the values
+        // stepped from center to center (a pixel right adds −256·dy, a row
+        // down 256·dx: the same integers as `at` at each center), in plain
+        // loops (an inclusive range's iterator costs more than the test).
         if min_x == max_x && min_y == max_y {
-            if !inside(pixel_center(min_x), pixel_center(min_y)) {
+            if (first[0] | first[1] | first[2]) < 0 {
                 return None;
             }
         } else {
+            let step_x = e.map(|(_, dy, ..)| -dy * SUBPIXEL_ONE);
+            let step_y = e.map(|(dx, ..)| dx * SUBPIXEL_ONE);
+            let mut row = first;
             let mut py = min_y;
             'rows: loop {
-                let cy = pixel_center(py);
+                let mut v = row;
                 let mut px = min_x;
-                while px <= max_x {
-                    if inside(pixel_center(px), cy) {
+                loop {
+                    if (v[0] | v[1] | v[2]) >= 0 {
                         break 'rows;
                     }
+                    if px == max_x {
+                        break;
+                    }
+                    v = [v[0] + step_x[0], v[1] + step_x[1], v[2] + step_x[2]];
                     px += 1;
                 }
                 if py == max_y {
                     return None;
                 }
+                row = [row[0] + step_y[0], row[1] + step_y[1], row[2] + step_y[2]];
                 py += 1;
             }
         }
