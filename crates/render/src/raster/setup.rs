@@ -218,6 +218,13 @@ pub fn bound_screen(x: [i32; 3], y: [i32; 3], width: u32, height: u32) -> Option
     covered(x, y, [min_x, min_y, max_x, max_y])
 }
 
+/// The most pixel centers in a box that [`covered`] tests one by one
+/// (callgrind, draw_frame, the 1M-triangle OBJ at 1080p: 3.171G
+/// instructions with 1, 3.067G with 2, 3.040G with 4, 3.078G with 16,
+/// 3.080G with 64): a bigger box seldom holds no center, and the tile walk
+/// finds that out anyway.
+const SMALL_BOX: i64 = 4;
+
 /// The end of [`bound_snapped`]: oriented corners and their nonempty box
 /// of pixels, None when a small box holds no covered center.
 #[inline(always)]
@@ -225,7 +232,7 @@ fn covered(x: [i64; 3], y: [i64; 3], [min_x, min_y, max_x, max_y]: [i64; 4]) -> 
     // A small box: test its few centers exactly. Each edge function as
     // [`edge`] has it, E(P) = dx·(Py − y0) − dy·(Px − x0) + bias: the
     // same integer as a·Px + b·Py + c, with half the products.
-    if (max_x - min_x + 1) * (max_y - min_y + 1) <= 16 {
+    if (max_x - min_x + 1) * (max_y - min_y + 1) <= SMALL_BOX {
         #[inline(always)]
         fn edge(x0: i64, y0: i64, x1: i64, y1: i64) -> (i64, i64, i64, i64, i64) {
             let (dx, dy) = (x1 - x0, y1 - y0);
@@ -433,7 +440,8 @@ mod tests {
             };
             // Big boxes are kept without the test (the tile walk finds
             // their centers): compare the small ones only.
-            let small = got.is_none_or(|(_, _, [a, b, c, d])| (c - a + 1) * (d - b + 1) <= 16);
+            let small = got
+                .is_none_or(|(_, _, [a, b, c, d])| (c - a + 1) * (d - b + 1) <= SMALL_BOX as i32);
             if small {
                 assert_eq!(got.is_some(), want, "{x:?} {y:?}");
                 if want {
