@@ -184,6 +184,28 @@ pub fn load_clamped(data: &[[u8; 4]], idx: &mut [u32], out: &mut [u32]) {
     }
 }
 
+/// `(lo[k], hi[k]) = (data[idx[k]], data[idx[k] + 1])` as little-endian
+/// `u32`s, read as one 8-byte load, each index first clamped to the last
+/// pair (in place, as [`load_clamped`]). `data` must hold at least two
+/// elements; `idx`, `lo` and `hi` have the same length.
+#[inline(always)]
+pub fn load_pairs(data: &[[u8; 4]], idx: &mut [u32], (lo, hi): (&mut [u32], &mut [u32])) {
+    assert!(data.len() >= 2 && idx.len() == lo.len() && idx.len() == hi.len());
+    let last = (data.len() - 2).min(u32::MAX as usize) as u32;
+    for i in idx.iter_mut() {
+        *i = if *i < last { *i } else { last };
+    }
+    let base = data.as_ptr();
+    for ((l, h), &i) in lo.iter_mut().zip(hi.iter_mut()).zip(idx.iter()) {
+        // SAFETY: i ≤ last = data.len() − 2 (clamped just above), so the
+        // 8 bytes of elements i and i + 1 are in bounds; `read_unaligned`
+        // asks no alignment.
+        let v = unsafe { base.add(i as usize).cast::<u64>().read_unaligned() };
+        let v = u64::from_le(v);
+        (*l, *h) = (v as u32, (v >> 32) as u32);
+    }
+}
+
 /// Asks the CPU to bring the cache lines of `*value` (up to its first
 /// 128 bytes) toward the core, for a read soon after: a hint with no
 /// effect on any result (a no-op off x86-64).

@@ -41,20 +41,48 @@ pub struct Level {
     pub height: u32,
     pub texels: Vec<[u8; 3]>,
     /// The same texels packed in 4 bytes (the fourth unused), which the
-    /// filters read and turn into c·(1/255) in f32: one aligned load per
-    /// texel, a quarter of the memory of f32 texels.
-    pub rgba: Vec<[u8; 4]>,
+    /// filters read and turn into c·(1/255) in f32, each row with one
+    /// texel more on either side (a row is `width + 2` texels, texel
+    /// (i, j) at [`Level::at`]): the neighbours a wrap mode gives column
+    /// −1 and column `width` — under `GL_REPEAT` ([`PAD_REPEAT`]) the
+    /// row's last and first texels, under `GL_CLAMP_TO_EDGE`
+    /// ([`PAD_CLAMP`]) its first and last. A bilinear tap's two texels of
+    /// a row are then always side by side: one 8-byte load.
+    pub padded: [Vec<[u8; 4]>; 2],
 }
+
+/// [`Level::padded`]'s rows for `GL_REPEAT` and `GL_CLAMP_TO_EDGE`.
+pub const PAD_REPEAT: usize = 0;
+pub const PAD_CLAMP: usize = 1;
 
 impl Level {
     pub fn new(width: u32, height: u32, texels: Vec<[u8; 3]>) -> Level {
-        let rgba = texels.iter().map(|c| [c[0], c[1], c[2], 0]).collect();
+        let w = width as usize;
+        let pack = |c: &[u8; 3]| [c[0], c[1], c[2], 0];
+        let pad = |repeat: bool| {
+            let mut out = Vec::with_capacity((w + 2) * height as usize);
+            for row in texels.chunks_exact(w.max(1)) {
+                let (first, last) = (pack(&row[0]), pack(&row[w - 1]));
+                out.push(if repeat { last } else { first });
+                out.extend(row.iter().map(pack));
+                out.push(if repeat { first } else { last });
+            }
+            out
+        };
+        let padded = [pad(true), pad(false)];
         Level {
             width,
             height,
             texels,
-            rgba,
+            padded,
         }
+    }
+
+    /// The index of texel (i, j), 0 ≤ i < width, in [`Level::padded`]'s
+    /// rows.
+    #[inline(always)]
+    pub fn at(&self, i: u32, j: u32) -> usize {
+        (j * (self.width + 2) + i + 1) as usize
     }
 
     #[inline]

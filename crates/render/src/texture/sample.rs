@@ -19,7 +19,7 @@ use std::marker::PhantomData;
 
 use glam::{Vec2, Vec3, Vec3A};
 
-use super::{Level, Texture};
+use super::{Level, Texture, PAD_CLAMP, PAD_REPEAT};
 use crate::raster::tile::QUEUE;
 
 /// One value per queued fragment (`raster::tile::Frags`).
@@ -46,6 +46,12 @@ pub trait Wrap: Copy + Send + Sync + 'static {
     fn index_high(i: i32, n: i32) -> i32 {
         Self::index_near(i, n)
     }
+    /// Which of [`Level::padded`]'s rows this mode reads.
+    const PAD: usize;
+    /// The column, in a row of [`Level::padded`], of the first of a
+    /// bilinear pair's two texels, ⌊u⌋ = i and i + 1 wrapped (for the i a
+    /// prepared coordinate gives): the two are that column and the next.
+    fn pair(i: i32, n: i32) -> i32;
 }
 
 /// `GL_REPEAT`.
@@ -56,6 +62,13 @@ pub struct Repeat;
 pub struct Clamp;
 
 impl Wrap for Repeat {
+    const PAD: usize = PAD_REPEAT;
+    /// i in [−1, n − 1]: column i + 1 holds texel i (column 0 the last
+    /// texel), column i + 2 texel i + 1 (column n + 1 the first).
+    #[inline(always)]
+    fn pair(i: i32, _: i32) -> i32 {
+        i + 1
+    }
     #[inline]
     fn coord(s: f32) -> f32 {
         let f = s - s.floor();
@@ -105,6 +118,13 @@ impl Wrap for Repeat {
 }
 
 impl Wrap for Clamp {
+    const PAD: usize = PAD_CLAMP;
+    /// Left of the row both taps are texel 0 (columns 0 and 1), right of
+    /// it both texel n − 1 (columns n and n + 1).
+    #[inline(always)]
+    fn pair(i: i32, n: i32) -> i32 {
+        i.clamp(-1, n - 1) + 1
+    }
     #[inline]
     fn coord(s: f32) -> f32 {
         if s.is_nan() {
@@ -127,7 +147,7 @@ impl Wrap for Clamp {
 /// lane by lane).
 #[inline(always)]
 fn fetch(level: &Level, i: i32, j: i32) -> Vec3A {
-    let c = level.rgba[(j as u32 * level.width + i as u32) as usize];
+    let c = level.padded[PAD_REPEAT][level.at(i as u32, j as u32)];
     Vec3A::new(c[0] as f32, c[1] as f32, c[2] as f32) * (1.0 / 255.0)
 }
 
@@ -164,10 +184,11 @@ fn to_index(f: f32) -> i32 {
     crate::simd::to_i32_clamped(f)
 }
 
-/// What bilinear filtering reads at each queued fragment: the texel
-/// indices of its four taps and its two weights.
+/// What bilinear filtering reads at each queued fragment: the indices in
+/// [`Level::padded`] of its two pairs of taps (the lower row's, the upper
+/// row's) and its two weights.
 struct Taps {
-    idx: [[u32; QUEUE]; 4],
+    idx: [[u32; QUEUE]; 2],
     a: Q,
     b: Q,
 }
@@ -191,7 +212,7 @@ impl SampleScratch {
     pub fn new() -> SampleScratch {
         SampleScratch {
             taps: Taps {
-                idx: [[0; QUEUE]; 4],
+                idx: [[0; QUEUE]; 2],
                 a: [0.0; QUEUE],
                 b: [0.0; QUEUE],
             },
@@ -227,25 +248,21 @@ fn taps<W: Wrap>(n: usize, s: &Q, t: &Q, w: &[i32; QUEUE], h: &[i32; QUEUE], out
         // W::coord puts s and t in [0, 1] (repeat) or [−1, 2] (clamp):
         // under repeat ⌊u⌋ is in [−1, w − 1], the taps' narrower ranges.
         let (i0, j0) = (to_index(fu), to_index(fv));
-        let (i1, j1) = (W::index_high(i0 + 1, w), W::index_high(j0 + 1, h));
-        let (i0, j0) = (W::index_low(i0, w), W::index_low(j0, h));
-        let (r0, r1) = (
-            (j0 as u32).wrapping_mul(w as u32),
-            (j1 as u32).wrapping_mul(w as u32),
-        );
-        out.idx[0][k] = r0.wrapping_add(i0 as u32);
-        out.idx[1][k] = r0.wrapping_add(i1 as u32);
-        out.idx[2][k] = r1.wrapping_add(i0 as u32);
-        out.idx[3][k] = r1.wrapping_add(i1 as u32);
+        let j1 = W::index_high(j0 + 1, h);
+        let j0 = W::index_low(j0, h);
+        // Rows of w + 2 texels; the pair's first column.
+        let (stride, p) = ((w + 2) as u32, W::pair(i0, w) as u32);
+        out.idx[0][k] = (j0 as u32).wrapping_mul(stride).wrapping_add(p);
+        out.idx[1][k] = (j1 as u32).wrapping_mul(stride).wrapping_add(p);
     }
 }
 
-/// The packed texel at index `i` of `level` (always in range: the clamp
-/// only spares a bounds check).
+/// The packed texels at index `i` and `i + 1` of `rows` (always in range:
+/// the clamp only spares a bounds check).
 #[inline(always)]
-fn texel(level: &Level, i: u32) -> u32 {
-    let last = level.rgba.len() - 1;
-    u32::from_le_bytes(level.rgba[(i as usize).min(last)])
+fn texel_pair(rows: &[[u8; 4]], i: u32) -> (u32, u32) {
+    let i = (i as usize).min(rows.len() - 2);
+    (u32::from_le_bytes(rows[i]), u32::from_le_bytes(rows[i + 1]))
 }
 
 /// Channel `c` of a packed texel as c·(1/255), as [`fetch`].
@@ -296,18 +313,19 @@ fn bilinear_queue<'t, W: Wrap>(
     taps::<W>(n, s, t, dims.0, dims.1, tp);
     match level {
         Levels::One(l) => {
-            // One level: each tap's row read by `load_clamped` (the same
-            // clamp as `texel`, vectorized, and no bounds check).
-            for (idx, out) in tp.idx.iter_mut().zip(texels.iter_mut()) {
-                crate::simd::load_clamped(&l.rgba, &mut idx[..n], &mut out[..n]);
-            }
+            // One level: each row's pairs read by `load_pairs` (the same
+            // clamp as `texel_pair`, vectorized, and no bounds check).
+            let [t0, t1, t2, t3] = texels;
+            let rows = &l.padded[W::PAD];
+            let [i0, i1] = &mut tp.idx;
+            crate::simd::load_pairs(rows, &mut i0[..n], (&mut t0[..n], &mut t1[..n]));
+            crate::simd::load_pairs(rows, &mut i1[..n], (&mut t2[..n], &mut t3[..n]));
         }
         Levels::PerFrag(levels, lv) => {
             for k in 0..n {
-                let l = &levels[lv[k] as usize];
-                for tap in 0..4 {
-                    texels[tap][k] = texel(l, tp.idx[tap][k]);
-                }
+                let rows = &levels[lv[k] as usize].padded[W::PAD];
+                (texels[0][k], texels[1][k]) = texel_pair(rows, tp.idx[0][k]);
+                (texels[2][k], texels[3][k]) = texel_pair(rows, tp.idx[1][k]);
             }
         }
     }
@@ -339,9 +357,11 @@ pub fn nearest_queue<W: Wrap>(
     for k in 0..n {
         let i = W::index_near(to_index((W::coord(s[k]) * w as f32).floor()), w);
         let j = W::index_near(to_index((W::coord(t[k]) * h as f32).floor()), h);
-        idx[k] = (j as u32).wrapping_mul(w as u32).wrapping_add(i as u32);
+        let stride = (w + 2) as u32;
+        idx[k] = (j as u32).wrapping_mul(stride).wrapping_add(i as u32 + 1);
     }
-    crate::simd::load_clamped(&level.rgba, &mut idx[..n], &mut texels[..n]);
+    let rows = &level.padded[PAD_REPEAT];
+    crate::simd::load_clamped(rows, &mut idx[..n], &mut texels[..n]);
     for k in 0..n {
         for c in 0..3 {
             out[c][k] = channel(texels[k], c as u32);
@@ -689,6 +709,36 @@ mod tests {
 
     fn two_by_one() -> Level {
         Level::new(2, 1, vec![[0, 0, 0], [255, 255, 255]])
+    }
+
+    /// A padded row's pair at `W::pair(i)` is texels index_low(i) and
+    /// index_high(i + 1) of the row, for every ⌊u⌋ a prepared coordinate
+    /// gives (repeat: [−1, w − 1]; clamp: [−w − 1, 2w − 1]).
+    #[test]
+    fn padded_pairs_are_the_wrapped_taps() {
+        fn check<W: Wrap>(level: &Level, range: std::ops::RangeInclusive<i32>) {
+            let w = level.width as i32;
+            let stride = (w + 2) as usize;
+            for j in 0..level.height {
+                let row = &level.padded[W::PAD][j as usize * stride..][..stride];
+                for i in range.clone() {
+                    let p = W::pair(i, w) as usize;
+                    let (a, b) = (W::index_low(i, w) as u32, W::index_high(i + 1, w) as u32);
+                    let texel = |i: u32| {
+                        let c = level.texel(i, j);
+                        [c[0], c[1], c[2], 0]
+                    };
+                    assert_eq!((row[p], row[p + 1]), (texel(a), texel(b)), "i = {i}");
+                }
+            }
+        }
+        let texels = (0..15u8).map(|k| [k, 100 + k, 200 + k]).collect();
+        let level = Level::new(5, 3, texels);
+        check::<Repeat>(&level, -1..=4);
+        check::<Clamp>(&level, -6..=9);
+        let one = Level::new(1, 1, vec![[9, 8, 7]]);
+        check::<Repeat>(&one, -1..=0);
+        check::<Clamp>(&one, -2..=1);
     }
 
     #[test]
