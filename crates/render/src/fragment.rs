@@ -170,16 +170,52 @@ fn fill_phong(state: &FragmentState<'_>, tile: &mut TileBuffer, t: &RasterTri, p
     with_scratch(|scratch| fill_phong_isa(state, tile, t, planes, scratch));
 }
 
-/// The equation at each fragment as [`FragmentState::shade_pixel`] gives it:
-/// the interpolated position and renormalized normal (flipped for a back
-/// face under two-sided lighting), clamped and converted.
+/// The walk of [`Program::PhongBatched`], its queues shaded by
+/// [`shade_phong_isa`].
 #[inline(always)]
 fn fill_phong_body(
     state: &FragmentState<'_>,
     tile: &mut TileBuffer,
     t: &RasterTri,
     planes: &[Plane],
-    scratch: &mut Scratch,
+    Scratch { frags, work }: &mut Scratch,
+) {
+    fill_triangle_queued(
+        tile,
+        t,
+        frags,
+        #[inline(always)]
+        |f: &Frags, colors: &mut [Rgbx]| shade_phong_isa(state, t, planes, f, work, colors),
+    );
+}
+
+crate::simd::dispatch! {
+    /// [`shade_phong_body`] compiled for the `simd` variant in use, and
+    /// called, not inlined, from the walk: inlined, its registers crowded
+    /// the walk's loop.
+    #[inline(never)]
+    fn shade_phong_isa(
+        state: &FragmentState<'_>,
+        t: &RasterTri,
+        planes: &[Plane],
+        f: &Frags,
+        work: &mut Work,
+        colors: &mut [Rgbx],
+    ) -> () = shade_phong_body;
+}
+
+/// The equation at each fragment of a queue as
+/// [`FragmentState::shade_pixel`] gives it: the interpolated position and
+/// renormalized normal (flipped for a back face under two-sided
+/// lighting), clamped and converted.
+#[inline(always)]
+fn shade_phong_body(
+    state: &FragmentState<'_>,
+    t: &RasterTri,
+    planes: &[Plane],
+    f: &Frags,
+    work: &mut Work,
+    colors: &mut [Rgbx],
 ) {
     let layout = &state.layout;
     let (n_at, p_at) = (layout.normal.unwrap_or(0), layout.pos_eye.unwrap_or(0));
@@ -189,54 +225,41 @@ fn fill_phong_body(
     } else {
         &state.material.front
     };
-    let Scratch {
-        frags,
-        work:
-            Work {
-                w,
-                var,
-                pts,
-                light,
-                bytes,
-                ..
-            },
-    } = scratch;
-    fill_triangle_queued(
-        tile,
-        t,
-        frags,
-        #[inline(always)]
-        |f: &Frags, colors: &mut [Rgbx]| {
-            let n = f.lanes;
-            f.varyings(t, planes, layout, w, var);
-            if var[p_at + 3][..n].contains(&0.0) {
-                // A point at infinity: the scalar equation's homogeneous rules.
-                for k in 0..f.n {
-                    let v: Varyings = std::array::from_fn(|j| var[j][k]);
-                    colors[f.at[k] as usize] = pack(state.shade_pixel(&t.info, &v));
-                }
-                return;
-            }
-            pts.n = n;
-            for k in 0..n {
-                let w = var[p_at + 3][k];
-                for c in 0..3 {
-                    pts.p[c][k] = var[p_at + c][k] / w;
-                }
-                // normalize_or_zero, then the side lit.
-                let (x, y, z) =
-                    normalize_or_zero1(var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
-                let m = [x, y, z];
-                for c in 0..3 {
-                    pts.m[c][k] = if back { -m[c] } else { m[c] };
-                }
-            }
-            let shadows = state.shadow.as_ref().map(|sh| sh.maps);
-            shade_soa_body(state.lighting, material, pts, light, (shadows, false));
-            // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
-            f.write_colors(&light.primary, bytes, colors);
-        },
-    );
+    let Work {
+        w,
+        var,
+        pts,
+        light,
+        bytes,
+        ..
+    } = work;
+    let n = f.lanes();
+    f.varyings(t, planes, layout, w, var);
+    if var[p_at + 3][..n].contains(&0.0) {
+        // A point at infinity: the scalar equation's homogeneous rules.
+        for k in 0..f.n {
+            let v: Varyings = std::array::from_fn(|j| var[j][k]);
+            colors[f.at[k] as usize] = pack(state.shade_pixel(&t.info, &v));
+        }
+        return;
+    }
+    pts.n = n;
+    for k in 0..n {
+        let w = var[p_at + 3][k];
+        for c in 0..3 {
+            pts.p[c][k] = var[p_at + c][k] / w;
+        }
+        // normalize_or_zero, then the side lit.
+        let (x, y, z) = normalize_or_zero1(var[n_at][k], var[n_at + 1][k], var[n_at + 2][k]);
+        let m = [x, y, z];
+        for c in 0..3 {
+            pts.m[c][k] = if back { -m[c] } else { m[c] };
+        }
+    }
+    let shadows = state.shadow.as_ref().map(|sh| sh.maps);
+    shade_soa_body(state.lighting, material, pts, light, (shadows, false));
+    // clamp_color then to_unorm8 is to_unorm8 (which clamps, NaN to 0).
+    f.write_colors(&light.primary, bytes, colors);
 }
 
 /// How an untextured draw's fragments are colored, chosen once per draw

@@ -493,10 +493,6 @@ pub fn fill_triangle<F>(
 pub struct Frags {
     /// Fragments queued.
     pub n: usize,
-    /// `n` rounded up to whole groups of [`LANES`] (by `Frags::pad`):
-    /// the kernels compute this many entries, the copies of the last
-    /// fragment after `n` only so that no loop ends in a scalar remainder.
-    pub lanes: usize,
     /// Tile index of each fragment's pixel.
     pub at: [u32; QUEUE],
     pub px: [u32; QUEUE],
@@ -519,7 +515,6 @@ impl Frags {
     pub fn new() -> Frags {
         Frags {
             n: 0,
-            lanes: 0,
             at: [0; QUEUE],
             px: [0; QUEUE],
             py: [0; QUEUE],
@@ -569,11 +564,11 @@ impl Frags {
         self.n = n + c;
     }
 
-    /// Fills the entries up to a whole group with copies of the last
-    /// fragment and sets [`Frags::lanes`].
+    /// Fills the entries up to a whole group ([`Frags::lanes`]) with
+    /// copies of the last fragment.
     #[inline(always)]
     fn pad(&mut self) {
-        let (n, lanes) = (self.n, self.n.div_ceil(LANES) * LANES);
+        let (n, lanes) = (self.n, self.lanes());
         if n > 0 {
             for k in n..lanes {
                 self.at[k] = self.at[n - 1];
@@ -583,13 +578,24 @@ impl Frags {
                 self.fy[k] = self.fy[n - 1];
             }
         }
-        self.lanes = lanes;
+    }
+
+    /// `n` rounded up to whole groups of [`LANES`]: the kernels compute
+    /// this many entries, the copies of the last fragment after `n` (by
+    /// `Frags::pad`) only so that no loop ends in a scalar remainder.
+    /// Computed where it is used, not stored, so that the compiler sees
+    /// a multiple of [`LANES`] in a kernel compiled apart from the walk
+    /// (a stored count gave the loops over `0..lanes` a scalar remainder
+    /// loop, which ran).
+    #[inline(always)]
+    pub fn lanes(&self) -> usize {
+        self.n.div_ceil(LANES) * LANES
     }
 
     /// Groups of [`LANES`] entries the kernels compute: `lanes / LANES`.
     #[inline(always)]
     pub fn groups(&self) -> usize {
-        self.lanes / LANES
+        self.n.div_ceil(LANES)
     }
 
     /// The pixel-center offsets of group `g`.

@@ -395,8 +395,36 @@ fn fill_queued_body<S: Sampler>(
         tri,
         frags,
         #[inline(always)]
-        |f, colors| draw.shade_queue::<S>(tri, planes, f, work, colors),
+        |f, colors| shade_queue_isa::<S>(draw, tri, planes, f, work, colors),
     );
+}
+
+crate::simd::dispatch_generic! {
+    /// [`TexDraw::shade_queue`] compiled for the `simd` variant in use, and
+    /// called, not inlined, from the walk of [`fill_queued_body`]: inlined,
+    /// its registers crowded the walk's loop (values of the walk spilled
+    /// and reloaded around every group).
+    #[inline(never)]
+    fn shade_queue_isa<S: Sampler>(
+        draw: &TexDraw<'_>,
+        tri: &RasterTri,
+        planes: &[Plane],
+        f: &Frags,
+        work: &mut Work,
+        colors: &mut [Rgbx],
+    ) = shade_queue_body;
+}
+
+#[inline(always)]
+fn shade_queue_body<S: Sampler>(
+    draw: &TexDraw<'_>,
+    tri: &RasterTri,
+    planes: &[Plane],
+    f: &Frags,
+    work: &mut Work,
+    colors: &mut [Rgbx],
+) {
+    draw.shade_queue::<S>(tri, planes, f, work, colors)
 }
 
 impl<'a> TexDraw<'a> {
@@ -636,7 +664,7 @@ impl<'a> TexDraw<'a> {
     ) {
         let layout = &self.layout;
         // Computed on whole groups; written for the real fragments.
-        let n = f.lanes;
+        let n = f.lanes();
         let Work {
             w,
             var,
@@ -953,7 +981,7 @@ impl<'a> TexDraw<'a> {
         let level = &tex.levels[0];
         let (sw, sh) = (level.width as f32, level.height as f32);
         let mut rho = [0.0f32; QUEUE];
-        for k in 0..f.lanes {
+        for k in 0..f.lanes() {
             let (qx, qy) = (f.px[k] & !1, f.py[k] & !1);
             let fx0 = qx as f32 + 0.5 - ref_x;
             let fx1 = (qx + 1) as f32 + 0.5 - ref_x;
@@ -968,7 +996,7 @@ impl<'a> TexDraw<'a> {
             rho[k] = (ux * ux + vx * vx).sqrt().max((uy * uy + vy * vy).sqrt());
         }
         // sample::lambda's log2 (no libm call: a loop that vectorizes).
-        for (o, &r) in out[..f.lanes].iter_mut().zip(&rho[..f.lanes]) {
+        for (o, &r) in out[..f.lanes()].iter_mut().zip(&rho[..f.lanes()]) {
             *o = log2(r);
         }
     }
