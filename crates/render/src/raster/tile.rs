@@ -96,10 +96,9 @@ struct EdgeStep {
     q: i64,
     r: i64,
     s: i64,
+    /// Horizontal edges: k's growth per row (and r stays 0 < s = 1).
     dq: i64,
     dr: i64,
-    /// Horizontal edges: k's growth per row.
-    dk: i64,
 }
 
 impl EdgeStep {
@@ -114,9 +113,8 @@ impl EdgeStep {
                 q: k,
                 r: 0,
                 s: 1,
-                dq: 0,
+                dq: dk,
                 dr: 0,
-                dk,
             };
         }
         let s = step.abs();
@@ -129,22 +127,19 @@ impl EdgeStep {
             s,
             dq,
             dr,
-            dk,
         }
     }
 
-    #[inline]
+    /// The next row's bound: the same for every kind of edge, and without
+    /// a branch (whether the remainder carries follows the edge's slope,
+    /// which a branch predictor does not learn).
+    #[inline(always)]
     fn next_row(&mut self) {
-        if self.side == 0 {
-            self.q += self.dk;
-            return;
-        }
         self.q += self.dq;
         self.r += self.dr;
-        if self.r >= self.s {
-            self.r -= self.s;
-            self.q += 1;
-        }
+        let carry = (self.r >= self.s) as i64;
+        self.r -= self.s & -carry;
+        self.q += carry;
     }
 }
 
