@@ -650,10 +650,20 @@ impl Frags {
         out: &mut [[f32; QUEUE]; MAX_VARYINGS],
     ) {
         let base = tri.planes as usize;
-        for j in 0..layout.count {
-            if skip & (1 << j) != 0 {
-                continue;
+        if skip == 0 {
+            for (j, out) in out.iter_mut().enumerate().take(layout.count) {
+                let linear = layout.screen_linear & (1 << j) != 0;
+                self.plane(&planes[base + j], (!linear).then_some(w), out);
             }
+            return;
+        }
+        // The varyings to evaluate, one bit each (count ≤ MAX_VARYINGS =
+        // 16): a loop over them only, not over every varying.
+        const _: () = assert!(MAX_VARYINGS < 32);
+        let mut todo = !skip & ((1u32 << layout.count) - 1);
+        while todo != 0 {
+            let j = todo.trailing_zeros() as usize;
+            todo &= todo - 1;
             let linear = layout.screen_linear & (1 << j) != 0;
             self.plane(&planes[base + j], (!linear).then_some(w), &mut out[j]);
         }
