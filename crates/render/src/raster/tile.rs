@@ -308,7 +308,15 @@ where
             let n = ((sx1 - px + 1) as usize).min(LANES);
             let fx = F32x8::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
             let i = row + (px as u32 - tile.x0) as usize;
-            visit::<false, F>(tile, tri, (i, n, 0), (px, py), fx, fy, &mut group);
+            if n == LANES {
+                visit::<false, F>(tile, tri, (i, n, 0), (px, py), fx, fy, &mut group);
+            } else {
+                // A span's last, partial group: tested as a masked whole
+                // group (its lanes past the span keep their depths), not
+                // lane by lane with a branch each.
+                let cover = (1 << n) - 1;
+                visit::<true, F>(tile, tri, (i, n, cover), (px, py), fx, fy, &mut group);
+            }
             px += n as i32;
         }
     }
