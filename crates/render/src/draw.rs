@@ -578,7 +578,10 @@ impl ColorPass<'_> {
             });
             CsgTile::new(tile, leaves, &csg.booleans, mirror)
         });
-        for (at, t, planes) in tris_of(chunks, k) {
+        // `for_each`, not a `for` loop: the chunks' lists are walked by
+        // internal iteration (nested loops), not by the flattening
+        // iterator's `next` once a triangle.
+        tris_of(chunks, k).for_each(|(at, t, planes)| {
             let d = &self.draws[t.info.draw as usize];
             let gate = csg.as_mut().filter(|_| d.csg.is_some());
             let fill = |tile: &mut TileBuffer| match gate {
@@ -592,7 +595,7 @@ impl ColorPass<'_> {
                 }),
                 (Some(_), Some(_)) => {} // after the lines
             }
-        }
+        });
         for l in lines_of(chunks, k) {
             let d = &self.draws[l.info.draw as usize];
             let fill = |tile: &mut TileBuffer| line_one(tile, l, d);
@@ -602,7 +605,7 @@ impl ColorPass<'_> {
             }
         }
         if let Some(s) = stencil {
-            for (_, t, planes) in tris_of(chunks, k) {
+            tris_of(chunks, k).for_each(|(_, t, planes)| {
                 let d = &self.draws[t.info.draw as usize];
                 if let Some(id) = d.shadow_of {
                     s.stenciled(tile, t.bbox, id, |tile| {
@@ -611,7 +614,7 @@ impl ColorPass<'_> {
                         })
                     });
                 }
-            }
+            });
         }
     }
 }

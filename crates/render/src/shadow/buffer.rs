@@ -269,9 +269,9 @@ pub fn render_depth(
         WAVE,
         |_| (),
         |k, tile, _, chunks| {
-            for (_, t, planes) in tris_of(chunks, k) {
+            tris_of(chunks, k).for_each(|(_, t, planes)| {
                 fill_triangle(tile, t, planes, &layout, |_, _, _, _| [0; 3]);
-            }
+            });
         },
     );
     let mut depth = vec![1.0f32; (size * size) as usize];
