@@ -498,12 +498,19 @@ pub struct Frags {
     pub n: usize,
     /// Tile index of each fragment's pixel.
     pub at: [u32; QUEUE],
-    pub px: [u32; QUEUE],
-    pub py: [u32; QUEUE],
+    /// Each fragment's pixel, x in the low 16 bits and y in the high 16
+    /// (a picture is at most 16384 pixels a side): one row stored by the
+    /// walk instead of two ([`Frags::px`], [`Frags::py`]).
+    pub pxy: [u32; QUEUE],
     /// Offsets of the pixel centers from the triangle's reference point.
     pub fx: [f32; QUEUE],
     pub fy: [f32; QUEUE],
 }
+
+const _: () = assert!(
+    crate::MAX_SIZE <= 1 << 16,
+    "Frags::pxy holds 16 bits a coordinate"
+);
 
 /// Fragments per queue: a tile row and a group more.
 pub const QUEUE: usize = TILE_SIZE as usize + LANES;
@@ -519,8 +526,7 @@ impl Frags {
         Frags {
             n: 0,
             at: [0; QUEUE],
-            px: [0; QUEUE],
-            py: [0; QUEUE],
+            pxy: [0; QUEUE],
             fx: [0.0; QUEUE],
             fy: [0.0; QUEUE],
         }
@@ -532,10 +538,9 @@ impl Frags {
         // The rows' next LANES entries taken once each (one bounds check a
         // row; the queue is shaded before it has fewer than LANES free).
         let r = n..n + LANES;
-        let (Some(at), Some(px), Some(py), Some(fx), Some(fy)) = (
+        let (Some(at), Some(pxy), Some(fx), Some(fy)) = (
             self.at.get_mut(r.clone()),
-            self.px.get_mut(r.clone()),
-            self.py.get_mut(r.clone()),
+            self.pxy.get_mut(r.clone()),
             self.fx.get_mut(r.clone()),
             self.fy.get_mut(r),
         ) else {
@@ -545,8 +550,7 @@ impl Frags {
             // A whole group: eight fragments in a row, stored as lanes.
             for k in 0..LANES {
                 at[k] = (g.i + k) as u32;
-                px[k] = g.px + k as u32;
-                py[k] = g.py;
+                pxy[k] = (g.px + k as u32) | g.py << 16;
                 fx[k] = g.fx[k];
                 fy[k] = g.fy;
             }
@@ -558,8 +562,7 @@ impl Frags {
         for k in passing(g.pass) {
             let (j, k) = (c % LANES, k % LANES);
             at[j] = (g.i + k) as u32;
-            px[j] = g.px + k as u32;
-            py[j] = g.py;
+            pxy[j] = (g.px + k as u32) | g.py << 16;
             fx[j] = g.fx[k];
             fy[j] = g.fy;
             c += 1;
@@ -575,8 +578,7 @@ impl Frags {
         if n > 0 {
             for k in n..lanes {
                 self.at[k] = self.at[n - 1];
-                self.px[k] = self.px[n - 1];
-                self.py[k] = self.py[n - 1];
+                self.pxy[k] = self.pxy[n - 1];
                 self.fx[k] = self.fx[n - 1];
                 self.fy[k] = self.fy[n - 1];
             }
@@ -593,6 +595,18 @@ impl Frags {
     #[inline(always)]
     pub fn lanes(&self) -> usize {
         self.n.div_ceil(LANES) * LANES
+    }
+
+    /// Fragment `k`'s pixel column.
+    #[inline(always)]
+    pub fn px(&self, k: usize) -> u32 {
+        self.pxy[k] & 0xffff
+    }
+
+    /// Fragment `k`'s pixel row.
+    #[inline(always)]
+    pub fn py(&self, k: usize) -> u32 {
+        self.pxy[k] >> 16
     }
 
     /// Groups of [`LANES`] entries the kernels compute: `lanes / LANES`.

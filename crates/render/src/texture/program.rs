@@ -945,7 +945,7 @@ impl<'a> TexDraw<'a> {
     ) {
         for k in 0..f.n {
             let v: Varyings = std::array::from_fn(|j| var[j][k]);
-            let (px, py) = (f.px[k], f.py[k]);
+            let (px, py) = (f.px(k), f.py(k));
             let lods = if S::NEEDS_LOD {
                 self.lods::<S::W>(Quad {
                     tri,
@@ -982,7 +982,7 @@ impl<'a> TexDraw<'a> {
         let (sw, sh) = (level.width as f32, level.height as f32);
         let mut rho = [0.0f32; QUEUE];
         for k in 0..f.lanes() {
-            let (qx, qy) = (f.px[k] & !1, f.py[k] & !1);
+            let (qx, qy) = (f.px(k) & !1, f.py(k) & !1);
             let fx0 = qx as f32 + 0.5 - ref_x;
             let fx1 = (qx + 1) as f32 + 0.5 - ref_x;
             let fy0 = qy as f32 + 0.5 - ref_y;
