@@ -61,7 +61,10 @@ impl Level {
         let pack = |c: &[u8; 3]| [c[0], c[1], c[2], 0];
         let pad = |repeat: bool| {
             let mut out = Vec::with_capacity((w + 2) * height as usize);
-            for row in texels.chunks_exact(w.max(1)) {
+            if w == 0 {
+                return out;
+            }
+            for row in texels.chunks_exact(w) {
                 let (first, last) = (pack(&row[0]), pack(&row[w - 1]));
                 out.push(if repeat { last } else { first });
                 out.extend(row.iter().map(pack));

@@ -357,8 +357,7 @@ pub fn nearest_queue<W: Wrap>(
     for k in 0..n {
         let i = W::index_near(to_index((W::coord(s[k]) * w as f32).floor()), w);
         let j = W::index_near(to_index((W::coord(t[k]) * h as f32).floor()), h);
-        let stride = (w + 2) as u32;
-        idx[k] = (j as u32).wrapping_mul(stride).wrapping_add(i as u32 + 1);
+        idx[k] = level.at(i as u32, j as u32) as u32;
     }
     let rows = &level.padded[PAD_REPEAT];
     crate::simd::load_clamped(rows, &mut idx[..n], &mut texels[..n]);
@@ -739,6 +738,8 @@ mod tests {
         let one = Level::new(1, 1, vec![[9, 8, 7]]);
         check::<Repeat>(&one, -1..=0);
         check::<Clamp>(&one, -2..=1);
+        // An empty level has empty rows (and no pair to read).
+        assert!(Level::new(0, 0, vec![]).padded.iter().all(Vec::is_empty));
     }
 
     #[test]
