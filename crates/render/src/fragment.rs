@@ -20,6 +20,7 @@ use crate::raster::tile::{
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{FrameShadows, VertexTerms};
 use crate::state::LightingState;
+use crate::texture::program::QuadLambdas;
 use crate::texture::sample::{SampleScratch, Q};
 use crate::varyings::{Layout, Varyings, MAX_VARYINGS};
 use crate::wide::F32x8;
@@ -86,6 +87,7 @@ pub struct Work {
     pub m: [Q; 3],
     pub env_st: [Q; 2],
     pub tmp: [Q; 3],
+    pub quads: QuadLambdas,
 }
 
 impl Scratch {
@@ -112,6 +114,7 @@ impl Scratch {
                 m: [[0.0; QUEUE]; 3],
                 env_st: [[0.0; QUEUE]; 2],
                 tmp: [[0.0; QUEUE]; 3],
+                quads: QuadLambdas::new(),
             },
         }
     }

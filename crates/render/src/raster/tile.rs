@@ -505,6 +505,10 @@ pub struct Frags {
     /// Offsets of the pixel centers from the triangle's reference point.
     pub fx: [f32; QUEUE],
     pub fy: [f32; QUEUE],
+    /// Which walk (a triangle in a tile) the queue is of: a count that
+    /// changes with each walk, so that what a kernel keeps across one
+    /// walk's queues is known stale at the next.
+    pub walk: u64,
 }
 
 const _: () = assert!(
@@ -529,6 +533,7 @@ impl Frags {
             pxy: [0; QUEUE],
             fx: [0.0; QUEUE],
             fy: [0.0; QUEUE],
+            walk: 0,
         }
     }
 
@@ -818,6 +823,7 @@ where
     F: FnMut(&Frags, &mut [Rgbx]),
 {
     frags.n = 0;
+    frags.walk = frags.walk.wrapping_add(1);
     let mut colors = std::mem::take(&mut tile.color);
     walk_groups(
         tile,

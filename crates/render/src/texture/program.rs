@@ -172,6 +172,55 @@ impl QuadLods {
     }
 }
 
+/// Quads a queue's λ cache keeps: one per column of quads of a tile (a
+/// key miss only costs a computation, so any width is correct).
+const CACHED_QUADS: usize = TILE_SIZE as usize / 2;
+
+/// λ per 2×2 quad for the queue ([`TexDraw::lods_queue`]): every pixel of a
+/// quad has its quad's λ, so a queue computes it once for each quad it
+/// holds that the queues before it (of the same triangle in the same
+/// tile) did not, and the rest copy it — the same bits as computing it at
+/// every fragment. Direct-mapped by quad column; a quad's key is exact,
+/// so a collision only recomputes.
+pub struct QuadLambdas {
+    /// The quad (x/2 | y/2 << 16) each column holds, or `u32::MAX`.
+    key: [u32; CACHED_QUADS],
+    /// Where in `vals` each column's λ is.
+    slot: [u32; CACHED_QUADS],
+    /// The columns' λ carried from the last queue (`..CACHED_QUADS`),
+    /// then this queue's computed ones.
+    vals: [f32; CACHED_QUADS + QUEUE],
+    /// Each fragment's λ in `vals`.
+    src: [u32; QUEUE],
+    /// The top-left pixels of the quads to compute.
+    qx: [u32; QUEUE],
+    qy: [u32; QUEUE],
+    rho: Q,
+    /// The walk ([`Frags::walk`]) the keys are of.
+    walk: u64,
+}
+
+impl Default for QuadLambdas {
+    fn default() -> Self {
+        QuadLambdas::new()
+    }
+}
+
+impl QuadLambdas {
+    pub fn new() -> QuadLambdas {
+        QuadLambdas {
+            key: [u32::MAX; CACHED_QUADS],
+            slot: [0; CACHED_QUADS],
+            vals: [0.0; CACHED_QUADS + QUEUE],
+            src: [0; QUEUE],
+            qx: [0; QUEUE],
+            qy: [0; QUEUE],
+            rho: [0.0; QUEUE],
+            walk: 0,
+        }
+    }
+}
+
 /// The picture coordinates of a tile's pixel index.
 #[inline]
 fn pixel_of(i: usize, x0: u32, y0: u32, width: u32) -> (u32, u32) {
@@ -674,6 +723,7 @@ impl<'a> TexDraw<'a> {
             secondary,
             color,
             lambda,
+            quads,
             bytes,
             sample,
             pts,
@@ -753,7 +803,7 @@ impl<'a> TexDraw<'a> {
             }
             Some(tex) => {
                 if S::NEEDS_LOD {
-                    self.lods_queue(tex, tri, planes, f, lambda);
+                    self.lods_queue(tex, tri, planes, f, (quads, lambda));
                 }
                 S::sample_queue(tex, n, (s, t), lambda, sample, color);
                 if self.mode == TextureMode::Modulate && fuse_colors {
@@ -963,7 +1013,14 @@ impl<'a> TexDraw<'a> {
     /// λ of each queued fragment's quad (its top-left pixel's right and
     /// lower neighbours), as [`Self::lods`] computes it for one pixel.
     #[inline(always)]
-    fn lods_queue(&self, tex: &Texture, tri: &RasterTri, planes: &[Plane], f: &Frags, out: &mut Q) {
+    fn lods_queue(
+        &self,
+        tex: &Texture,
+        tri: &RasterTri,
+        planes: &[Plane],
+        f: &Frags,
+        (quads, out): (&mut QuadLambdas, &mut Q),
+    ) {
         let at = self.layout.texcoord.unwrap_or(0);
         let p = &planes[tri.planes as usize + at..tri.planes as usize + at + 3];
         let (p0, p1, p2) = (p[0], p[1], p[2]);
@@ -980,9 +1037,55 @@ impl<'a> TexDraw<'a> {
         };
         let level = &tex.levels[0];
         let (sw, sh) = (level.width as f32, level.height as f32);
-        let mut rho = [0.0f32; QUEUE];
-        for k in 0..f.lanes() {
-            let (qx, qy) = (f.px(k) & !1, f.py(k) & !1);
+        let QuadLambdas {
+            key,
+            slot,
+            vals,
+            src,
+            qx,
+            qy,
+            rho,
+            walk,
+        } = quads;
+        if *walk != f.walk {
+            *walk = f.walk;
+            key.fill(u32::MAX);
+        }
+        // The last queue's λ of each column, where the columns' slots
+        // still point (a slot is the column itself or past CACHED_QUADS).
+        for c in 0..CACHED_QUADS {
+            vals[c] = vals[(slot[c] as usize).min(CACHED_QUADS + QUEUE - 1)];
+            slot[c] = c as u32;
+        }
+        // The quads to compute, each once. A quad's pixels of one row are
+        // side by side in the queue: the cache is looked up once a run.
+        let (mut m, mut run, mut at) = (0, u32::MAX, 0);
+        for k in 0..f.n {
+            let (x, y) = (f.px(k) / 2, f.py(k) / 2);
+            let q = x | y << 16;
+            if q != run {
+                run = q;
+                let c = x as usize % CACHED_QUADS;
+                if key[c] != q {
+                    key[c] = q;
+                    slot[c] = (CACHED_QUADS + m) as u32;
+                    (qx[m], qy[m]) = (2 * x, 2 * y);
+                    m += 1;
+                }
+                at = slot[c];
+            }
+            src[k] = at;
+        }
+        let (n, lanes) = (f.n, f.lanes());
+        for k in n..lanes {
+            src[k] = src[n.max(1) - 1];
+        }
+        let todo = m.div_ceil(LANES) * LANES;
+        for i in m..todo {
+            (qx[i], qy[i]) = (qx[m.max(1) - 1], qy[m.max(1) - 1]);
+        }
+        for i in 0..todo {
+            let (qx, qy) = (qx[i], qy[i]);
             let fx0 = qx as f32 + 0.5 - ref_x;
             let fx1 = (qx + 1) as f32 + 0.5 - ref_x;
             let fy0 = qy as f32 + 0.5 - ref_y;
@@ -993,11 +1096,17 @@ impl<'a> TexDraw<'a> {
             // sample::lambda: ρ = max(|∂/∂x · size|, |∂/∂y · size|).
             let (ux, vx) = ((s10 - s00) * sw, (t10 - t00) * sh);
             let (uy, vy) = ((s01 - s00) * sw, (t01 - t00) * sh);
-            rho[k] = (ux * ux + vx * vx).sqrt().max((uy * uy + vy * vy).sqrt());
+            rho[i] = (ux * ux + vx * vx).sqrt().max((uy * uy + vy * vy).sqrt());
         }
         // sample::lambda's log2 (no libm call: a loop that vectorizes).
-        for (o, &r) in out[..f.lanes()].iter_mut().zip(&rho[..f.lanes()]) {
+        for (o, &r) in vals[CACHED_QUADS..CACHED_QUADS + todo]
+            .iter_mut()
+            .zip(&rho[..todo])
+        {
             *o = log2(r);
+        }
+        for (o, &i) in out[..lanes].iter_mut().zip(&src[..lanes]) {
+            *o = vals[(i as usize).min(CACHED_QUADS + QUEUE - 1)];
         }
     }
 
