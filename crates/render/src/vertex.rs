@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use tiler_scene::{MaterialPair, Mesh};
 
 use crate::assembly::{screen_vertex, ScreenVertex};
-use crate::lanes::{shade_lanes, LANES};
+use crate::lanes::{shade_lanes, shade_separate_lanes, LANES};
 use crate::lighting::{clamp_color, shade, shade_separate};
 use crate::state::LightingState;
 
@@ -157,12 +157,27 @@ pub fn transform_vertices_into(
         let mut batches = out.chunks_exact_mut(LANES);
         for batch in &mut batches {
             let finite = batch.iter().all(|v| v.pos_eye.w != 0.0);
-            if l.separate_specular || !finite {
+            if !finite {
                 batch.iter_mut().for_each(light_one);
                 continue;
             }
             let pos: [Vec4; LANES] = std::array::from_fn(|k| batch[k].pos_eye);
             let m: [Vec3; LANES] = std::array::from_fn(|k| batch[k].normal_eye);
+            if l.separate_specular {
+                // Primary and secondary apart (`shade_separate`).
+                let (p, s) = shade_separate_lanes(l.state, &l.material.front, &pos, &m);
+                for ((v, p), s) in batch.iter_mut().zip(p).zip(s) {
+                    (v.front, v.front_specular) = (clamp_color(p), clamp_color(s));
+                }
+                if l.two_sided {
+                    let back_m = m.map(|n| -n);
+                    let (p, s) = shade_separate_lanes(l.state, &l.material.back, &pos, &back_m);
+                    for ((v, p), s) in batch.iter_mut().zip(p).zip(s) {
+                        (v.back, v.back_specular) = (clamp_color(p), clamp_color(s));
+                    }
+                }
+                continue;
+            }
             let front = shade_lanes(l.state, &l.material.front, &pos, &m);
             for (v, c) in batch.iter_mut().zip(front) {
                 v.front = clamp_color(c);
