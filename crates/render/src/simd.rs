@@ -206,6 +206,170 @@ pub fn load_pairs(data: &[[u8; 4]], idx: &mut [u32], (lo, hi): (&mut [u32], &mut
     }
 }
 
+/// One row span of a triangle for [`walk_span`]: pixels `px..=px1` of row
+/// `py`, the first at tile index `i`; `fy` the row's offset from the
+/// triangle's reference point, `ref_x` that point's x; the depth plane's
+/// `a` and `dx`, and its `dy · fy` (the row's term, as `Plane::at_lanes`
+/// computes it).
+#[derive(Clone, Copy, Debug)]
+pub struct Span {
+    pub px: i32,
+    pub px1: i32,
+    pub py: u32,
+    pub i: usize,
+    pub fy: f32,
+    pub ref_x: f32,
+    pub za: f32,
+    pub zdx: f32,
+    pub zdy_fy: f32,
+}
+
+/// The rows of a fragment queue [`walk_span`] appends to (tile index,
+/// pixel x | y << 16, offsets), all of one length.
+pub struct QueueRows<'a> {
+    pub at: &'a mut [u32],
+    pub pxy: &'a mut [u32],
+    pub fx: &'a mut [f32],
+    pub fy: &'a mut [f32],
+}
+
+/// The tiler's walk along one row span, eight pixels at a time, in AVX2
+/// intrinsics where AVX2 is the variant in use (else None: the caller
+/// walks the span itself): each group's depth evaluated, tested (`GL_LESS`)
+/// and written as `depth_test8` does, and its passing pixels appended to
+/// the queue after its first `n` entries, in order — the same depths and
+/// the same queue, entry for entry, as the walk of `raster::tile` with
+/// `Frags::push`. It stops at the span's end, once the queue holds more
+/// than `limit` entries (the caller shades it, then goes on), or before a
+/// last, partial group that the depth row cannot hold as a whole group;
+/// it returns the pixel it stopped at and the queue's count.
+/// `limit + 8` must not exceed the rows' length.
+#[inline(always)]
+pub fn walk_span(
+    span: &Span,
+    depth: &mut [f32],
+    rows: &mut QueueRows<'_>,
+    n: usize,
+    limit: usize,
+) -> Option<(i32, usize)> {
+    #[cfg(target_arch = "x86_64")]
+    if isa() == Isa::Avx2 {
+        let len = rows.at.len();
+        assert!(rows.pxy.len() == len && rows.fx.len() == len && rows.fy.len() == len);
+        assert!(limit + 8 <= len && span.px >= 0 && span.px1 < 1 << 16 && span.py < 1 << 16);
+        assert!(span.px1 < span.px || span.i + ((span.px1 - span.px) as usize) < depth.len());
+        // SAFETY: `isa()` is `Avx2` only where the CPU has AVX2; the
+        // asserts are what `walk_span_avx2` asks.
+        return Some(unsafe { walk_span_avx2(span, depth, rows, n, limit) });
+    }
+    let _ = (span, depth, rows, n, limit);
+    None
+}
+
+/// For each 8-bit mask, the lanes of its set bits in order (then zeros):
+/// the permutation that packs a group's passing lanes to its front.
+#[cfg(target_arch = "x86_64")]
+const COMPRESS: [[u8; 8]; 256] = {
+    let mut t = [[0u8; 8]; 256];
+    let mut m = 0;
+    while m < 256 {
+        let (mut k, mut j) = (0, 0);
+        while k < 8 {
+            if m & (1 << k) != 0 {
+                t[m][j] = k as u8;
+                j += 1;
+            }
+            k += 1;
+        }
+        m += 1;
+    }
+    t
+};
+
+/// The AVX2 [`walk_span`].
+///
+/// # Safety
+/// AVX2 must be available; the queue rows of one length, at least
+/// `limit + 8`; `0 <= px`, `px1 < 2¹⁶`, `py < 2¹⁶`, and the span's pixels
+/// (`i..=i + px1 − px`) inside `depth` when it is not empty.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+unsafe fn walk_span_avx2(
+    s: &Span,
+    depth: &mut [f32],
+    rows: &mut QueueRows<'_>,
+    mut n: usize,
+    limit: usize,
+) -> (i32, usize) {
+    use std::arch::x86_64::*;
+    let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    // Lane k's pixel center past the group's first pixel: exact (px + k
+    // + ½ < 2²³), so `(px as f32 + k + ½) − ref_x` is `walk_groups`'
+    // `((px + k) as f32 + 0.5) − ref_x`, bit for bit.
+    let centers = _mm256_setr_ps(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
+    let ref_x = _mm256_set1_ps(s.ref_x);
+    let (za, zdx, zdy_fy) = (
+        _mm256_set1_ps(s.za),
+        _mm256_set1_ps(s.zdx),
+        _mm256_set1_ps(s.zdy_fy),
+    );
+    let fy = _mm256_set1_ps(s.fy);
+    let row_y = s.py << 16;
+    let (mut px, mut i) = (s.px, s.i);
+    // SAFETY (the whole loop): a group's depth loads and stores are of
+    // depth[i..i + 8], in bounds (a whole group lies inside the span, and
+    // a partial one is taken only where i + 8 <= depth.len()); the queue
+    // stores are of rows[n..n + 8] with n <= limit, limit + 8 <= len.
+    unsafe {
+        while px <= s.px1 && n <= limit {
+            let m = (s.px1 - px + 1).min(8);
+            if m < 8 && i + 8 > depth.len() {
+                break;
+            }
+            let fx = _mm256_sub_ps(
+                _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(px)), centers),
+                ref_x,
+            );
+            // Plane::at_lanes: (a + dx·fx) + dy·fy.
+            let mut z = _mm256_add_ps(_mm256_add_ps(za, _mm256_mul_ps(zdx, fx)), zdy_fy);
+            if m < 8 {
+                // depth_test8 masked: lanes past the span compare +∞.
+                let cover = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(m), iota));
+                z = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), z, cover);
+            }
+            let dp = depth.as_mut_ptr().add(i);
+            let d = _mm256_loadu_ps(dp);
+            let pass = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OS>(z, d)) as u32;
+            _mm256_storeu_ps(dp, _mm256_min_ps(z, d));
+            if pass != 0 {
+                let at = _mm256_add_epi32(_mm256_set1_epi32(i as i32), iota);
+                let pxy = _mm256_add_epi32(_mm256_set1_epi32((px as u32 | row_y) as i32), iota);
+                let (at, pxy, fx) = if pass == 0xff {
+                    (at, pxy, fx)
+                } else {
+                    let perm = _mm256_cvtepu8_epi32(_mm_loadl_epi64(
+                        COMPRESS[pass as usize].as_ptr() as *const __m128i,
+                    ));
+                    (
+                        _mm256_permutevar8x32_epi32(at, perm),
+                        _mm256_permutevar8x32_epi32(pxy, perm),
+                        _mm256_permutevar8x32_ps(fx, perm),
+                    )
+                };
+                _mm256_storeu_si256(rows.at.as_mut_ptr().add(n) as *mut __m256i, at);
+                _mm256_storeu_si256(rows.pxy.as_mut_ptr().add(n) as *mut __m256i, pxy);
+                _mm256_storeu_ps(rows.fx.as_mut_ptr().add(n), fx);
+                _mm256_storeu_ps(rows.fy.as_mut_ptr().add(n), fy);
+                n += pass.count_ones() as usize;
+            }
+            px += m;
+            i += m as usize;
+        }
+    }
+    (px, n)
+}
+
 /// Asks the CPU to bring the cache lines of `*value` (up to its first
 /// 128 bytes) toward the core, for a read soon after: a hint with no
 /// effect on any result (a no-op off x86-64).

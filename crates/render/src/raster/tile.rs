@@ -822,6 +822,9 @@ fn fill_through_queue<F>(tile: &mut TileBuffer, tri: &RasterTri, frags: &mut Fra
 where
     F: FnMut(&Frags, &mut [Rgbx]),
 {
+    if tile.ids.is_empty() && fill_spans(tile, tri, frags, &mut shade) {
+        return;
+    }
     frags.n = 0;
     frags.walk = frags.walk.wrapping_add(1);
     let mut colors = std::mem::take(&mut tile.color);
@@ -843,6 +846,119 @@ where
         shade(frags, &mut colors);
     }
     tile.color = colors;
+}
+
+/// [`fill_through_queue`] with each row span walked by
+/// [`crate::simd::walk_span`] (AVX2: the same depths and the same queue
+/// as [`walk_groups`] with [`Frags::push`]): false, with nothing done,
+/// where that kernel is not the variant's, where the triangle is narrow
+/// (`walk_narrow`) or the tile keeps a stencil of ids.
+#[inline(always)]
+fn fill_spans<F>(tile: &mut TileBuffer, tri: &RasterTri, frags: &mut Frags, shade: &mut F) -> bool
+where
+    F: FnMut(&Frags, &mut [Rgbx]),
+{
+    if crate::simd::isa() != crate::simd::Isa::Avx2 || !tile.ids.is_empty() {
+        return false;
+    }
+    let x0 = tri.bbox[0].max(tile.x0 as i32);
+    let y0 = tri.bbox[1].max(tile.y0 as i32);
+    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
+    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
+    if x0 > x1 || y0 > y1 {
+        return true;
+    }
+    frags.walk = frags.walk.wrapping_add(1);
+    frags.n = 0;
+    let mut colors = std::mem::take(&mut tile.color);
+    let limit = QUEUE - LANES;
+    if x1 - x0 < LANES as i32 {
+        // Narrow: `walk_groups`' own walk of it.
+        walk_narrow(tile, tri, (x0, y0, x1, y1), &mut |g: &Group| {
+            frags.push(g);
+            if frags.n > limit {
+                frags.pad();
+                shade(frags, &mut colors);
+                frags.n = 0;
+            }
+        });
+        if frags.n > 0 {
+            frags.pad();
+            shade(frags, &mut colors);
+        }
+        tile.color = colors;
+        return true;
+    }
+    let e = edges(&tri.x, &tri.y);
+    let cy0 = y0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
+    let mut steps = [
+        EdgeStep::new(&e[0], cy0),
+        EdgeStep::new(&e[1], cy0),
+        EdgeStep::new(&e[2], cy0),
+    ];
+    for py in y0..=y1 {
+        let span = step_span(&steps, x0, x1);
+        for s in &mut steps {
+            s.next_row();
+        }
+        let Some((sx0, sx1)) = span else {
+            continue;
+        };
+        let fy = py as f32 + 0.5 - tri.ref_y;
+        let row = ((py as u32 - tile.y0) * tile.width) as usize;
+        let mut px = sx0;
+        while px <= sx1 {
+            let span = crate::simd::Span {
+                px,
+                px1: sx1,
+                py: py as u32,
+                i: row + (px as u32 - tile.x0) as usize,
+                fy,
+                ref_x: tri.ref_x,
+                za: tri.z.a,
+                zdx: tri.z.dx,
+                zdy_fy: tri.z.dy * fy,
+            };
+            let mut rows = crate::simd::QueueRows {
+                at: &mut frags.at,
+                pxy: &mut frags.pxy,
+                fx: &mut frags.fx,
+                fy: &mut frags.fy,
+            };
+            let Some((next, n)) =
+                crate::simd::walk_span(&span, &mut tile.depth, &mut rows, frags.n, limit)
+            else {
+                unreachable!("walk_span is the AVX2 variant's");
+            };
+            (px, frags.n) = (next, n);
+            if frags.n > limit {
+                frags.pad();
+                shade(frags, &mut colors);
+                frags.n = 0;
+            } else if px <= sx1 {
+                // A last, partial group the depth row cannot hold whole:
+                // lane by lane, as `walk_groups` tests it.
+                let m = ((sx1 - px + 1) as usize).min(LANES);
+                let fx = F32x8::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
+                let i = row + (px as u32 - tile.x0) as usize;
+                let cover = (1 << m) - 1;
+                let mut push = |g: &Group| frags.push(g);
+                visit::<true, _>(tile, tri, (i, m, cover), (px, py), fx, fy, &mut push);
+                if frags.n > limit {
+                    frags.pad();
+                    shade(frags, &mut colors);
+                    frags.n = 0;
+                }
+                px += m as i32;
+            }
+        }
+    }
+    if frags.n > 0 {
+        frags.pad();
+        shade(frags, &mut colors);
+    }
+    tile.color = colors;
+    true
 }
 
 /// Packs one fragment's color as [`Frags::write_colors`] does.
@@ -1215,5 +1331,107 @@ mod tests {
         }
         assert!(small > 300, "{small} small boxes");
         assert!(slivers > 100, "{slivers} slivers through the tile");
+    }
+
+    /// What a fill through the queue did: each shaded queue (its entries'
+    /// tile index, pixel and offsets' bits) and the depths it left.
+    type Trace = (Vec<Vec<(u32, u32, u32, u32)>>, Vec<u32>);
+
+    fn trace(tile: &mut TileBuffer, tri: &RasterTri, spans: bool) -> Trace {
+        let mut frags = Frags::new();
+        let mut queues = Vec::new();
+        let mut shade = |f: &Frags, _: &mut [Rgbx]| {
+            let q = (0..f.n).map(|k| (f.at[k], f.pxy[k], f.fx[k].to_bits(), f.fy[k].to_bits()));
+            queues.push(q.collect::<Vec<_>>());
+        };
+        if spans {
+            assert!(fill_spans(tile, tri, &mut frags, &mut shade));
+        } else {
+            // `fill_through_queue` without `fill_spans`.
+            frags.n = 0;
+            let mut colors = std::mem::take(&mut tile.color);
+            walk_groups(tile, tri, |g| {
+                frags.push(g);
+                if frags.n > QUEUE - LANES {
+                    frags.pad();
+                    shade(&frags, &mut colors);
+                    frags.n = 0;
+                }
+            });
+            if frags.n > 0 {
+                frags.pad();
+                shade(&frags, &mut colors);
+            }
+            tile.color = colors;
+        }
+        (queues, tile.depth.iter().map(|d| d.to_bits()).collect())
+    }
+
+    /// The AVX2 span walk (`simd::walk_span` in `fill_spans`) leaves the
+    /// same depths and shades the same queues, entry for entry and bit for
+    /// bit, as the walk of every variant: wide, narrow and partly hidden
+    /// triangles, tiles cut short at the picture's edge (a span's last
+    /// group past the depth row), depths with ties, ±∞ and NaN.
+    #[test]
+    fn span_walk_is_the_walk() {
+        if crate::simd::isa() != crate::simd::Isa::Avx2 {
+            return;
+        }
+        let mut seed = 17u64;
+        let mut rnd = |m: i64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            ((seed >> 33) as i64) % m
+        };
+        let mut flushes = 0;
+        for t in 0..3000 {
+            let (tx, ty) = (128u32, 64u32);
+            let (tw, th) = match t % 3 {
+                0 => (64, 64),
+                1 => (61, 64),
+                _ => (37, 13),
+            };
+            let size = if t % 5 == 0 { 12 * 256 } else { 90 * 256 };
+            let (ox, oy) = (120 * 256 + rnd(30 * 256), 56 * 256 + rnd(30 * 256));
+            let mut x = [ox + rnd(size), ox + rnd(size), ox + rnd(size)];
+            let mut y = [oy + rnd(size), oy + rnd(size), oy + rnd(size)];
+            if !crate::raster::setup::orient(&mut x, &mut y) {
+                continue;
+            }
+            let Some((_, _, bbox)) = bound_snapped(x, y, 4096, 4096) else {
+                continue;
+            };
+            let f = |r: i64| (r as f32 - 500.0) / 997.0;
+            let tri = RasterTri {
+                x,
+                y,
+                bbox,
+                ref_x: x[0] as f32 / 256.0,
+                ref_y: y[0] as f32 / 256.0,
+                z: Plane {
+                    a: f(rnd(1000)),
+                    dx: f(rnd(1000)) / 64.0,
+                    dy: f(rnd(1000)) / 64.0,
+                },
+                inv_w: Plane::default(),
+                planes: 0,
+                info: PrimInfo::default(),
+            };
+            let mut tile = TileBuffer::new(tx, ty, tw, th, [0; 3]);
+            for d in tile.depth.iter_mut() {
+                *d = match rnd(40) {
+                    0 => f32::NAN,
+                    1 => f32::NEG_INFINITY,
+                    2..=20 => f32::INFINITY,
+                    r => f(r * 25),
+                };
+            }
+            let mut other = TileBuffer::new(tx, ty, tw, th, [0; 3]);
+            other.depth.clone_from(&tile.depth);
+            let want = trace(&mut tile, &tri, false);
+            let got = trace(&mut other, &tri, true);
+            flushes += want.0.len();
+            assert_eq!(got, want, "triangle {t}: {x:?} {y:?} in a {tw}×{th} tile");
+        }
+        assert!(flushes > 3000, "{flushes} queues");
     }
 }
