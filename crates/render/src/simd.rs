@@ -206,25 +206,47 @@ pub fn load_pairs(data: &[[u8; 4]], idx: &mut [u32], (lo, hi): (&mut [u32], &mut
     }
 }
 
-/// One row span of a triangle for [`walk_span`]: pixels `px..=px1` of row
-/// `py`, the first at tile index `i`; `fy` the row's offset from the
-/// triangle's reference point, `ref_x` that point's x; the depth plane's
-/// `a` and `dx`, and its `dy · fy` (the row's term, as `Plane::at_lanes`
-/// computes it).
+/// A triangle's rows for [`walk_spans`]: row `y0 + r` covers pixels
+/// `spans[r].0..=spans[r].1` (empty when the first is past the second);
+/// the tile's first pixel (`x0`, `ty0`) and width, which place a pixel in
+/// the depth row; the triangle's reference point and depth plane (`za`
+/// + `zdx`·fx + `zdy`·fy, as `Plane::at_lanes`).
 #[derive(Clone, Copy, Debug)]
-pub struct Span {
-    pub px: i32,
-    pub px1: i32,
-    pub py: u32,
-    pub i: usize,
-    pub fy: f32,
+pub struct Spans<'s> {
+    pub spans: &'s [(i32, i32)],
+    pub y0: i32,
+    pub tile: (u32, u32, u32),
     pub ref_x: f32,
+    pub ref_y: f32,
     pub za: f32,
     pub zdx: f32,
-    pub zdy_fy: f32,
+    pub zdy: f32,
 }
 
-/// The rows of a fragment queue [`walk_span`] appends to (tile index,
+/// Where [`walk_spans`] is: the row (index in `spans`) and pixel it goes
+/// on from, and the queue's count.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SpanAt {
+    pub row: usize,
+    pub px: i32,
+    pub n: usize,
+}
+
+/// Why [`walk_spans`] stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpanStop {
+    /// Every row walked.
+    Done,
+    /// The queue holds more than `limit` entries: to be shaded, then the
+    /// walk goes on from where it is.
+    Full,
+    /// At a row's last, partial group, which the depth row cannot hold as
+    /// a whole group: for the caller to test lane by lane (then go on from
+    /// the next row).
+    Tail,
+}
+
+/// The rows of a fragment queue [`walk_spans`] appends to (tile index,
 /// pixel x | y << 16, offsets), all of one length.
 pub struct QueueRows<'a> {
     pub at: &'a mut [u32],
@@ -233,36 +255,41 @@ pub struct QueueRows<'a> {
     pub fy: &'a mut [f32],
 }
 
-/// The tiler's walk along one row span, eight pixels at a time, in AVX2
-/// intrinsics where AVX2 is the variant in use (else None: the caller
-/// walks the span itself): each group's depth evaluated, tested (`GL_LESS`)
-/// and written as `depth_test8` does, and its passing pixels appended to
-/// the queue after its first `n` entries, in order — the same depths and
-/// the same queue, entry for entry, as the walk of `raster::tile` with
-/// `Frags::push`. It stops at the span's end, once the queue holds more
-/// than `limit` entries (the caller shades it, then goes on), or before a
-/// last, partial group that the depth row cannot hold as a whole group;
-/// it returns the pixel it stopped at and the queue's count.
-/// `limit + 8` must not exceed the rows' length.
+/// The tiler's walk over a triangle's row spans, eight pixels at a time,
+/// in AVX2 intrinsics where AVX2 is the variant in use (else None: the
+/// caller walks the rows itself): each group's depth evaluated, tested
+/// (`GL_LESS`) and written as `depth_test8` does, and its passing pixels
+/// appended to the queue, in order — the same depths and the same queue,
+/// entry for entry, as the walk of `raster::tile` with `Frags::push`.
+/// It goes on from `at` (and leaves there where it stops: see
+/// [`SpanStop`]). `limit + 8` must not exceed the rows' length.
 #[inline(always)]
-pub fn walk_span(
-    span: &Span,
+pub fn walk_spans(
+    s: &Spans<'_>,
     depth: &mut [f32],
     rows: &mut QueueRows<'_>,
-    n: usize,
+    at: &mut SpanAt,
     limit: usize,
-) -> Option<(i32, usize)> {
+) -> Option<SpanStop> {
     #[cfg(target_arch = "x86_64")]
     if isa() == Isa::Avx2 {
         let len = rows.at.len();
         assert!(rows.pxy.len() == len && rows.fx.len() == len && rows.fy.len() == len);
-        assert!(limit + 8 <= len && span.px >= 0 && span.px1 < 1 << 16 && span.py < 1 << 16);
-        assert!(span.px1 < span.px || span.i + ((span.px1 - span.px) as usize) < depth.len());
+        assert!(limit + 8 <= len && at.n <= len);
+        let (x0, ty0, width) = s.tile;
+        // Every span's pixels inside the tile's depth rows, every pixel
+        // within 16 bits.
+        assert!(s.y0 >= ty0 as i32 && (x0 + width) as usize <= 1 << 16);
+        assert!((s.y0 as usize + s.spans.len()) <= 1 << 16);
+        assert!(
+            (s.y0 - ty0 as i32) as usize * width as usize + s.spans.len() * width as usize
+                <= depth.len()
+        );
         // SAFETY: `isa()` is `Avx2` only where the CPU has AVX2; the
-        // asserts are what `walk_span_avx2` asks.
-        return Some(unsafe { walk_span_avx2(span, depth, rows, n, limit) });
+        // asserts are what `walk_spans_avx2` asks.
+        return Some(unsafe { walk_spans_avx2(s, depth, rows, at, limit) });
     }
-    let _ = (span, depth, rows, n, limit);
+    let _ = (s, depth, rows, at, limit);
     None
 }
 
@@ -286,88 +313,113 @@ const COMPRESS: [[u8; 8]; 256] = {
     t
 };
 
-/// The AVX2 [`walk_span`].
+/// The AVX2 [`walk_spans`].
 ///
 /// # Safety
 /// AVX2 must be available; the queue rows of one length, at least
-/// `limit + 8`; `0 <= px`, `px1 < 2¹⁶`, `py < 2¹⁶`, and the span's pixels
-/// (`i..=i + px1 − px`) inside `depth` when it is not empty.
+/// `limit + 8`, and `at.n` within it; the spans' rows' depths inside
+/// `depth` and every pixel's x and y below 2¹⁶ (the spans are clipped to
+/// the tile's columns here).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline(never)]
-unsafe fn walk_span_avx2(
-    s: &Span,
+unsafe fn walk_spans_avx2(
+    s: &Spans<'_>,
     depth: &mut [f32],
     rows: &mut QueueRows<'_>,
-    mut n: usize,
+    at: &mut SpanAt,
     limit: usize,
-) -> (i32, usize) {
+) -> SpanStop {
     use std::arch::x86_64::*;
+    let (x0, ty0, width) = s.tile;
     let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     // Lane k's pixel center past the group's first pixel: exact (px + k
     // + ½ < 2²³), so `(px as f32 + k + ½) − ref_x` is `walk_groups`'
     // `((px + k) as f32 + 0.5) − ref_x`, bit for bit.
     let centers = _mm256_setr_ps(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
     let ref_x = _mm256_set1_ps(s.ref_x);
-    let (za, zdx, zdy_fy) = (
-        _mm256_set1_ps(s.za),
-        _mm256_set1_ps(s.zdx),
-        _mm256_set1_ps(s.zdy_fy),
-    );
-    let fy = _mm256_set1_ps(s.fy);
-    let row_y = s.py << 16;
-    let (mut px, mut i) = (s.px, s.i);
+    let (za, zdx) = (_mm256_set1_ps(s.za), _mm256_set1_ps(s.zdx));
+    let inf = _mm256_set1_ps(f32::INFINITY);
+    let SpanAt {
+        mut row,
+        mut px,
+        mut n,
+    } = *at;
+    let mut stop = SpanStop::Done;
     // SAFETY (the whole loop): a group's depth loads and stores are of
-    // depth[i..i + 8], in bounds (a whole group lies inside the span, and
-    // a partial one is taken only where i + 8 <= depth.len()); the queue
-    // stores are of rows[n..n + 8] with n <= limit, limit + 8 <= len.
+    // depth[i..i + 8], in bounds (a whole group lies inside its span, in
+    // its row of the tile, and a partial one is taken only where
+    // i + 8 <= depth.len()); the queue stores are of rows[n..n + 8] with
+    // n <= limit, limit + 8 <= len.
     unsafe {
-        while px <= s.px1 && n <= limit {
-            let m = (s.px1 - px + 1).min(8);
-            if m < 8 && i + 8 > depth.len() {
-                break;
+        'rows: while row < s.spans.len() {
+            // Clipped to the tile (as every span already is: this keeps
+            // the loads in bounds whatever the spans).
+            let (sx0, sx1) = s.spans[row];
+            let (sx0, sx1) = (sx0.max(x0 as i32), sx1.min((x0 + width) as i32 - 1));
+            let py = s.y0 + row as i32;
+            px = px.max(sx0);
+            // The row's terms, as `walk_groups` computes them.
+            let fy = py as f32 + 0.5 - s.ref_y;
+            let zdy_fy = _mm256_set1_ps(s.zdy * fy);
+            let fy = _mm256_set1_ps(fy);
+            let row_y = (py as u32) << 16;
+            let first = ((py as u32 - ty0) * width) as usize;
+            while px <= sx1 {
+                if n > limit {
+                    stop = SpanStop::Full;
+                    break 'rows;
+                }
+                let m = (sx1 - px + 1).min(8);
+                let i = first + (px as u32 - x0) as usize;
+                if m < 8 && i + 8 > depth.len() {
+                    stop = SpanStop::Tail;
+                    break 'rows;
+                }
+                let fx = _mm256_sub_ps(
+                    _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(px)), centers),
+                    ref_x,
+                );
+                // Plane::at_lanes: (a + dx·fx) + dy·fy.
+                let mut z = _mm256_add_ps(_mm256_add_ps(za, _mm256_mul_ps(zdx, fx)), zdy_fy);
+                if m < 8 {
+                    // depth_test8 masked: lanes past the span compare +∞.
+                    let cover = _mm256_cmpgt_epi32(_mm256_set1_epi32(m), iota);
+                    z = _mm256_blendv_ps(inf, z, _mm256_castsi256_ps(cover));
+                }
+                let dp = depth.as_mut_ptr().add(i);
+                let d = _mm256_loadu_ps(dp);
+                let pass = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OS>(z, d)) as u32;
+                _mm256_storeu_ps(dp, _mm256_min_ps(z, d));
+                if pass != 0 {
+                    let ati = _mm256_add_epi32(_mm256_set1_epi32(i as i32), iota);
+                    let pxy = _mm256_add_epi32(_mm256_set1_epi32((px as u32 | row_y) as i32), iota);
+                    let (ati, pxy, fx) = if pass == 0xff {
+                        (ati, pxy, fx)
+                    } else {
+                        let perm = _mm256_cvtepu8_epi32(_mm_loadl_epi64(
+                            COMPRESS[pass as usize].as_ptr() as *const __m128i,
+                        ));
+                        (
+                            _mm256_permutevar8x32_epi32(ati, perm),
+                            _mm256_permutevar8x32_epi32(pxy, perm),
+                            _mm256_permutevar8x32_ps(fx, perm),
+                        )
+                    };
+                    _mm256_storeu_si256(rows.at.as_mut_ptr().add(n) as *mut __m256i, ati);
+                    _mm256_storeu_si256(rows.pxy.as_mut_ptr().add(n) as *mut __m256i, pxy);
+                    _mm256_storeu_ps(rows.fx.as_mut_ptr().add(n), fx);
+                    _mm256_storeu_ps(rows.fy.as_mut_ptr().add(n), fy);
+                    n += pass.count_ones() as usize;
+                }
+                px += m;
             }
-            let fx = _mm256_sub_ps(
-                _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(px)), centers),
-                ref_x,
-            );
-            // Plane::at_lanes: (a + dx·fx) + dy·fy.
-            let mut z = _mm256_add_ps(_mm256_add_ps(za, _mm256_mul_ps(zdx, fx)), zdy_fy);
-            if m < 8 {
-                // depth_test8 masked: lanes past the span compare +∞.
-                let cover = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(m), iota));
-                z = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), z, cover);
-            }
-            let dp = depth.as_mut_ptr().add(i);
-            let d = _mm256_loadu_ps(dp);
-            let pass = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OS>(z, d)) as u32;
-            _mm256_storeu_ps(dp, _mm256_min_ps(z, d));
-            if pass != 0 {
-                let at = _mm256_add_epi32(_mm256_set1_epi32(i as i32), iota);
-                let pxy = _mm256_add_epi32(_mm256_set1_epi32((px as u32 | row_y) as i32), iota);
-                let (at, pxy, fx) = if pass == 0xff {
-                    (at, pxy, fx)
-                } else {
-                    let perm = _mm256_cvtepu8_epi32(_mm_loadl_epi64(
-                        COMPRESS[pass as usize].as_ptr() as *const __m128i,
-                    ));
-                    (
-                        _mm256_permutevar8x32_epi32(at, perm),
-                        _mm256_permutevar8x32_epi32(pxy, perm),
-                        _mm256_permutevar8x32_ps(fx, perm),
-                    )
-                };
-                _mm256_storeu_si256(rows.at.as_mut_ptr().add(n) as *mut __m256i, at);
-                _mm256_storeu_si256(rows.pxy.as_mut_ptr().add(n) as *mut __m256i, pxy);
-                _mm256_storeu_ps(rows.fx.as_mut_ptr().add(n), fx);
-                _mm256_storeu_ps(rows.fy.as_mut_ptr().add(n), fy);
-                n += pass.count_ones() as usize;
-            }
-            px += m;
-            i += m as usize;
+            row += 1;
+            px = i32::MIN;
         }
     }
-    (px, n)
+    *at = SpanAt { row, px, n };
+    stop
 }
 
 /// Asks the CPU to bring the cache lines of `*value` (up to its first

@@ -896,61 +896,65 @@ where
         EdgeStep::new(&e[1], cy0),
         EdgeStep::new(&e[2], cy0),
     ];
-    for py in y0..=y1 {
-        let span = step_span(&steps, x0, x1);
+    // Every row's span (a tile has at most TILE_SIZE rows), then the
+    // kernel over all of them.
+    let mut spans = [(1, 0); TILE_SIZE as usize];
+    let rows = ((y1 - y0 + 1) as usize).min(spans.len());
+    for span in &mut spans[..rows] {
+        *span = step_span(&steps, x0, x1).unwrap_or((1, 0));
         for s in &mut steps {
             s.next_row();
         }
-        let Some((sx0, sx1)) = span else {
-            continue;
+    }
+    let walk = crate::simd::Spans {
+        spans: &spans[..rows],
+        y0,
+        tile: (tile.x0, tile.y0, tile.width),
+        ref_x: tri.ref_x,
+        ref_y: tri.ref_y,
+        za: tri.z.a,
+        zdx: tri.z.dx,
+        zdy: tri.z.dy,
+    };
+    let mut at = crate::simd::SpanAt {
+        row: 0,
+        px: i32::MIN,
+        n: 0,
+    };
+    loop {
+        let mut queue = crate::simd::QueueRows {
+            at: &mut frags.at,
+            pxy: &mut frags.pxy,
+            fx: &mut frags.fx,
+            fy: &mut frags.fy,
         };
-        let fy = py as f32 + 0.5 - tri.ref_y;
-        let row = ((py as u32 - tile.y0) * tile.width) as usize;
-        let mut px = sx0;
-        while px <= sx1 {
-            let span = crate::simd::Span {
-                px,
-                px1: sx1,
-                py: py as u32,
-                i: row + (px as u32 - tile.x0) as usize,
-                fy,
-                ref_x: tri.ref_x,
-                za: tri.z.a,
-                zdx: tri.z.dx,
-                zdy_fy: tri.z.dy * fy,
-            };
-            let mut rows = crate::simd::QueueRows {
-                at: &mut frags.at,
-                pxy: &mut frags.pxy,
-                fx: &mut frags.fx,
-                fy: &mut frags.fy,
-            };
-            let Some((next, n)) =
-                crate::simd::walk_span(&span, &mut tile.depth, &mut rows, frags.n, limit)
-            else {
-                unreachable!("walk_span is the AVX2 variant's");
-            };
-            (px, frags.n) = (next, n);
-            if frags.n > limit {
+        let stop = crate::simd::walk_spans(&walk, &mut tile.depth, &mut queue, &mut at, limit);
+        frags.n = at.n;
+        match stop {
+            Some(crate::simd::SpanStop::Done) => break,
+            Some(crate::simd::SpanStop::Full) => {
                 frags.pad();
                 shade(frags, &mut colors);
-                frags.n = 0;
-            } else if px <= sx1 {
-                // A last, partial group the depth row cannot hold whole:
-                // lane by lane, as `walk_groups` tests it.
-                let m = ((sx1 - px + 1) as usize).min(LANES);
+                at.n = 0;
+            }
+            Some(crate::simd::SpanStop::Tail) => {
+                // A row's last, partial group the depth row cannot hold
+                // whole: lane by lane, as `walk_groups` tests it.
+                let (px, py) = (at.px, y0 + at.row as i32);
+                let m = ((spans[at.row].1 - px + 1) as usize).min(LANES);
+                let fy = py as f32 + 0.5 - tri.ref_y;
                 let fx = F32x8::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
-                let i = row + (px as u32 - tile.x0) as usize;
-                let cover = (1 << m) - 1;
+                let i = ((py as u32 - tile.y0) * tile.width + (px as u32 - tile.x0)) as usize;
                 let mut push = |g: &Group| frags.push(g);
-                visit::<true, _>(tile, tri, (i, m, cover), (px, py), fx, fy, &mut push);
+                visit::<true, _>(tile, tri, (i, m, (1 << m) - 1), (px, py), fx, fy, &mut push);
                 if frags.n > limit {
                     frags.pad();
                     shade(frags, &mut colors);
                     frags.n = 0;
                 }
-                px += m as i32;
+                (at.row, at.px, at.n) = (at.row + 1, i32::MIN, frags.n);
             }
+            None => unreachable!("walk_spans is the AVX2 variant's"),
         }
     }
     if frags.n > 0 {
