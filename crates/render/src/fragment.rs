@@ -14,8 +14,8 @@ use crate::lanes::{shade_soa_body, SoaLight, SoaPoints};
 use crate::lighting::normalize_or_zero1;
 use crate::lighting::{clamp_color, shade, sum};
 use crate::raster::tile::{
-    fill_triangle, fill_triangle_flat, fill_triangle_in_place, fill_triangle_queued, group_plane,
-    group_w, pack_unorm8, Frags, Group, QUEUE,
+    fill_gouraud_spans, fill_triangle, fill_triangle_flat, fill_triangle_in_place,
+    fill_triangle_queued, group_plane, group_w, pack_unorm8, Frags, Group, QUEUE,
 };
 use crate::raster::{Plane, PrimInfo, RasterTri};
 use crate::shadow::{FrameShadows, VertexTerms};
@@ -136,6 +136,10 @@ fn fill_gouraud_body(tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane], lay
     let at = layout.color.unwrap_or(0);
     let base = t.planes as usize + at;
     let linear = |c: usize| layout.screen_linear & (1 << (at + c)) != 0;
+    let colors = [&planes[base], &planes[base + 1], &planes[base + 2]];
+    if fill_gouraud_spans(tile, t, colors, [linear(0), linear(1), linear(2)]) {
+        return;
+    }
     fill_triangle_in_place(
         tile,
         t,

@@ -422,6 +422,173 @@ unsafe fn walk_spans_avx2(
     stop
 }
 
+/// A plane's coefficients for the span kernels: `a + dx·fx + dy·fy`.
+pub type PlaneCoefs = (f32, f32, f32);
+
+/// [`walk_spans`] for the interpolated vertex colors, written in place
+/// (no queue), in AVX2 intrinsics where AVX2 is the variant in use (else
+/// None): each group's depth tested and written as `depth_test8` does,
+/// the stencil's `id` written where it passed (`ids` empty: none), its
+/// colors `colors[c]` (times w = 1/(1/w), `inv_w`, unless `linear[c]`)
+/// converted as `framebuffer::to_unorm8_fast` (see
+/// [`pack_unorm8_fast`]) and packed, and written where the group passed
+/// — the same depths, ids and colors as `fill_triangle_in_place` with the
+/// Gouraud program. Stops at the end ([`SpanStop::Done`]) or at a row's
+/// last, partial group past the depth row ([`SpanStop::Tail`]).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn gouraud_spans(
+    s: &Spans<'_>,
+    (inv_w, colors, linear): (PlaneCoefs, [PlaneCoefs; 3], [bool; 3]),
+    depth: &mut [f32],
+    color: &mut [u32],
+    (ids, id): (&mut [u32], u32),
+    at: &mut SpanAt,
+) -> Option<SpanStop> {
+    #[cfg(target_arch = "x86_64")]
+    if isa() == Isa::Avx2 {
+        let (x0, ty0, width) = s.tile;
+        assert!(color.len() == depth.len() && (ids.is_empty() || ids.len() == depth.len()));
+        assert!(s.y0 >= ty0 as i32 && (x0 + width) as usize <= 1 << 16);
+        assert!(
+            (s.y0 - ty0 as i32) as usize * width as usize + s.spans.len() * width as usize
+                <= depth.len()
+        );
+        // SAFETY: `isa()` is `Avx2` only where the CPU has AVX2; the
+        // asserts are what `gouraud_spans_avx2` asks.
+        return Some(unsafe {
+            gouraud_spans_avx2(s, (inv_w, colors, linear), depth, color, (ids, id), at)
+        });
+    }
+    let _ = (s, inv_w, colors, linear, depth, color, ids, id, at);
+    None
+}
+
+/// The AVX2 [`gouraud_spans`].
+///
+/// # Safety
+/// AVX2 must be available; `color` (and `ids` unless empty) as long as
+/// `depth`; the spans' rows' depths inside `depth` (their columns are
+/// clipped to the tile here).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn gouraud_spans_avx2(
+    s: &Spans<'_>,
+    (inv_w, colors, linear): (PlaneCoefs, [PlaneCoefs; 3], [bool; 3]),
+    depth: &mut [f32],
+    color: &mut [u32],
+    (ids, id): (&mut [u32], u32),
+    at: &mut SpanAt,
+) -> SpanStop {
+    use std::arch::x86_64::*;
+    let (x0, ty0, width) = s.tile;
+    let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let centers = _mm256_setr_ps(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
+    let ref_x = _mm256_set1_ps(s.ref_x);
+    let inf = _mm256_set1_ps(f32::INFINITY);
+    let (za, zdx) = (_mm256_set1_ps(s.za), _mm256_set1_ps(s.zdx));
+    let (wa, wdx) = (_mm256_set1_ps(inv_w.0), _mm256_set1_ps(inv_w.1));
+    let ca = colors.map(|c| _mm256_set1_ps(c.0));
+    let cdx = colors.map(|c| _mm256_set1_ps(c.1));
+    let id = _mm256_set1_epi32(id as i32);
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn unorm8(c: __m256) -> __m256i {
+        // to_unorm8_fast: max(c, 0) (0 for a NaN), min(·, 1), then the
+        // same product, sum, floor and bits.
+        let x = _mm256_min_ps(_mm256_max_ps(c, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
+        let y = _mm256_add_ps(_mm256_mul_ps(x, _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
+        let y = _mm256_round_ps::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(y);
+        let bits = _mm256_castps_si256(_mm256_add_ps(y, _mm256_set1_ps(8_388_608.0)));
+        _mm256_and_si256(bits, _mm256_set1_epi32(0xff))
+    }
+    let SpanAt { mut row, mut px, n } = *at;
+    let mut stop = SpanStop::Done;
+    // SAFETY (the whole loop): a group's loads and stores are of
+    // depth, color and ids [i..i + 8], in bounds (a whole group lies inside
+    // its span, in its row of the tile, and a partial one is taken only
+    // where i + 8 <= depth.len(), which the others' lengths equal).
+    unsafe {
+        'rows: while row < s.spans.len() {
+            let (sx0, sx1) = s.spans[row];
+            let (sx0, sx1) = (sx0.max(x0 as i32), sx1.min((x0 + width) as i32 - 1));
+            let py = s.y0 + row as i32;
+            px = px.max(sx0);
+            // The row's terms, as `walk_groups` and `Plane::at_lanes`
+            // compute them.
+            let fy = py as f32 + 0.5 - s.ref_y;
+            let zdy_fy = _mm256_set1_ps(s.zdy * fy);
+            let wdy_fy = _mm256_set1_ps(inv_w.2 * fy);
+            let cdy_fy = colors.map(|c| _mm256_set1_ps(c.2 * fy));
+            let first = ((py as u32 - ty0) * width) as usize;
+            while px <= sx1 {
+                let m = (sx1 - px + 1).min(8);
+                let i = first + (px as u32 - x0) as usize;
+                if m < 8 && i + 8 > depth.len() {
+                    stop = SpanStop::Tail;
+                    break 'rows;
+                }
+                let fx = _mm256_sub_ps(
+                    _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(px)), centers),
+                    ref_x,
+                );
+                let mut z = _mm256_add_ps(_mm256_add_ps(za, _mm256_mul_ps(zdx, fx)), zdy_fy);
+                if m < 8 {
+                    let cover = _mm256_cmpgt_epi32(_mm256_set1_epi32(m), iota);
+                    z = _mm256_blendv_ps(inf, z, _mm256_castsi256_ps(cover));
+                }
+                let dp = depth.as_mut_ptr().add(i);
+                let d = _mm256_loadu_ps(dp);
+                let lt = _mm256_cmp_ps::<_CMP_LT_OS>(z, d);
+                let pass = _mm256_movemask_ps(lt);
+                _mm256_storeu_ps(dp, _mm256_min_ps(z, d));
+                if pass != 0 {
+                    let lanes = _mm256_castps_si256(lt);
+                    if !ids.is_empty() {
+                        _mm256_maskstore_epi32(ids.as_mut_ptr().add(i) as *mut i32, lanes, id);
+                    }
+                    // group_w: 1/(1/w); then each color as group_plane.
+                    let w = _mm256_div_ps(
+                        _mm256_set1_ps(1.0),
+                        _mm256_add_ps(_mm256_add_ps(wa, _mm256_mul_ps(wdx, fx)), wdy_fy),
+                    );
+                    let mut packed = _mm256_setzero_si256();
+                    for c in 0..3 {
+                        let v = _mm256_add_ps(
+                            _mm256_add_ps(ca[c], _mm256_mul_ps(cdx[c], fx)),
+                            cdy_fy[c],
+                        );
+                        let v = if linear[c] { v } else { _mm256_mul_ps(v, w) };
+                        let b = unorm8(v);
+                        packed = _mm256_or_si256(
+                            packed,
+                            match c {
+                                0 => b,
+                                1 => _mm256_slli_epi32::<8>(b),
+                                _ => _mm256_slli_epi32::<16>(b),
+                            },
+                        );
+                    }
+                    let cp = color.as_mut_ptr().add(i) as *mut __m256i;
+                    let out = if pass == 0xff {
+                        packed
+                    } else {
+                        _mm256_blendv_epi8(_mm256_loadu_si256(cp), packed, lanes)
+                    };
+                    _mm256_storeu_si256(cp, out);
+                }
+                px += m;
+            }
+            row += 1;
+            px = i32::MIN;
+        }
+    }
+    *at = SpanAt { row, px, n };
+    stop
+}
+
 /// Asks the CPU to bring the cache lines of `*value` (up to its first
 /// 128 bytes) toward the core, for a read soon after: a hint with no
 /// effect on any result (a no-op off x86-64).

@@ -848,6 +848,132 @@ where
     tile.color = colors;
 }
 
+/// Every row's span of `tri` in the box `x0..=x1` × `y0..=y1` of a tile
+/// (at most [`TILE_SIZE`] rows), as [`walk_groups`] steps them (empty:
+/// `(1, 0)`), and the number of rows.
+#[inline(always)]
+fn row_spans(
+    tri: &RasterTri,
+    (x0, y0, x1, y1): (i32, i32, i32, i32),
+) -> ([(i32, i32); TILE_SIZE as usize], usize) {
+    let e = edges(&tri.x, &tri.y);
+    let cy0 = y0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
+    let mut steps = [
+        EdgeStep::new(&e[0], cy0),
+        EdgeStep::new(&e[1], cy0),
+        EdgeStep::new(&e[2], cy0),
+    ];
+    let mut spans = [(1, 0); TILE_SIZE as usize];
+    let rows = ((y1 - y0 + 1) as usize).min(spans.len());
+    for span in &mut spans[..rows] {
+        *span = step_span(&steps, x0, x1).unwrap_or((1, 0));
+        for s in &mut steps {
+            s.next_row();
+        }
+    }
+    (spans, rows)
+}
+
+/// The span kernels' view of `tri`'s rows from `y0` in `tile`.
+#[inline(always)]
+fn spans_of<'s>(
+    tile: &TileBuffer,
+    tri: &RasterTri,
+    y0: i32,
+    spans: &'s [(i32, i32)],
+) -> crate::simd::Spans<'s> {
+    crate::simd::Spans {
+        spans,
+        y0,
+        tile: (tile.x0, tile.y0, tile.width),
+        ref_x: tri.ref_x,
+        ref_y: tri.ref_y,
+        za: tri.z.a,
+        zdx: tri.z.dx,
+        zdy: tri.z.dy,
+    }
+}
+
+/// The narrowest box (in pixels, less one) [`fill_gouraud_spans`] takes:
+/// for narrower triangles its per-row setup (the varyings' row terms, the
+/// rows stepped first) costs more than the compiled walk's groups.
+const WIDE: usize = 3 * LANES;
+
+/// The in-place fill of the interpolated vertex colors (`colors`: their
+/// planes, `linear`: which are screen-linear) with each triangle's row
+/// spans walked and shaded by [`crate::simd::gouraud_spans`] (AVX2: the
+/// same depths, ids and colors as [`fill_triangle_in_place`] with the
+/// Gouraud program): false, with nothing done, where that kernel is not
+/// the variant's or the triangle is narrower than [`WIDE`] in the tile.
+#[inline(always)]
+pub fn fill_gouraud_spans(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    colors: [&Plane; 3],
+    linear: [bool; 3],
+) -> bool {
+    if crate::simd::isa() != crate::simd::Isa::Avx2 {
+        return false;
+    }
+    let x0 = tri.bbox[0].max(tile.x0 as i32);
+    let y0 = tri.bbox[1].max(tile.y0 as i32);
+    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
+    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
+    if x0 > x1 || y0 > y1 {
+        return true;
+    }
+    if x1 - x0 < WIDE as i32 {
+        return false;
+    }
+    let (spans, rows) = row_spans(tri, (x0, y0, x1, y1));
+    let walk = spans_of(tile, tri, y0, &spans[..rows]);
+    let coefs = |p: &Plane| (p.a, p.dx, p.dy);
+    let planes = (coefs(&tri.inv_w), colors.map(coefs), linear);
+    let mut at = crate::simd::SpanAt {
+        row: 0,
+        px: i32::MIN,
+        n: 0,
+    };
+    loop {
+        let (depth, color, ids) = (&mut tile.depth, &mut tile.color, &mut tile.ids);
+        let stop = crate::simd::gouraud_spans(&walk, planes, depth, color, (ids, tile.id), &mut at);
+        match stop {
+            Some(crate::simd::SpanStop::Tail) => {
+                // A row's last, partial group the depth row cannot hold
+                // whole: as `fill_triangle_in_place` fills it.
+                let (px, py) = (at.px, y0 + at.row as i32);
+                let m = ((spans[at.row].1 - px + 1) as usize).min(LANES);
+                let fy = py as f32 + 0.5 - tri.ref_y;
+                let fx = F32x8::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
+                let i = ((py as u32 - tile.y0) * tile.width + (px as u32 - tile.x0)) as usize;
+                let mut out = std::mem::take(&mut tile.color);
+                let mut write = |g: &Group| {
+                    let w = group_w(tri, g);
+                    for k in passing(g.pass) {
+                        let c: [f32; 3] = std::array::from_fn(|c| {
+                            group_plane(colors[c], g, (!linear[c]).then_some(w))[k]
+                        });
+                        out[g.i + k] = pack_unorm8(c[0], c[1], c[2]);
+                    }
+                };
+                visit::<true, _>(
+                    tile,
+                    tri,
+                    (i, m, (1 << m) - 1),
+                    (px, py),
+                    fx,
+                    fy,
+                    &mut write,
+                );
+                tile.color = out;
+                (at.row, at.px) = (at.row + 1, i32::MIN);
+            }
+            Some(_) => return true,
+            None => unreachable!("gouraud_spans is the AVX2 variant's"),
+        }
+    }
+}
+
 /// [`fill_through_queue`] with each row span walked by
 /// [`crate::simd::walk_span`] (AVX2: the same depths and the same queue
 /// as [`walk_groups`] with [`Frags::push`]): false, with nothing done,
@@ -889,33 +1015,8 @@ where
         tile.color = colors;
         return true;
     }
-    let e = edges(&tri.x, &tri.y);
-    let cy0 = y0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
-    let mut steps = [
-        EdgeStep::new(&e[0], cy0),
-        EdgeStep::new(&e[1], cy0),
-        EdgeStep::new(&e[2], cy0),
-    ];
-    // Every row's span (a tile has at most TILE_SIZE rows), then the
-    // kernel over all of them.
-    let mut spans = [(1, 0); TILE_SIZE as usize];
-    let rows = ((y1 - y0 + 1) as usize).min(spans.len());
-    for span in &mut spans[..rows] {
-        *span = step_span(&steps, x0, x1).unwrap_or((1, 0));
-        for s in &mut steps {
-            s.next_row();
-        }
-    }
-    let walk = crate::simd::Spans {
-        spans: &spans[..rows],
-        y0,
-        tile: (tile.x0, tile.y0, tile.width),
-        ref_x: tri.ref_x,
-        ref_y: tri.ref_y,
-        za: tri.z.a,
-        zdx: tri.z.dx,
-        zdy: tri.z.dy,
-    };
+    let (spans, rows) = row_spans(tri, (x0, y0, x1, y1));
+    let walk = spans_of(tile, tri, y0, &spans[..rows]);
     let mut at = crate::simd::SpanAt {
         row: 0,
         px: i32::MIN,
@@ -1437,5 +1538,105 @@ mod tests {
             assert_eq!(got, want, "triangle {t}: {x:?} {y:?} in a {tw}×{th} tile");
         }
         assert!(flushes > 3000, "{flushes} queues");
+    }
+
+    /// The AVX2 Gouraud span fill (`fill_gouraud_spans`) leaves the same
+    /// depths, stencil ids and colors, bit for bit, as the in-place fill
+    /// of every variant: wide and partly hidden triangles, tiles cut short
+    /// at the picture's edge, perspective and screen-linear colors over
+    /// and out of [0, 1], depths with ties, ±∞ and NaN.
+    #[test]
+    fn gouraud_span_fill_is_the_in_place_fill() {
+        if crate::simd::isa() != crate::simd::Isa::Avx2 {
+            return;
+        }
+        let mut seed = 23u64;
+        let mut rnd = |m: i64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            ((seed >> 33) as i64) % m
+        };
+        let mut taken = 0;
+        for t in 0..3000 {
+            let (tx, ty) = (128u32, 64u32);
+            let (tw, th) = match t % 3 {
+                0 => (64, 64),
+                1 => (61, 64),
+                _ => (37, 13),
+            };
+            let (ox, oy) = (110 * 256 + rnd(30 * 256), 50 * 256 + rnd(30 * 256));
+            let size = 100 * 256;
+            let mut x = [ox + rnd(size), ox + rnd(size), ox + rnd(size)];
+            let mut y = [oy + rnd(size), oy + rnd(size), oy + rnd(size)];
+            if !crate::raster::setup::orient(&mut x, &mut y) {
+                continue;
+            }
+            let Some((_, _, bbox)) = bound_snapped(x, y, 4096, 4096) else {
+                continue;
+            };
+            let f = |r: i64| (r as f32 - 500.0) / 997.0;
+            let mut plane = |scale: f32| Plane {
+                a: f(rnd(1000)) * scale,
+                dx: f(rnd(1000)) * scale / 64.0,
+                dy: f(rnd(1000)) * scale / 64.0,
+            };
+            let tri = RasterTri {
+                x,
+                y,
+                bbox,
+                ref_x: x[0] as f32 / 256.0,
+                ref_y: y[0] as f32 / 256.0,
+                z: plane(1.0),
+                inv_w: {
+                    let p = plane(0.01);
+                    Plane {
+                        a: 1.0 + p.a.abs() * 100.0,
+                        ..p
+                    }
+                },
+                planes: 0,
+                info: PrimInfo::default(),
+            };
+            let colors = [plane(2.0), plane(2.0), plane(2.0)];
+            let linear = [t % 2 == 0, t % 4 < 2, t % 5 == 0];
+            let mut tile = TileBuffer::new(tx, ty, tw, th, [0; 3]);
+            for d in tile.depth.iter_mut() {
+                *d = match rnd(40) {
+                    0 => f32::NAN,
+                    1 => f32::NEG_INFINITY,
+                    2..=20 => f32::INFINITY,
+                    r => f(r * 25),
+                };
+            }
+            for c in tile.color.iter_mut() {
+                *c = rnd(1 << 24) as u32;
+            }
+            if t % 2 == 1 {
+                tile.ids = vec![0; tile.depth.len()];
+                tile.id = 7;
+            }
+            let mut other = TileBuffer::new(tx, ty, tw, th, [0; 3]);
+            other.depth.clone_from(&tile.depth);
+            other.color.clone_from(&tile.color);
+            other.ids.clone_from(&tile.ids);
+            other.id = tile.id;
+            fill_triangle_in_place(&mut tile, &tri, |g: &Group, out: &mut [Rgbx; LANES]| {
+                let w = group_w(&tri, g);
+                let c: [F32x8; 3] =
+                    std::array::from_fn(|c| group_plane(&colors[c], g, (!linear[c]).then_some(w)));
+                for (k, o) in out.iter_mut().enumerate() {
+                    *o = pack_unorm8(c[0][k], c[1][k], c[2][k]);
+                }
+            });
+            let planes = [&colors[0], &colors[1], &colors[2]];
+            if !fill_gouraud_spans(&mut other, &tri, planes, linear) {
+                continue;
+            }
+            taken += 1;
+            let bits = |t: &TileBuffer| t.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&other), bits(&tile), "depths, triangle {t}");
+            assert_eq!(other.ids, tile.ids, "ids, triangle {t}");
+            assert_eq!(other.color, tile.color, "colors, triangle {t}");
+        }
+        assert!(taken > 1000, "{taken} triangles through the kernel");
     }
 }
