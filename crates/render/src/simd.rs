@@ -313,6 +313,74 @@ const COMPRESS: [[u8; 8]; 256] = {
     t
 };
 
+/// The constants of a triangle's depth test for the span kernels: lane
+/// k's pixel-center offset past a group's first pixel, the reference x,
+/// the depth plane's `a` and `dx`, +∞ and the lane numbers.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+struct DepthLanes {
+    centers: std::arch::x86_64::__m256,
+    ref_x: std::arch::x86_64::__m256,
+    za: std::arch::x86_64::__m256,
+    zdx: std::arch::x86_64::__m256,
+    inf: std::arch::x86_64::__m256,
+    iota: std::arch::x86_64::__m256i,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl DepthLanes {
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn new(s: &Spans<'_>) -> DepthLanes {
+        use std::arch::x86_64::*;
+        DepthLanes {
+            // Exact (px + k + ½ < 2²³), so `(px as f32 + k + ½) − ref_x`
+            // is `walk_groups`' `((px + k) as f32 + 0.5) − ref_x`.
+            centers: _mm256_setr_ps(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5),
+            ref_x: _mm256_set1_ps(s.ref_x),
+            za: _mm256_set1_ps(s.za),
+            zdx: _mm256_set1_ps(s.zdx),
+            inf: _mm256_set1_ps(f32::INFINITY),
+            iota: _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        }
+    }
+
+    /// The group of `m` pixels (at most 8) from `px`, whose depths are at
+    /// `dp`: its offsets fx, and the lanes that pass `GL_LESS` (all ones),
+    /// their depths written — `depth_test8`, masked when `m < 8` (lanes
+    /// past the span compare +∞), on `Plane::at_lanes`' (a + dx·fx) + dy·fy.
+    ///
+    /// # Safety
+    /// `dp` must point at 8 depths to read and write.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn test(
+        &self,
+        px: i32,
+        m: i32,
+        zdy_fy: std::arch::x86_64::__m256,
+        dp: *mut f32,
+    ) -> (std::arch::x86_64::__m256, std::arch::x86_64::__m256) {
+        use std::arch::x86_64::*;
+        let fx = _mm256_sub_ps(
+            _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(px)), self.centers),
+            self.ref_x,
+        );
+        let mut z = _mm256_add_ps(_mm256_add_ps(self.za, _mm256_mul_ps(self.zdx, fx)), zdy_fy);
+        if m < 8 {
+            let cover = _mm256_cmpgt_epi32(_mm256_set1_epi32(m), self.iota);
+            z = _mm256_blendv_ps(self.inf, z, _mm256_castsi256_ps(cover));
+        }
+        // SAFETY: the caller's 8 depths at `dp`.
+        unsafe {
+            let d = _mm256_loadu_ps(dp);
+            let lt = _mm256_cmp_ps::<_CMP_LT_OS>(z, d);
+            _mm256_storeu_ps(dp, _mm256_min_ps(z, d));
+            (fx, lt)
+        }
+    }
+}
+
 /// The AVX2 [`walk_spans`].
 ///
 /// # Safety
@@ -332,14 +400,8 @@ unsafe fn walk_spans_avx2(
 ) -> SpanStop {
     use std::arch::x86_64::*;
     let (x0, ty0, width) = s.tile;
-    let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    // Lane k's pixel center past the group's first pixel: exact (px + k
-    // + ½ < 2²³), so `(px as f32 + k + ½) − ref_x` is `walk_groups`'
-    // `((px + k) as f32 + 0.5) − ref_x`, bit for bit.
-    let centers = _mm256_setr_ps(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
-    let ref_x = _mm256_set1_ps(s.ref_x);
-    let (za, zdx) = (_mm256_set1_ps(s.za), _mm256_set1_ps(s.zdx));
-    let inf = _mm256_set1_ps(f32::INFINITY);
+    let lanes = DepthLanes::new(s);
+    let iota = lanes.iota;
     let SpanAt {
         mut row,
         mut px,
@@ -376,21 +438,8 @@ unsafe fn walk_spans_avx2(
                     stop = SpanStop::Tail;
                     break 'rows;
                 }
-                let fx = _mm256_sub_ps(
-                    _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(px)), centers),
-                    ref_x,
-                );
-                // Plane::at_lanes: (a + dx·fx) + dy·fy.
-                let mut z = _mm256_add_ps(_mm256_add_ps(za, _mm256_mul_ps(zdx, fx)), zdy_fy);
-                if m < 8 {
-                    // depth_test8 masked: lanes past the span compare +∞.
-                    let cover = _mm256_cmpgt_epi32(_mm256_set1_epi32(m), iota);
-                    z = _mm256_blendv_ps(inf, z, _mm256_castsi256_ps(cover));
-                }
-                let dp = depth.as_mut_ptr().add(i);
-                let d = _mm256_loadu_ps(dp);
-                let pass = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OS>(z, d)) as u32;
-                _mm256_storeu_ps(dp, _mm256_min_ps(z, d));
+                let (fx, lt) = lanes.test(px, m, zdy_fy, depth.as_mut_ptr().add(i));
+                let pass = _mm256_movemask_ps(lt) as u32;
                 if pass != 0 {
                     let ati = _mm256_add_epi32(_mm256_set1_epi32(i as i32), iota);
                     let pxy = _mm256_add_epi32(_mm256_set1_epi32((px as u32 | row_y) as i32), iota);
@@ -484,11 +533,7 @@ unsafe fn gouraud_spans_avx2(
 ) -> SpanStop {
     use std::arch::x86_64::*;
     let (x0, ty0, width) = s.tile;
-    let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    let centers = _mm256_setr_ps(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
-    let ref_x = _mm256_set1_ps(s.ref_x);
-    let inf = _mm256_set1_ps(f32::INFINITY);
-    let (za, zdx) = (_mm256_set1_ps(s.za), _mm256_set1_ps(s.zdx));
+    let depth_lanes = DepthLanes::new(s);
     let (wa, wdx) = (_mm256_set1_ps(inv_w.0), _mm256_set1_ps(inv_w.1));
     let ca = colors.map(|c| _mm256_set1_ps(c.0));
     let cdx = colors.map(|c| _mm256_set1_ps(c.1));
@@ -530,20 +575,8 @@ unsafe fn gouraud_spans_avx2(
                     stop = SpanStop::Tail;
                     break 'rows;
                 }
-                let fx = _mm256_sub_ps(
-                    _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(px)), centers),
-                    ref_x,
-                );
-                let mut z = _mm256_add_ps(_mm256_add_ps(za, _mm256_mul_ps(zdx, fx)), zdy_fy);
-                if m < 8 {
-                    let cover = _mm256_cmpgt_epi32(_mm256_set1_epi32(m), iota);
-                    z = _mm256_blendv_ps(inf, z, _mm256_castsi256_ps(cover));
-                }
-                let dp = depth.as_mut_ptr().add(i);
-                let d = _mm256_loadu_ps(dp);
-                let lt = _mm256_cmp_ps::<_CMP_LT_OS>(z, d);
+                let (fx, lt) = depth_lanes.test(px, m, zdy_fy, depth.as_mut_ptr().add(i));
                 let pass = _mm256_movemask_ps(lt);
-                _mm256_storeu_ps(dp, _mm256_min_ps(z, d));
                 if pass != 0 {
                     let lanes = _mm256_castps_si256(lt);
                     if !ids.is_empty() {

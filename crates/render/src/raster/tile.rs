@@ -1472,6 +1472,71 @@ mod tests {
         (queues, tile.depth.iter().map(|d| d.to_bits()).collect())
     }
 
+    /// A random value in 0..m, from `seed`.
+    fn rnd(seed: &mut u64, m: i64) -> i64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+        ((*seed >> 33) as i64) % m
+    }
+
+    /// A random plane, its values about ±scale over the tile.
+    fn random_plane(seed: &mut u64, scale: f32) -> Plane {
+        let mut f = || (rnd(seed, 1000) as f32 - 500.0) / 997.0 * scale;
+        Plane {
+            a: f(),
+            dx: f() / 64.0,
+            dy: f() / 64.0,
+        }
+    }
+
+    /// A random triangle of up to `size` subpixels a side near pixel
+    /// (x, y), with a random depth plane (None: no area or no center).
+    fn random_tri(seed: &mut u64, (x, y): (i64, i64), size: i64) -> Option<RasterTri> {
+        let (ox, oy) = (x * 256 + rnd(seed, 30 * 256), y * 256 + rnd(seed, 30 * 256));
+        let mut x = [0; 3].map(|_| ox + rnd(seed, size));
+        let mut y = [0; 3].map(|_| oy + rnd(seed, size));
+        if !crate::raster::setup::orient(&mut x, &mut y) {
+            return None;
+        }
+        let (_, _, bbox) = bound_snapped(x, y, 4096, 4096)?;
+        Some(RasterTri {
+            x,
+            y,
+            bbox,
+            ref_x: x[0] as f32 / 256.0,
+            ref_y: y[0] as f32 / 256.0,
+            z: random_plane(seed, 1.0),
+            inv_w: Plane::default(),
+            planes: 0,
+            info: PrimInfo::default(),
+        })
+    }
+
+    /// Tile (128, 64), whole or cut short at the picture's edge by case
+    /// `t`, its depths with ties, ±∞ and NaN.
+    fn random_tile(seed: &mut u64, t: usize) -> TileBuffer {
+        let (w, h) = [(64, 64), (61, 64), (37, 13)][t % 3];
+        let mut tile = TileBuffer::new(128, 64, w, h, [0; 3]);
+        for d in tile.depth.iter_mut() {
+            *d = match rnd(seed, 40) {
+                0 => f32::NAN,
+                1 => f32::NEG_INFINITY,
+                2..=20 => f32::INFINITY,
+                r => (r as f32 * 25.0 - 500.0) / 997.0,
+            };
+        }
+        tile
+    }
+
+    /// A tile with `tile`'s buffers.
+    fn copy_of(tile: &TileBuffer) -> TileBuffer {
+        let mut other = TileBuffer::new(tile.x0, tile.y0, tile.width, tile.height, [0; 3]);
+        other.depth.clone_from(&tile.depth);
+        other.color.clone_from(&tile.color);
+        other.ids.clone_from(&tile.ids);
+        other.id = tile.id;
+        other
+    }
+
     /// The AVX2 span walk (`simd::walk_span` in `fill_spans`) leaves the
     /// same depths and shades the same queues, entry for entry and bit for
     /// bit, as the walk of every variant: wide, narrow and partly hidden
@@ -1483,59 +1548,22 @@ mod tests {
             return;
         }
         let mut seed = 17u64;
-        let mut rnd = |m: i64| {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-            ((seed >> 33) as i64) % m
-        };
         let mut flushes = 0;
         for t in 0..3000 {
-            let (tx, ty) = (128u32, 64u32);
-            let (tw, th) = match t % 3 {
-                0 => (64, 64),
-                1 => (61, 64),
-                _ => (37, 13),
-            };
             let size = if t % 5 == 0 { 12 * 256 } else { 90 * 256 };
-            let (ox, oy) = (120 * 256 + rnd(30 * 256), 56 * 256 + rnd(30 * 256));
-            let mut x = [ox + rnd(size), ox + rnd(size), ox + rnd(size)];
-            let mut y = [oy + rnd(size), oy + rnd(size), oy + rnd(size)];
-            if !crate::raster::setup::orient(&mut x, &mut y) {
-                continue;
-            }
-            let Some((_, _, bbox)) = bound_snapped(x, y, 4096, 4096) else {
+            let Some(tri) = random_tri(&mut seed, (120, 56), size) else {
                 continue;
             };
-            let f = |r: i64| (r as f32 - 500.0) / 997.0;
-            let tri = RasterTri {
-                x,
-                y,
-                bbox,
-                ref_x: x[0] as f32 / 256.0,
-                ref_y: y[0] as f32 / 256.0,
-                z: Plane {
-                    a: f(rnd(1000)),
-                    dx: f(rnd(1000)) / 64.0,
-                    dy: f(rnd(1000)) / 64.0,
-                },
-                inv_w: Plane::default(),
-                planes: 0,
-                info: PrimInfo::default(),
-            };
-            let mut tile = TileBuffer::new(tx, ty, tw, th, [0; 3]);
-            for d in tile.depth.iter_mut() {
-                *d = match rnd(40) {
-                    0 => f32::NAN,
-                    1 => f32::NEG_INFINITY,
-                    2..=20 => f32::INFINITY,
-                    r => f(r * 25),
-                };
-            }
-            let mut other = TileBuffer::new(tx, ty, tw, th, [0; 3]);
-            other.depth.clone_from(&tile.depth);
+            let mut tile = random_tile(&mut seed, t);
+            let mut other = copy_of(&tile);
             let want = trace(&mut tile, &tri, false);
             let got = trace(&mut other, &tri, true);
             flushes += want.0.len();
-            assert_eq!(got, want, "triangle {t}: {x:?} {y:?} in a {tw}×{th} tile");
+            assert_eq!(
+                got, want,
+                "triangle {t}: {tri:?} in a {}×{} tile",
+                tile.width, tile.height
+            );
         }
         assert!(flushes > 3000, "{flushes} queues");
     }
@@ -1551,74 +1579,24 @@ mod tests {
             return;
         }
         let mut seed = 23u64;
-        let mut rnd = |m: i64| {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-            ((seed >> 33) as i64) % m
-        };
         let mut taken = 0;
         for t in 0..3000 {
-            let (tx, ty) = (128u32, 64u32);
-            let (tw, th) = match t % 3 {
-                0 => (64, 64),
-                1 => (61, 64),
-                _ => (37, 13),
-            };
-            let (ox, oy) = (110 * 256 + rnd(30 * 256), 50 * 256 + rnd(30 * 256));
-            let size = 100 * 256;
-            let mut x = [ox + rnd(size), ox + rnd(size), ox + rnd(size)];
-            let mut y = [oy + rnd(size), oy + rnd(size), oy + rnd(size)];
-            if !crate::raster::setup::orient(&mut x, &mut y) {
-                continue;
-            }
-            let Some((_, _, bbox)) = bound_snapped(x, y, 4096, 4096) else {
+            let Some(mut tri) = random_tri(&mut seed, (110, 50), 100 * 256) else {
                 continue;
             };
-            let f = |r: i64| (r as f32 - 500.0) / 997.0;
-            let mut plane = |scale: f32| Plane {
-                a: f(rnd(1000)) * scale,
-                dx: f(rnd(1000)) * scale / 64.0,
-                dy: f(rnd(1000)) * scale / 64.0,
-            };
-            let tri = RasterTri {
-                x,
-                y,
-                bbox,
-                ref_x: x[0] as f32 / 256.0,
-                ref_y: y[0] as f32 / 256.0,
-                z: plane(1.0),
-                inv_w: {
-                    let p = plane(0.01);
-                    Plane {
-                        a: 1.0 + p.a.abs() * 100.0,
-                        ..p
-                    }
-                },
-                planes: 0,
-                info: PrimInfo::default(),
-            };
-            let colors = [plane(2.0), plane(2.0), plane(2.0)];
+            tri.inv_w = random_plane(&mut seed, 0.01);
+            tri.inv_w.a = 1.0 + tri.inv_w.a.abs() * 100.0;
+            let colors = [0; 3].map(|_| random_plane(&mut seed, 2.0));
             let linear = [t % 2 == 0, t % 4 < 2, t % 5 == 0];
-            let mut tile = TileBuffer::new(tx, ty, tw, th, [0; 3]);
-            for d in tile.depth.iter_mut() {
-                *d = match rnd(40) {
-                    0 => f32::NAN,
-                    1 => f32::NEG_INFINITY,
-                    2..=20 => f32::INFINITY,
-                    r => f(r * 25),
-                };
-            }
+            let mut tile = random_tile(&mut seed, t);
             for c in tile.color.iter_mut() {
-                *c = rnd(1 << 24) as u32;
+                *c = rnd(&mut seed, 1 << 24) as u32;
             }
             if t % 2 == 1 {
                 tile.ids = vec![0; tile.depth.len()];
                 tile.id = 7;
             }
-            let mut other = TileBuffer::new(tx, ty, tw, th, [0; 3]);
-            other.depth.clone_from(&tile.depth);
-            other.color.clone_from(&tile.color);
-            other.ids.clone_from(&tile.ids);
-            other.id = tile.id;
+            let mut other = copy_of(&tile);
             fill_triangle_in_place(&mut tile, &tri, |g: &Group, out: &mut [Rgbx; LANES]| {
                 let w = group_w(&tri, g);
                 let c: [F32x8; 3] =
