@@ -479,8 +479,11 @@ pub type PlaneCoefs = (f32, f32, f32);
 /// None): each group's depth tested and written as `depth_test8` does,
 /// the stencil's `id` written where it passed (`ids` empty: none), its
 /// colors `colors[c]` (times w = 1/(1/w), `inv_w`, unless `linear[c]`)
-/// converted as `framebuffer::to_unorm8_fast` (see
-/// [`pack_unorm8_fast`]) and packed, and written where the group passed
+/// converted as `framebuffer::to_unorm8_fast` (as `max(c, 0)` then
+/// `min(·, 1)`: `maxps` returns its second operand, 0, for a NaN, which
+/// the comparisons of `to_unorm8_fast` also map to 0, and ±0 give the
+/// same byte; then the same product, sum, floor and bits) and packed, and
+/// written where the group passed
 /// — the same depths, ids and colors as `fill_triangle_in_place` with the
 /// Gouraud program. Stops at the end ([`SpanStop::Done`]) or at a row's
 /// last, partial group past the depth row ([`SpanStop::Tail`]).

@@ -904,7 +904,7 @@ const WIDE: usize = 3 * LANES;
 /// spans walked and shaded by [`crate::simd::gouraud_spans`] (AVX2: the
 /// same depths, ids and colors as [`fill_triangle_in_place`] with the
 /// Gouraud program): false, with nothing done, where that kernel is not
-/// the variant's or the triangle is narrower than [`WIDE`] in the tile.
+/// the variant's or the triangle is narrower than `WIDE` in the tile.
 #[inline(always)]
 pub fn fill_gouraud_spans(
     tile: &mut TileBuffer,
@@ -974,8 +974,8 @@ pub fn fill_gouraud_spans(
     }
 }
 
-/// [`fill_through_queue`] with each row span walked by
-/// [`crate::simd::walk_span`] (AVX2: the same depths and the same queue
+/// [`fill_through_queue`] with the row spans walked by
+/// [`crate::simd::walk_spans`] (AVX2: the same depths and the same queue
 /// as [`walk_groups`] with [`Frags::push`]): false, with nothing done,
 /// where that kernel is not the variant's, where the triangle is narrow
 /// (`walk_narrow`) or the tile keeps a stencil of ids.
@@ -1537,7 +1537,7 @@ mod tests {
         other
     }
 
-    /// The AVX2 span walk (`simd::walk_span` in `fill_spans`) leaves the
+    /// The AVX2 span walk (`simd::walk_spans` in `fill_spans`) leaves the
     /// same depths and shades the same queues, entry for entry and bit for
     /// bit, as the walk of every variant: wide, narrow and partly hidden
     /// triangles, tiles cut short at the picture's edge (a span's last

@@ -176,7 +176,7 @@ impl QuadLods {
 /// key miss only costs a computation, so any width is correct).
 const CACHED_QUADS: usize = TILE_SIZE as usize / 2;
 
-/// λ per 2×2 quad for the queue ([`TexDraw::lods_queue`]): every pixel of a
+/// λ per 2×2 quad for the queue (`TexDraw::lods_queue`): every pixel of a
 /// quad has its quad's λ, so a queue computes it once for each quad it
 /// holds that the queues before it (of the same triangle in the same
 /// tile) did not, and the rest copy it — the same bits as computing it at
