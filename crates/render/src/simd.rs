@@ -8,9 +8,14 @@
 //! contracts a·b + c on its own) nor approximate reciprocals (only written
 //! divisions and square roots, which IEEE 754 rounds exactly), and no
 //! kernel reduces across lanes, so every variant gives the same bits.
-//! The one kernel written in intrinsics, [`depth_test8`] (the loop
-//! vectorizer made a branchy scalar test of it), uses SSE4.1 only, which
-//! every variant has.
+//! A few kernels are written in intrinsics instead, each against a plain
+//! definition it is tested to equal: in SSE4.1, which every variant has,
+//! [`depth_test8`] (the loop vectorizer made a branchy scalar test of it)
+//! and [`narrow_covers`]; per variant, the 3-byte packing of the picture
+//! ([`unpack_rgb_rows`]); and, taken only when AVX2 is the variant in use,
+//! the fill's two span kernels, [`walk_spans`] (the queue's walk) and
+//! [`gouraud_spans`] (the in-place Gouraud fill of wide triangles), which
+//! the compiled walk spilled its state around every group of.
 //!
 //! The variant is chosen once per process: AVX2 where the CPU has it (else
 //! the baseline), or the one `TILER_SIMD` names (`v2`, `avx2`, `avx512`;

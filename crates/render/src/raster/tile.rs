@@ -832,20 +832,66 @@ where
         tile,
         tri,
         #[inline(always)]
-        |g| {
-            frags.push(g);
-            if frags.n > QUEUE - LANES {
-                frags.pad();
-                shade(frags, &mut colors);
-                frags.n = 0;
-            }
-        },
+        |g| queue_group(frags, g, &mut colors, &mut shade),
     );
     if frags.n > 0 {
-        frags.pad();
-        shade(frags, &mut colors);
+        shade_queued(frags, &mut colors, &mut shade);
     }
     tile.color = colors;
+}
+
+/// Queues group `g`, and shades the queue when it is full (fewer than
+/// [`LANES`] entries free): the walk's step of a queued fill.
+#[inline(always)]
+fn queue_group<F>(frags: &mut Frags, g: &Group, colors: &mut [Rgbx], shade: &mut F)
+where
+    F: FnMut(&Frags, &mut [Rgbx]),
+{
+    frags.push(g);
+    if frags.n > QUEUE - LANES {
+        shade_queued(frags, colors, shade);
+    }
+}
+
+/// Shades the queue (padded to whole groups) and empties it.
+#[inline(always)]
+fn shade_queued<F>(frags: &mut Frags, colors: &mut [Rgbx], shade: &mut F)
+where
+    F: FnMut(&Frags, &mut [Rgbx]),
+{
+    frags.pad();
+    shade(frags, colors);
+    frags.n = 0;
+}
+
+/// `tri`'s box of pixels clipped to `tile` (x0, y0, x1, y1, inclusive),
+/// None when they do not meet.
+#[inline(always)]
+fn tile_box(tile: &TileBuffer, tri: &RasterTri) -> Option<(i32, i32, i32, i32)> {
+    let x0 = tri.bbox[0].max(tile.x0 as i32);
+    let y0 = tri.bbox[1].max(tile.y0 as i32);
+    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
+    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
+    (x0 <= x1 && y0 <= y1).then_some((x0, y0, x1, y1))
+}
+
+/// The group where a span kernel stopped at [`crate::simd::SpanStop::Tail`]
+/// (a row's last, partial group the depth row cannot hold whole), as
+/// [`visit`] takes it: tile index, lanes and their mask, pixel, offsets.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn tail_group(
+    tile: &TileBuffer,
+    tri: &RasterTri,
+    at: &crate::simd::SpanAt,
+    (y0, spans): (i32, &[(i32, i32)]),
+) -> ((usize, usize, u32), (i32, i32), F32x8, f32) {
+    let (px, py) = (at.px, y0 + at.row as i32);
+    let m = ((spans[at.row].1 - px + 1) as usize).min(LANES);
+    let fy = py as f32 + 0.5 - tri.ref_y;
+    let fx = F32x8::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
+    let i = ((py as u32 - tile.y0) * tile.width + (px as u32 - tile.x0)) as usize;
+    ((i, m, (1 << m) - 1), (px, py), fx, fy)
 }
 
 /// Every row's span of `tri` in the box `x0..=x1` × `y0..=y1` of a tile
@@ -915,13 +961,9 @@ pub fn fill_gouraud_spans(
     if crate::simd::isa() != crate::simd::Isa::Avx2 {
         return false;
     }
-    let x0 = tri.bbox[0].max(tile.x0 as i32);
-    let y0 = tri.bbox[1].max(tile.y0 as i32);
-    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
-    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
-    if x0 > x1 || y0 > y1 {
+    let Some((x0, y0, x1, y1)) = tile_box(tile, tri) else {
         return true;
-    }
+    };
     if x1 - x0 < WIDE as i32 {
         return false;
     }
@@ -939,13 +981,8 @@ pub fn fill_gouraud_spans(
         let stop = crate::simd::gouraud_spans(&walk, planes, depth, color, (ids, tile.id), &mut at);
         match stop {
             Some(crate::simd::SpanStop::Tail) => {
-                // A row's last, partial group the depth row cannot hold
-                // whole: as `fill_triangle_in_place` fills it.
-                let (px, py) = (at.px, y0 + at.row as i32);
-                let m = ((spans[at.row].1 - px + 1) as usize).min(LANES);
-                let fy = py as f32 + 0.5 - tri.ref_y;
-                let fx = F32x8::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
-                let i = ((py as u32 - tile.y0) * tile.width + (px as u32 - tile.x0)) as usize;
+                // As `fill_triangle_in_place` fills it.
+                let (lanes, pixel, fx, fy) = tail_group(tile, tri, &at, (y0, &spans));
                 let mut out = std::mem::take(&mut tile.color);
                 let mut write = |g: &Group| {
                     let w = group_w(tri, g);
@@ -956,15 +993,7 @@ pub fn fill_gouraud_spans(
                         out[g.i + k] = pack_unorm8(c[0], c[1], c[2]);
                     }
                 };
-                visit::<true, _>(
-                    tile,
-                    tri,
-                    (i, m, (1 << m) - 1),
-                    (px, py),
-                    fx,
-                    fy,
-                    &mut write,
-                );
+                visit::<true, _>(tile, tri, lanes, pixel, fx, fy, &mut write);
                 tile.color = out;
                 (at.row, at.px) = (at.row + 1, i32::MIN);
             }
@@ -987,30 +1016,19 @@ where
     if crate::simd::isa() != crate::simd::Isa::Avx2 || !tile.ids.is_empty() {
         return false;
     }
-    let x0 = tri.bbox[0].max(tile.x0 as i32);
-    let y0 = tri.bbox[1].max(tile.y0 as i32);
-    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
-    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
-    if x0 > x1 || y0 > y1 {
+    let Some((x0, y0, x1, y1)) = tile_box(tile, tri) else {
         return true;
-    }
+    };
     frags.walk = frags.walk.wrapping_add(1);
     frags.n = 0;
     let mut colors = std::mem::take(&mut tile.color);
-    let limit = QUEUE - LANES;
     if x1 - x0 < LANES as i32 {
         // Narrow: `walk_groups`' own walk of it.
         walk_narrow(tile, tri, (x0, y0, x1, y1), &mut |g: &Group| {
-            frags.push(g);
-            if frags.n > limit {
-                frags.pad();
-                shade(frags, &mut colors);
-                frags.n = 0;
-            }
+            queue_group(frags, g, &mut colors, shade)
         });
         if frags.n > 0 {
-            frags.pad();
-            shade(frags, &mut colors);
+            shade_queued(frags, &mut colors, shade);
         }
         tile.color = colors;
         return true;
@@ -1029,38 +1047,27 @@ where
             fx: &mut frags.fx,
             fy: &mut frags.fy,
         };
+        let limit = QUEUE - LANES;
         let stop = crate::simd::walk_spans(&walk, &mut tile.depth, &mut queue, &mut at, limit);
         frags.n = at.n;
         match stop {
             Some(crate::simd::SpanStop::Done) => break,
             Some(crate::simd::SpanStop::Full) => {
-                frags.pad();
-                shade(frags, &mut colors);
+                shade_queued(frags, &mut colors, shade);
                 at.n = 0;
             }
             Some(crate::simd::SpanStop::Tail) => {
-                // A row's last, partial group the depth row cannot hold
-                // whole: lane by lane, as `walk_groups` tests it.
-                let (px, py) = (at.px, y0 + at.row as i32);
-                let m = ((spans[at.row].1 - px + 1) as usize).min(LANES);
-                let fy = py as f32 + 0.5 - tri.ref_y;
-                let fx = F32x8::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
-                let i = ((py as u32 - tile.y0) * tile.width + (px as u32 - tile.x0)) as usize;
-                let mut push = |g: &Group| frags.push(g);
-                visit::<true, _>(tile, tri, (i, m, (1 << m) - 1), (px, py), fx, fy, &mut push);
-                if frags.n > limit {
-                    frags.pad();
-                    shade(frags, &mut colors);
-                    frags.n = 0;
-                }
+                // Lane by lane, as `walk_groups` tests it.
+                let (lanes, pixel, fx, fy) = tail_group(tile, tri, &at, (y0, &spans));
+                let mut push = |g: &Group| queue_group(frags, g, &mut colors, shade);
+                visit::<true, _>(tile, tri, lanes, pixel, fx, fy, &mut push);
                 (at.row, at.px, at.n) = (at.row + 1, i32::MIN, frags.n);
             }
             None => unreachable!("walk_spans is the AVX2 variant's"),
         }
     }
     if frags.n > 0 {
-        frags.pad();
-        shade(frags, &mut colors);
+        shade_queued(frags, &mut colors, shade);
     }
     tile.color = colors;
     true
@@ -1456,16 +1463,10 @@ mod tests {
             frags.n = 0;
             let mut colors = std::mem::take(&mut tile.color);
             walk_groups(tile, tri, |g| {
-                frags.push(g);
-                if frags.n > QUEUE - LANES {
-                    frags.pad();
-                    shade(&frags, &mut colors);
-                    frags.n = 0;
-                }
+                queue_group(&mut frags, g, &mut colors, &mut shade)
             });
             if frags.n > 0 {
-                frags.pad();
-                shade(&frags, &mut colors);
+                shade_queued(&mut frags, &mut colors, &mut shade);
             }
             tile.color = colors;
         }
