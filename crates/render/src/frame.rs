@@ -37,6 +37,38 @@ fn local_box(tile: &TileBuffer, bbox: [i32; 4]) -> Option<(usize, usize, usize, 
     })
 }
 
+/// Every finite depth of rows `y0..=y1`, columns `x0..=x1` of a mask made
+/// +∞ again. The only finite depths of a mask are those the last polygon
+/// wrote, so the columns are widened to whole groups of 8 from a multiple
+/// of 8 (within the row): branch-free groups, no scalar loop per row.
+fn reopen(depth: &mut [f32], w: usize, (x0, y0, x1, y1): (usize, usize, usize, usize)) {
+    const G: usize = 8;
+    let a = x0 / G * G;
+    let b = (x1 + 1).div_ceil(G) * G;
+    for y in y0..=y1 {
+        let row = &mut depth[y * w..(y + 1) * w];
+        let row = &mut row[a..b.min(w)];
+        let mut groups = row.chunks_exact_mut(G);
+        for g in &mut groups {
+            for d in g {
+                *d = reopened(*d);
+            }
+        }
+        for d in groups.into_remainder() {
+            *d = reopened(*d);
+        }
+    }
+}
+
+/// +∞ for a finite depth, the others (±∞, the mask's) as they are: in bits,
+/// so that a group is one compare and one select.
+#[inline(always)]
+fn reopened(d: f32) -> f32 {
+    const INF: u32 = 0x7f80_0000;
+    let bits = d.to_bits();
+    f32::from_bits(if bits & 0x7fff_ffff < INF { INF } else { bits })
+}
+
 /// One tile's stencil state: the receiver ids live in the tile
 /// ([`TileBuffer::ids`], written by the walk itself where a fragment
 /// passes the depth test); here, the real depth while a receiver's mask
@@ -95,14 +127,7 @@ impl StencilTile {
         fill(tile);
         // Reopen what the polygon wrote.
         if let Some((x0, y0, x1, y1)) = local_box(tile, bbox) {
-            let w = tile.width as usize;
-            for y in y0..=y1 {
-                for d in &mut tile.depth[y * w + x0..=y * w + x1] {
-                    if d.is_finite() {
-                        *d = f32::INFINITY;
-                    }
-                }
-            }
+            reopen(&mut tile.depth, tile.width as usize, (x0, y0, x1, y1));
         }
     }
 
