@@ -13,9 +13,10 @@
 //! [`depth_test8`] (the loop vectorizer made a branchy scalar test of it)
 //! and [`narrow_covers`]; per variant, the 3-byte packing of the picture
 //! ([`unpack_rgb_rows`]); and, taken only when AVX2 is the variant in use,
-//! the fill's two span kernels, [`walk_spans`] (the queue's walk) and
-//! [`gouraud_spans`] (the in-place Gouraud fill of wide triangles), which
-//! the compiled walk spilled its state around every group of.
+//! the fill's span kernels, [`walk_spans`] (the queue's walk),
+//! [`gouraud_spans`] (the in-place Gouraud fill of wide triangles) and
+//! [`gouraud_narrow`] (of narrow ones, a group a row), which the compiled
+//! walk spilled its state around every group of.
 //!
 //! The variant is chosen once per process: AVX2 where the CPU has it (else
 //! the baseline), or the one `TILER_SIMD` names (`v2`, `avx2`, `avx512`;
@@ -108,25 +109,32 @@ fn best() -> Isa {
 /// 0: not chosen yet.
 static CHOSEN: AtomicU8 = AtomicU8::new(0);
 
-/// The variant in use.
-#[inline]
+/// The variant in use (a load and a compare, inlined: the fills ask per
+/// triangle).
+#[inline(always)]
 pub fn isa() -> Isa {
     match CHOSEN.load(Ordering::Relaxed) {
         1 => Isa::Baseline,
         2 => Isa::Avx2,
         3 => Isa::Avx512,
-        _ => {
-            let wanted = std::env::var("TILER_SIMD")
-                .ok()
-                .and_then(|s| Isa::from_name(&s));
-            let isa = match wanted {
-                Some(i) if supported(i) => i,
-                _ => best(),
-            };
-            CHOSEN.store(isa.code(), Ordering::Relaxed);
-            isa
-        }
+        _ => choose(),
     }
+}
+
+/// The first [`isa`]: `TILER_SIMD`'s variant if the CPU has it, else the
+/// default, kept from now on.
+#[cold]
+#[inline(never)]
+fn choose() -> Isa {
+    let wanted = std::env::var("TILER_SIMD")
+        .ok()
+        .and_then(|s| Isa::from_name(&s));
+    let isa = match wanted {
+        Some(i) if supported(i) => i,
+        _ => best(),
+    };
+    CHOSEN.store(isa.code(), Ordering::Relaxed);
+    isa
 }
 
 /// Uses `isa` from now on in this process (if the CPU has it; returns
@@ -336,15 +344,15 @@ struct DepthLanes {
 impl DepthLanes {
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn new(s: &Spans<'_>) -> DepthLanes {
+    fn new(ref_x: f32, za: f32, zdx: f32) -> DepthLanes {
         use std::arch::x86_64::*;
         DepthLanes {
             // Exact (px + k + ½ < 2²³), so `(px as f32 + k + ½) − ref_x`
             // is `walk_groups`' `((px + k) as f32 + 0.5) − ref_x`.
             centers: _mm256_setr_ps(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5),
-            ref_x: _mm256_set1_ps(s.ref_x),
-            za: _mm256_set1_ps(s.za),
-            zdx: _mm256_set1_ps(s.zdx),
+            ref_x: _mm256_set1_ps(ref_x),
+            za: _mm256_set1_ps(za),
+            zdx: _mm256_set1_ps(zdx),
             inf: _mm256_set1_ps(f32::INFINITY),
             iota: _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
         }
@@ -405,7 +413,7 @@ unsafe fn walk_spans_avx2(
 ) -> SpanStop {
     use std::arch::x86_64::*;
     let (x0, ty0, width) = s.tile;
-    let lanes = DepthLanes::new(s);
+    let lanes = DepthLanes::new(s.ref_x, s.za, s.zdx);
     let iota = lanes.iota;
     let SpanAt {
         mut row,
@@ -541,22 +549,11 @@ unsafe fn gouraud_spans_avx2(
 ) -> SpanStop {
     use std::arch::x86_64::*;
     let (x0, ty0, width) = s.tile;
-    let depth_lanes = DepthLanes::new(s);
+    let depth_lanes = DepthLanes::new(s.ref_x, s.za, s.zdx);
     let (wa, wdx) = (_mm256_set1_ps(inv_w.0), _mm256_set1_ps(inv_w.1));
     let ca = colors.map(|c| _mm256_set1_ps(c.0));
     let cdx = colors.map(|c| _mm256_set1_ps(c.1));
     let id = _mm256_set1_epi32(id as i32);
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    fn unorm8(c: __m256) -> __m256i {
-        // to_unorm8_fast: max(c, 0) (0 for a NaN), min(·, 1), then the
-        // same product, sum, floor and bits.
-        let x = _mm256_min_ps(_mm256_max_ps(c, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
-        let y = _mm256_add_ps(_mm256_mul_ps(x, _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
-        let y = _mm256_round_ps::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(y);
-        let bits = _mm256_castps_si256(_mm256_add_ps(y, _mm256_set1_ps(8_388_608.0)));
-        _mm256_and_si256(bits, _mm256_set1_epi32(0xff))
-    }
     let SpanAt { mut row, mut px, n } = *at;
     let mut stop = SpanStop::Done;
     // SAFETY (the whole loop): a group's loads and stores are of
@@ -586,39 +583,11 @@ unsafe fn gouraud_spans_avx2(
                 let (fx, lt) = depth_lanes.test(px, m, zdy_fy, depth.as_mut_ptr().add(i));
                 let pass = _mm256_movemask_ps(lt);
                 if pass != 0 {
-                    let lanes = _mm256_castps_si256(lt);
-                    if !ids.is_empty() {
-                        _mm256_maskstore_epi32(ids.as_mut_ptr().add(i) as *mut i32, lanes, id);
-                    }
-                    // group_w: 1/(1/w); then each color as group_plane.
-                    let w = _mm256_div_ps(
-                        _mm256_set1_ps(1.0),
-                        _mm256_add_ps(_mm256_add_ps(wa, _mm256_mul_ps(wdx, fx)), wdy_fy),
-                    );
-                    let mut packed = _mm256_setzero_si256();
-                    for c in 0..3 {
-                        let v = _mm256_add_ps(
-                            _mm256_add_ps(ca[c], _mm256_mul_ps(cdx[c], fx)),
-                            cdy_fy[c],
-                        );
-                        let v = if linear[c] { v } else { _mm256_mul_ps(v, w) };
-                        let b = unorm8(v);
-                        packed = _mm256_or_si256(
-                            packed,
-                            match c {
-                                0 => b,
-                                1 => _mm256_slli_epi32::<8>(b),
-                                _ => _mm256_slli_epi32::<16>(b),
-                            },
-                        );
-                    }
-                    let cp = color.as_mut_ptr().add(i) as *mut __m256i;
-                    let out = if pass == 0xff {
-                        packed
-                    } else {
-                        _mm256_blendv_epi8(_mm256_loadu_si256(cp), packed, lanes)
-                    };
-                    _mm256_storeu_si256(cp, out);
+                    let wx = _mm256_add_ps(wa, _mm256_mul_ps(wdx, fx));
+                    let cx = [0, 1, 2].map(|c| _mm256_add_ps(ca[c], _mm256_mul_ps(cdx[c], fx)));
+                    let packed = gouraud_colors((wx, wdy_fy), (cx, cdy_fy), linear);
+                    let ids = (!ids.is_empty()).then(|| (ids.as_mut_ptr().add(i), id));
+                    write_group(color.as_mut_ptr().add(i), ids, lt, pass, packed);
                 }
                 px += m;
             }
@@ -628,6 +597,197 @@ unsafe fn gouraud_spans_avx2(
     }
     *at = SpanAt { row, px, n };
     stop
+}
+
+/// `framebuffer::to_unorm8_fast` on 8 lanes: max(c, 0) (0 for a NaN),
+/// min(·, 1), then the same product, sum, floor and bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn unorm8(c: std::arch::x86_64::__m256) -> std::arch::x86_64::__m256i {
+    use std::arch::x86_64::*;
+    let x = _mm256_min_ps(_mm256_max_ps(c, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
+    let y = _mm256_add_ps(_mm256_mul_ps(x, _mm256_set1_ps(255.0)), _mm256_set1_ps(0.5));
+    let y = _mm256_round_ps::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(y);
+    let bits = _mm256_castps_si256(_mm256_add_ps(y, _mm256_set1_ps(8_388_608.0)));
+    _mm256_and_si256(bits, _mm256_set1_epi32(0xff))
+}
+
+/// A group's packed Gouraud colors from its planes' terms, `Plane::at`'s
+/// (a + dx·fx) + dy·fy: `wx` + `wdy_fy` the 1/w plane's, `cx[c]` +
+/// `cdy_fy[c]` color c's; w = 1/(1/w) as `group_w`, each color times w
+/// unless `linear[c]` (`group_plane`), then [`unorm8`] and packed as
+/// `pack_unorm8`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn gouraud_colors(
+    (wx, wdy_fy): (std::arch::x86_64::__m256, std::arch::x86_64::__m256),
+    (cx, cdy_fy): (
+        [std::arch::x86_64::__m256; 3],
+        [std::arch::x86_64::__m256; 3],
+    ),
+    linear: [bool; 3],
+) -> std::arch::x86_64::__m256i {
+    use std::arch::x86_64::*;
+    let w = _mm256_div_ps(_mm256_set1_ps(1.0), _mm256_add_ps(wx, wdy_fy));
+    let mut packed = _mm256_setzero_si256();
+    for c in 0..3 {
+        let v = _mm256_add_ps(cx[c], cdy_fy[c]);
+        let v = if linear[c] { v } else { _mm256_mul_ps(v, w) };
+        let b = unorm8(v);
+        packed = _mm256_or_si256(
+            packed,
+            match c {
+                0 => b,
+                1 => _mm256_slli_epi32::<8>(b),
+                _ => _mm256_slli_epi32::<16>(b),
+            },
+        );
+    }
+    packed
+}
+
+/// Writes a group's `packed` colors at `cp` where it passed (`lt`: all
+/// ones there; `pass`: its bits), and the stencil's id at `ids` (if any)
+/// there too.
+///
+/// # Safety
+/// `cp` (and the ids' pointer) must point at 8 values to read and write.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn write_group(
+    cp: *mut u32,
+    ids: Option<(*mut u32, std::arch::x86_64::__m256i)>,
+    lt: std::arch::x86_64::__m256,
+    pass: i32,
+    packed: std::arch::x86_64::__m256i,
+) {
+    use std::arch::x86_64::*;
+    let lanes = _mm256_castps_si256(lt);
+    // SAFETY: the caller's 8 values at `cp` and at the ids' pointer.
+    unsafe {
+        if let Some((ip, id)) = ids {
+            _mm256_maskstore_epi32(ip as *mut i32, lanes, id);
+        }
+        let cp = cp as *mut __m256i;
+        let out = if pass == 0xff {
+            packed
+        } else {
+            _mm256_blendv_epi8(_mm256_loadu_si256(cp), packed, lanes)
+        };
+        _mm256_storeu_si256(cp, out);
+    }
+}
+
+/// A narrow triangle's rows for [`gouraud_narrow`]: row `y0 + r` covers
+/// the lanes of `covers[r]` (bit k: pixel `x0 + k`, already masked to the
+/// tile); the tile's first pixel and width, the triangle's reference
+/// point and depth plane, as in [`Spans`].
+#[derive(Clone, Copy, Debug)]
+pub struct NarrowRows<'c> {
+    pub covers: &'c [u8],
+    pub x0: i32,
+    pub y0: i32,
+    pub tile: (u32, u32, u32),
+    pub ref_x: f32,
+    pub ref_y: f32,
+    pub za: f32,
+    pub zdx: f32,
+    pub zdy: f32,
+}
+
+/// [`gouraud_spans`] for a narrow triangle (its pixels in the tile in one
+/// group a row, from `x0`): one group a row, its lanes those of the row's
+/// cover, the planes' x terms computed once for all rows — the same
+/// depths, ids and colors as `fill_triangle_in_place` (`walk_narrow`)
+/// with the Gouraud program. False, with nothing done, where AVX2 is not
+/// the variant in use; every row's group must lie in the depth buffer
+/// (the caller checks the last).
+#[inline(always)]
+pub fn gouraud_narrow(
+    r: &NarrowRows<'_>,
+    planes: (PlaneCoefs, [PlaneCoefs; 3], [bool; 3]),
+    depth: &mut [f32],
+    color: &mut [u32],
+    (ids, id): (&mut [u32], u32),
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if isa() == Isa::Avx2 {
+        let (x0, ty0, width) = r.tile;
+        assert!(color.len() == depth.len() && (ids.is_empty() || ids.len() == depth.len()));
+        assert!(r.y0 >= ty0 as i32 && r.x0 >= x0 as i32);
+        let last = (r.y0 as u32 - ty0 + r.covers.len() as u32).saturating_sub(1);
+        assert!((last * width + (r.x0 as u32 - x0)) as usize + 8 <= depth.len());
+        // SAFETY: `isa()` is `Avx2` only where the CPU has AVX2; the
+        // asserts are what `gouraud_narrow_avx2` asks.
+        unsafe { gouraud_narrow_avx2(r, planes, depth, color, (ids, id)) };
+        return true;
+    }
+    let _ = (r, planes, depth, color, ids, id);
+    false
+}
+
+/// The AVX2 [`gouraud_narrow`].
+///
+/// # Safety
+/// AVX2 must be available; `color` (and `ids` unless empty) as long as
+/// `depth`; every row's group of 8 from `x0` inside `depth`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+unsafe fn gouraud_narrow_avx2(
+    r: &NarrowRows<'_>,
+    (inv_w, colors, linear): (PlaneCoefs, [PlaneCoefs; 3], [bool; 3]),
+    depth: &mut [f32],
+    color: &mut [u32],
+    (ids, id): (&mut [u32], u32),
+) {
+    use std::arch::x86_64::*;
+    let (tx0, ty0, width) = r.tile;
+    let lanes = DepthLanes::new(r.ref_x, r.za, r.zdx);
+    // The x terms, a + dx·fx, of every plane: the same in every row.
+    let fx = _mm256_sub_ps(
+        _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(r.x0)), lanes.centers),
+        lanes.ref_x,
+    );
+    let zx = _mm256_add_ps(lanes.za, _mm256_mul_ps(lanes.zdx, fx));
+    let term =
+        |p: PlaneCoefs| _mm256_add_ps(_mm256_set1_ps(p.0), _mm256_mul_ps(_mm256_set1_ps(p.1), fx));
+    let (wx, cx) = (term(inv_w), colors.map(term));
+    let id = _mm256_set1_epi32(id as i32);
+    let bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    let column = (r.x0 as u32 - tx0) as usize;
+    for (row, &c) in r.covers.iter().enumerate() {
+        if c == 0 {
+            continue;
+        }
+        let py = r.y0 + row as i32;
+        let fy = py as f32 + 0.5 - r.ref_y;
+        let z = _mm256_add_ps(zx, _mm256_set1_ps(r.zdy * fy));
+        // Lanes not covered compare +∞ (`depth_test8`, masked).
+        let cover = _mm256_and_si256(_mm256_set1_epi32(c as i32), bits);
+        let cover = _mm256_cmpeq_epi32(cover, bits);
+        let z = _mm256_blendv_ps(lanes.inf, z, _mm256_castsi256_ps(cover));
+        let i = ((py as u32 - ty0) * width) as usize + column;
+        // SAFETY: depth, color and ids [i..i + 8] lie in the buffers (the
+        // caller's rows, all of one length).
+        unsafe {
+            let dp = depth.as_mut_ptr().add(i);
+            let d = _mm256_loadu_ps(dp);
+            let lt = _mm256_cmp_ps::<_CMP_LT_OS>(z, d);
+            _mm256_storeu_ps(dp, _mm256_min_ps(z, d));
+            let pass = _mm256_movemask_ps(lt);
+            if pass != 0 {
+                let wdy_fy = _mm256_set1_ps(inv_w.2 * fy);
+                let cdy_fy = colors.map(|p| _mm256_set1_ps(p.2 * fy));
+                let packed = gouraud_colors((wx, wdy_fy), (cx, cdy_fy), linear);
+                let ids = (!ids.is_empty()).then(|| (ids.as_mut_ptr().add(i), id));
+                write_group(color.as_mut_ptr().add(i), ids, lt, pass, packed);
+            }
+        }
+    }
 }
 
 /// Asks the CPU to bring the cache lines of `*value` (up to its first

@@ -322,26 +322,22 @@ where
     }
 }
 
-/// [`walk_groups`] for a triangle whose pixels in the tile, columns
-/// x0..=x1, fit in one group: each row is one group whose lanes test the
-/// three edge functions at their centers directly (E ≥ 0, the same test
-/// the spans solve), with no per-edge division to set up — every row's
-/// mask at once, in 32-bit lanes where the values allow
-/// ([`crate::simd::narrow_covers`]), else in 64 bits.
+/// The covers of a narrow triangle's rows in the box `x0..=x1` ×
+/// `y0..=y1` of a tile (x1 − x0 < [`LANES`], at most [`TILE_SIZE`] rows):
+/// bit k of row r set where pixel (x0 + k, y0 + r)'s center is inside the
+/// three edges (lanes past x1 are to be masked off), and the number of
+/// rows.
 #[inline(always)]
-fn walk_narrow<F: FnMut(&Group)>(
-    tile: &mut TileBuffer,
+fn narrow_rows(
     tri: &RasterTri,
-    (x0, y0, x1, y1): (i32, i32, i32, i32),
-    group: &mut F,
-) {
+    (x0, y0, _, y1): (i32, i32, i32, i32),
+) -> ([u8; crate::simd::TILE_ROWS], usize) {
     let e = edges(&tri.x, &tri.y);
     let half = SUBPIXEL_ONE / 2;
     let (cx0, cy0) = (
         x0 as i64 * SUBPIXEL_ONE + half,
         y0 as i64 * SUBPIXEL_ONE + half,
     );
-    let n = (x1 - x0 + 1) as usize;
     let rows = (y1 - y0 + 1) as usize;
     // Each row's lanes covered: edge j at lane k of row r is
     // first + step·k + down·r. In 32 bits when the corners' box, W × H
@@ -351,8 +347,8 @@ fn walk_narrow<F: FnMut(&Group)>(
     let first = e.map(|g| g.at(cx0, cy0));
     let step = e.map(|g| g.a * SUBPIXEL_ONE);
     let down = e.map(|g| g.b * SUBPIXEL_ONE);
-    let mut covers = [0u8; crate::simd::TILE_ROWS];
-    let covers = &mut covers[..rows];
+    let mut all = [0u8; crate::simd::TILE_ROWS];
+    let covers = &mut all[..rows];
     let extent = |v: &[i64; 3]| v[0].max(v[1]).max(v[2]) - v[0].min(v[1]).min(v[2]);
     let narrow = extent(&tri.x)
         .checked_mul(extent(&tri.y))
@@ -380,6 +376,25 @@ fn walk_narrow<F: FnMut(&Group)>(
             }
         }
     }
+    (all, rows)
+}
+
+/// [`walk_groups`] for a triangle whose pixels in the tile, columns
+/// x0..=x1, fit in one group: each row is one group whose lanes test the
+/// three edge functions at their centers directly (E ≥ 0, the same test
+/// the spans solve), with no per-edge division to set up — every row's
+/// mask at once, in 32-bit lanes where the values allow
+/// ([`crate::simd::narrow_covers`]), else in 64 bits.
+#[inline(always)]
+fn walk_narrow<F: FnMut(&Group)>(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    (x0, y0, x1, y1): (i32, i32, i32, i32),
+    group: &mut F,
+) {
+    let n = (x1 - x0 + 1) as usize;
+    let (covers, rows) = narrow_rows(tri, (x0, y0, x1, y1));
+    let covers = &covers[..rows];
     let lanes = (1u32 << n) - 1;
     let fx = F32x8::from_fn(|k| (x0 + k as i32) as f32 + 0.5 - tri.ref_x);
     for (py, &c) in (y0..=y1).zip(covers.iter()) {
@@ -945,12 +960,20 @@ fn spans_of<'s>(
 /// rows stepped first) costs more than the compiled walk's groups.
 const WIDE: usize = 3 * LANES;
 
+/// The fewest rows (less one) of a narrow triangle [`fill_gouraud_narrow`]
+/// takes: the kernel's setup costs more than the compiled walk's rows on
+/// fewer.
+const TALL: i32 = 2;
+
 /// The in-place fill of the interpolated vertex colors (`colors`: their
 /// planes, `linear`: which are screen-linear) with each triangle's row
 /// spans walked and shaded by [`crate::simd::gouraud_spans`] (AVX2: the
 /// same depths, ids and colors as [`fill_triangle_in_place`] with the
-/// Gouraud program): false, with nothing done, where that kernel is not
-/// the variant's or the triangle is narrower than `WIDE` in the tile.
+/// Gouraud program), or, for a triangle at most one group wide in the
+/// tile and at least `TALL` + 1 rows high, by [`crate::simd::gouraud_narrow`]
+/// (`fill_gouraud_narrow`): false, with nothing done, where those kernels
+/// are not the variant's, or the triangle is narrower than `WIDE` but
+/// wider than a group, or narrow and shorter.
 #[inline(always)]
 pub fn fill_gouraud_spans(
     tile: &mut TileBuffer,
@@ -964,13 +987,17 @@ pub fn fill_gouraud_spans(
     let Some((x0, y0, x1, y1)) = tile_box(tile, tri) else {
         return true;
     };
-    if x1 - x0 < WIDE as i32 {
+    let narrow = x1 - x0 < LANES as i32;
+    if (narrow && y1 - y0 < TALL) || (!narrow && x1 - x0 < WIDE as i32) {
         return false;
+    }
+    let coefs = |p: &Plane| (p.a, p.dx, p.dy);
+    let planes = (coefs(&tri.inv_w), colors.map(coefs), linear);
+    if narrow {
+        return fill_gouraud_narrow(tile, tri, (x0, y0, x1, y1), planes);
     }
     let (spans, rows) = row_spans(tri, (x0, y0, x1, y1));
     let walk = spans_of(tile, tri, y0, &spans[..rows]);
-    let coefs = |p: &Plane| (p.a, p.dx, p.dy);
-    let planes = (coefs(&tri.inv_w), colors.map(coefs), linear);
     let mut at = crate::simd::SpanAt {
         row: 0,
         px: i32::MIN,
@@ -1001,6 +1028,46 @@ pub fn fill_gouraud_spans(
             None => unreachable!("gouraud_spans is the AVX2 variant's"),
         }
     }
+}
+
+/// [`fill_gouraud_spans`] for a narrow triangle (box `x0..=x1` ×
+/// `y0..=y1` in the tile, x1 − x0 < [`LANES`]): its rows' covers as
+/// `walk_narrow` makes them, shaded by [`crate::simd::gouraud_narrow`].
+/// False, with nothing done, where the last row's group would run past
+/// the depth buffer (the in-place fill tests that one lane by lane).
+#[inline(always)]
+fn fill_gouraud_narrow(
+    tile: &mut TileBuffer,
+    tri: &RasterTri,
+    (x0, y0, x1, y1): (i32, i32, i32, i32),
+    planes: (
+        crate::simd::PlaneCoefs,
+        [crate::simd::PlaneCoefs; 3],
+        [bool; 3],
+    ),
+) -> bool {
+    let last = ((y1 as u32 - tile.y0) * tile.width + (x0 as u32 - tile.x0)) as usize;
+    if last + LANES > tile.depth.len() {
+        return false;
+    }
+    let (mut covers, rows) = narrow_rows(tri, (x0, y0, x1, y1));
+    let lanes = ((1u32 << (x1 - x0 + 1)) - 1) as u8;
+    for c in &mut covers[..rows] {
+        *c &= lanes;
+    }
+    let narrow = crate::simd::NarrowRows {
+        covers: &covers[..rows],
+        x0,
+        y0,
+        tile: (tile.x0, tile.y0, tile.width),
+        ref_x: tri.ref_x,
+        ref_y: tri.ref_y,
+        za: tri.z.a,
+        zdx: tri.z.dx,
+        zdy: tri.z.dy,
+    };
+    let (depth, color, ids) = (&mut tile.depth, &mut tile.color, &mut tile.ids);
+    crate::simd::gouraud_narrow(&narrow, planes, depth, color, (ids, tile.id))
 }
 
 /// [`fill_through_queue`] with the row spans walked by
@@ -1580,9 +1647,11 @@ mod tests {
             return;
         }
         let mut seed = 23u64;
-        let mut taken = 0;
-        for t in 0..3000 {
-            let Some(mut tri) = random_tri(&mut seed, (110, 50), 100 * 256) else {
+        let (mut taken, mut narrow) = (0, 0);
+        for t in 0..4000 {
+            // Every fourth one small: narrow ones (`gouraud_narrow`).
+            let size = if t % 4 == 3 { 9 * 256 } else { 100 * 256 };
+            let Some(mut tri) = random_tri(&mut seed, (110, 50), size) else {
                 continue;
             };
             tri.inv_w = random_plane(&mut seed, 0.01);
@@ -1611,11 +1680,13 @@ mod tests {
                 continue;
             }
             taken += 1;
+            narrow += (tri.bbox[2] - tri.bbox[0] < LANES as i32) as usize;
             let bits = |t: &TileBuffer| t.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&other), bits(&tile), "depths, triangle {t}");
             assert_eq!(other.ids, tile.ids, "ids, triangle {t}");
             assert_eq!(other.color, tile.color, "colors, triangle {t}");
         }
-        assert!(taken > 1000, "{taken} triangles through the kernel");
+        assert!(taken > 1000, "{taken} triangles through the kernels");
+        assert!(narrow > 300, "{narrow} narrow triangles through the kernel");
     }
 }
