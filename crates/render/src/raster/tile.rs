@@ -264,6 +264,17 @@ fn visit<const MASKED: bool, F: FnMut(&Group)>(
     });
 }
 
+/// The pixel-center offsets from `ref_x` of the group of [`LANES`]
+/// pixels from column `px`: `((px + k) as f32 + 0.5) − ref_x`, as
+/// `(px as f32 + (k + ½)) − ref_x`, the same value (both sums are exact:
+/// a column is far below 2²²), in vector operations rather than a
+/// conversion a lane.
+#[inline(always)]
+fn centers_from(px: i32, ref_x: f32) -> F32x8 {
+    const CENTERS: F32x8 = F32x8([0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5]);
+    F32x8::splat(px as f32) + CENTERS - F32x8::splat(ref_x)
+}
+
 /// The tiler's double loop over `tri`'s pixels in `tile` (the unit's §4.2):
 /// row by row, each row's covered span (exact, from the integer edge
 /// functions), [`LANES`] pixels at a time: depth evaluated, tested
@@ -306,7 +317,7 @@ where
         let mut px = sx0;
         while px <= sx1 {
             let n = ((sx1 - px + 1) as usize).min(LANES);
-            let fx = F32x8::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
+            let fx = centers_from(px, tri.ref_x);
             let i = row + (px as u32 - tile.x0) as usize;
             if n == LANES {
                 visit::<false, F>(tile, tri, (i, n, 0), (px, py), fx, fy, &mut group);
@@ -396,7 +407,7 @@ fn walk_narrow<F: FnMut(&Group)>(
     let (covers, rows) = narrow_rows(tri, (x0, y0, x1, y1));
     let covers = &covers[..rows];
     let lanes = (1u32 << n) - 1;
-    let fx = F32x8::from_fn(|k| (x0 + k as i32) as f32 + 0.5 - tri.ref_x);
+    let fx = centers_from(x0, tri.ref_x);
     for (py, &c) in (y0..=y1).zip(covers.iter()) {
         let cover = c as u32 & lanes;
         if cover == 0 {
@@ -904,7 +915,7 @@ fn tail_group(
     let (px, py) = (at.px, y0 + at.row as i32);
     let m = ((spans[at.row].1 - px + 1) as usize).min(LANES);
     let fy = py as f32 + 0.5 - tri.ref_y;
-    let fx = F32x8::from_fn(|k| (px + k as i32) as f32 + 0.5 - tri.ref_x);
+    let fx = centers_from(px, tri.ref_x);
     let i = ((py as u32 - tile.y0) * tile.width + (px as u32 - tile.x0)) as usize;
     ((i, m, (1 << m) - 1), (px, py), fx, fy)
 }
