@@ -219,6 +219,99 @@ pub fn load_pairs(data: &[[u8; 4]], idx: &mut [u32], (lo, hi): (&mut [u32], &mut
     }
 }
 
+/// `(t0[k], t1[k], t2[k], t3[k]) = data[idx[k]]`, each index first
+/// clamped to the last record (in place, as [`load_pairs`]). `data` must
+/// not be empty; `idx` and the four rows have the same length.
+#[inline(always)]
+pub fn load_quads(data: &[[u32; 4]], idx: &mut [u32], out: [&mut [u32]; 4]) {
+    assert!(!data.is_empty() && out.iter().all(|o| o.len() == idx.len()));
+    let last = (data.len() - 1).min(u32::MAX as usize) as u32;
+    for i in idx.iter_mut() {
+        *i = if *i < last { *i } else { last };
+    }
+    #[cfg(target_arch = "x86_64")]
+    if isa() == Isa::Avx2 {
+        // SAFETY: `isa()` is `Avx2` only where the CPU has AVX2; every
+        // index is at most `last` (clamped above), the rows as long as
+        // `idx` (asserted).
+        unsafe { load_quads_avx2(data, idx, out) };
+        return;
+    }
+    load_quads_rows(data, idx, out);
+}
+
+/// The loop of [`load_quads`] (its definition), on indices already
+/// clamped to `data`.
+#[inline(always)]
+fn load_quads_rows(data: &[[u32; 4]], idx: &[u32], [t0, t1, t2, t3]: [&mut [u32]; 4]) {
+    let rows = t0
+        .iter_mut()
+        .zip(t1.iter_mut())
+        .zip(t2.iter_mut())
+        .zip(t3.iter_mut());
+    for ((((a, b), c), d), &i) in rows.zip(idx.iter()) {
+        let q = data[(i as usize).min(data.len() - 1)];
+        (*a, *b, *c, *d) = (q[0], q[1], q[2], q[3]);
+    }
+}
+
+/// The AVX2 [`load_quads`]: eight records a step, two to a register,
+/// turned into the four rows by a 4×4 transpose in each half.
+///
+/// # Safety
+/// AVX2 must be available; every index below `data.len()`; the four rows
+/// as long as `idx`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+unsafe fn load_quads_avx2(data: &[[u32; 4]], idx: &[u32], out: [&mut [u32]; 4]) {
+    use std::arch::x86_64::*;
+    let n = idx.len();
+    let whole = n / 8 * 8;
+    let base = data.as_ptr() as *const __m128i;
+    let [t0, t1, t2, t3] = out;
+    // SAFETY: each record read is at an index below data.len(); the rows'
+    // stores are of [k..k + 8] with k + 8 <= whole <= n.
+    unsafe {
+        let mut k = 0;
+        while k < whole {
+            let i = idx.as_ptr().add(k);
+            // Records k + j and k + j + 4 in the halves of register j.
+            let mut r = [_mm256_setzero_si256(); 4];
+            for (j, r) in r.iter_mut().enumerate() {
+                let lo = _mm_loadu_si128(base.add(*i.add(j) as usize));
+                let hi = _mm_loadu_si128(base.add(*i.add(j + 4) as usize));
+                *r = _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(lo), hi);
+            }
+            // A 4×4 transpose of 32-bit values in each half.
+            let a = _mm256_unpacklo_epi32(r[0], r[1]);
+            let b = _mm256_unpackhi_epi32(r[0], r[1]);
+            let c = _mm256_unpacklo_epi32(r[2], r[3]);
+            let d = _mm256_unpackhi_epi32(r[2], r[3]);
+            let rows = [
+                _mm256_unpacklo_epi64(a, c),
+                _mm256_unpackhi_epi64(a, c),
+                _mm256_unpacklo_epi64(b, d),
+                _mm256_unpackhi_epi64(b, d),
+            ];
+            for (t, v) in [&mut *t0, &mut *t1, &mut *t2, &mut *t3]
+                .into_iter()
+                .zip(rows)
+            {
+                _mm256_storeu_si256(t.as_mut_ptr().add(k) as *mut __m256i, v);
+            }
+            k += 8;
+        }
+    }
+    let tail = [
+        &mut t0[whole..],
+        &mut t1[whole..],
+        &mut t2[whole..],
+        &mut t3[whole..],
+    ];
+    load_quads_rows(data, &idx[whole..], tail);
+}
+
 /// A triangle's rows for [`walk_spans`]: row `y0 + r` covers pixels
 /// `spans[r].0..=spans[r].1` (empty when the first is past the second);
 /// the tile's first pixel (`x0`, `ty0`) and width, which place a pixel in

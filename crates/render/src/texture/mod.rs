@@ -30,7 +30,7 @@ pub mod sample;
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use tiler_scene::{Image, Scene, TextureFilter, TextureSource};
+use tiler_scene::{Image, Scene, TextureFilter, TextureSource, TextureWrap};
 
 pub use program::TexDraw;
 
@@ -49,6 +49,34 @@ pub struct Level {
     /// ([`PAD_CLAMP`]) its first and last. A bilinear tap's two texels of
     /// a row are then always side by side: one 8-byte load.
     pub padded: [Vec<[u8; 4]>; 2],
+    /// A bilinear tap's four texels as one record, for each wrap mode as
+    /// [`Level::padded`]: record `r·(width + 1) + p` holds the texels at
+    /// columns p and p + 1 of the padded rows of row pair r ([`quad_rows`])
+    /// — the two pairs `padded` gives, read as one 16-byte load. Made by
+    /// [`Level::with_quads`] for the modes a scene samples bilinearly
+    /// (empty otherwise: the filters then read `padded`, with the same
+    /// results).
+    pub quads: [Vec<[u32; 4]>; 2],
+}
+
+/// The most records a level's [`Level::quads`] holds for one mode (4 MB):
+/// a bigger level reads [`Level::padded`].
+pub const QUAD_RECORDS: usize = 1 << 18;
+
+/// The most bytes of [`Level::quads`] a scene's textures hold in all,
+/// given out in the order of the scene's shapes (the rest read
+/// [`Level::padded`]: the same pictures, only slower).
+pub const QUAD_BUDGET: usize = 64 << 20;
+
+/// The padded rows (lower, upper) of a bilinear tap's row pair `r`
+/// (0 ≤ r ≤ height), under `GL_REPEAT` or `GL_CLAMP_TO_EDGE`: those
+/// `sample::Wrap::index_low` and `index_high` give for ⌊v⌋ = r − 1.
+pub fn quad_rows(r: u32, height: u32, repeat: bool) -> (u32, u32) {
+    if repeat {
+        ((r + height - 1) % height, r % height)
+    } else {
+        (r.saturating_sub(1), r.min(height - 1))
+    }
 }
 
 /// [`Level::padded`]'s rows for `GL_REPEAT` and `GL_CLAMP_TO_EDGE`.
@@ -78,7 +106,43 @@ impl Level {
             height,
             texels,
             padded,
+            quads: [Vec::new(), Vec::new()],
         }
+    }
+
+    /// The bytes [`Level::with_quads`] would give mode `mode`'s records
+    /// (0 for a level too big for them).
+    pub fn quad_bytes(&self) -> usize {
+        let records = (self.width as usize + 1) * (self.height as usize + 1);
+        match self.width == 0 || self.height == 0 || records > QUAD_RECORDS {
+            true => 0,
+            false => records * std::mem::size_of::<[u32; 4]>(),
+        }
+    }
+
+    /// Makes [`Level::quads`] for wrap mode `mode` ([`PAD_REPEAT`] or
+    /// [`PAD_CLAMP`]) from its padded rows, unless the level is too big
+    /// ([`Level::quad_bytes`] 0) or has them already.
+    pub fn with_quads(&mut self, mode: usize) {
+        if self.quad_bytes() == 0 || !self.quads[mode].is_empty() {
+            return;
+        }
+        let (w, height) = (self.width as usize, self.height);
+        let rows = &self.padded[mode];
+        let texel = |row: u32, col: usize| u32::from_le_bytes(rows[row as usize * (w + 2) + col]);
+        let mut out = Vec::with_capacity((w + 1) * (height as usize + 1));
+        for r in 0..=height {
+            let (lo, hi) = quad_rows(r, height, mode == PAD_REPEAT);
+            for p in 0..=w {
+                out.push([
+                    texel(lo, p),
+                    texel(lo, p + 1),
+                    texel(hi, p),
+                    texel(hi, p + 1),
+                ]);
+            }
+        }
+        self.quads[mode] = out;
     }
 
     /// The index of texel (i, j), 0 ≤ i < width, in [`Level::padded`]'s
@@ -138,11 +202,19 @@ enum Base<'a> {
 impl SceneTextures {
     /// Prepares every distinct picture of `scene` once.
     pub fn new(scene: &Scene) -> SceneTextures {
-        let mut wanted: HashMap<Key, (Base<'_>, bool)> = HashMap::new();
+        // Per picture: its base, whether it is mipmapped, the wrap modes
+        // it is sampled bilinearly under (bit `PAD_*`); and the pictures
+        // in the order the shapes first name them.
+        let mut wanted: HashMap<Key, (Base<'_>, bool, u8)> = HashMap::new();
+        let mut order: Vec<Key> = Vec::new();
         let mut shape_keys: Vec<[Option<Key>; 3]> = Vec::with_capacity(scene.shapes.len());
         for shape in &scene.shapes {
             let tx = &shape.texturing;
             let mip = tx.filter == TextureFilter::Mipmap;
+            let mode = match tx.wrap {
+                TextureWrap::Repeat => PAD_REPEAT,
+                TextureWrap::Clamp => PAD_CLAMP,
+            };
             let tex = tx.texture.as_ref().map(|src| match src {
                 TextureSource::Image(im) => (Key::Image(Arc::as_ptr(im) as usize), Base::Image(im)),
                 TextureSource::Procedural(k) => {
@@ -160,28 +232,51 @@ impl SceneTextures {
                 )
             });
             let mut ks: [Option<Key>; 3] = [None, None, None];
+            // Bump maps are sampled bilinearly whatever the filter.
+            let bilinear = |bump: bool| bump || tx.filter != TextureFilter::Nearest;
             for (slot, (item, m)) in [(tex, mip), (env, mip), (bump, false)]
                 .into_iter()
                 .enumerate()
             {
                 if let Some((key, base)) = item {
-                    let e = wanted.entry(key.clone()).or_insert((base, false));
+                    let e = wanted.entry(key.clone()).or_insert_with(|| {
+                        order.push(key.clone());
+                        (base, false, 0)
+                    });
                     e.1 |= m;
+                    if bilinear(slot == 2) {
+                        e.2 |= 1 << mode;
+                    }
                     ks[slot] = Some(key);
                 }
             }
             shape_keys.push(ks);
         }
         let mut built: HashMap<Key, Option<Arc<Texture>>> = HashMap::new();
-        for (key, (base, mip)) in wanted {
+        let mut budget = QUAD_BUDGET;
+        for key in order {
+            let Some((base, mip, modes)) = wanted.remove(&key) else {
+                continue;
+            };
             let level0 = match base {
                 Base::Image(im) => Level::from_image(im),
                 Base::Procedural(k) => Some(procedural::picture(k)),
             };
             let tex = level0.map(|l| {
-                Arc::new(Texture {
-                    levels: if mip { mipmap::build_chain(l) } else { vec![l] },
-                })
+                let mut levels = if mip { mipmap::build_chain(l) } else { vec![l] };
+                for mode in [PAD_REPEAT, PAD_CLAMP] {
+                    if modes & (1 << mode) == 0 {
+                        continue;
+                    }
+                    for level in &mut levels {
+                        let bytes = level.quad_bytes();
+                        if bytes > 0 && bytes <= budget {
+                            budget -= bytes;
+                            level.with_quads(mode);
+                        }
+                    }
+                }
+                Arc::new(Texture { levels })
             });
             built.insert(key, tex);
         }

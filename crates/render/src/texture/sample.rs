@@ -46,6 +46,9 @@ pub trait Wrap: Copy + Send + Sync + 'static {
     fn index_high(i: i32, n: i32) -> i32 {
         Self::index_near(i, n)
     }
+    /// The row pair ([`crate::texture::quad_rows`]) of a bilinear tap
+    /// whose lower row is ⌊v⌋ = i (for the i a prepared coordinate gives).
+    fn row_pair(i: i32, n: i32) -> i32;
     /// Which of [`Level::padded`]'s rows this mode reads.
     const PAD: usize;
     /// The column, in a row of [`Level::padded`], of the first of a
@@ -63,6 +66,11 @@ pub struct Clamp;
 
 impl Wrap for Repeat {
     const PAD: usize = PAD_REPEAT;
+    /// i in [−1, n − 1].
+    #[inline(always)]
+    fn row_pair(i: i32, _: i32) -> i32 {
+        i + 1
+    }
     /// i in [−1, n − 1]: column i + 1 holds texel i (column 0 the last
     /// texel), column i + 2 texel i + 1 (column n + 1 the first).
     #[inline(always)]
@@ -119,6 +127,10 @@ impl Wrap for Repeat {
 
 impl Wrap for Clamp {
     const PAD: usize = PAD_CLAMP;
+    #[inline(always)]
+    fn row_pair(i: i32, n: i32) -> i32 {
+        (i + 1).clamp(0, n)
+    }
     /// Left of the row both taps are texel 0 (columns 0 and 1), right of
     /// it both texel n − 1 (columns n and n + 1).
     #[inline(always)]
@@ -257,6 +269,22 @@ fn taps<W: Wrap>(n: usize, s: &Q, t: &Q, w: &[i32; QUEUE], h: &[i32; QUEUE], out
     }
 }
 
+/// [`taps`] on one level of `w` × `h` texels whose [`Level::quads`] it
+/// reads: `idx[0]` the record of each fragment's four texels.
+#[inline(always)]
+fn quad_taps<W: Wrap>(n: usize, s: &Q, t: &Q, (w, h): (i32, i32), out: &mut Taps) {
+    for k in 0..n {
+        let u = W::coord(s[k]) * w as f32 - 0.5;
+        let v = W::coord(t[k]) * h as f32 - 0.5;
+        let (fu, fv) = (u.floor(), v.floor());
+        out.a[k] = u - fu;
+        out.b[k] = v - fv;
+        let (i0, j0) = (to_index(fu), to_index(fv));
+        let (r, p) = (W::row_pair(j0, h) as u32, W::pair(i0, w) as u32);
+        out.idx[0][k] = r.wrapping_mul((w + 1) as u32).wrapping_add(p);
+    }
+}
+
 /// The packed texels at index `i` and `i + 1` of `rows` (always in range:
 /// the clamp only spares a bounds check).
 #[inline(always)]
@@ -310,9 +338,19 @@ fn bilinear_queue<'t, W: Wrap>(
     (tp, texels): (&mut Taps, &mut [[u32; QUEUE]; 4]),
     out: &mut [Q; 3],
 ) {
-    taps::<W>(n, s, t, dims.0, dims.1, tp);
     match level {
+        Levels::One(l) if !l.quads[W::PAD].is_empty() => {
+            quad_taps::<W>(n, s, t, (l.width as i32, l.height as i32), tp);
+            let [t0, t1, t2, t3] = texels;
+            let quads = &l.quads[W::PAD];
+            crate::simd::load_quads(
+                quads,
+                &mut tp.idx[0][..n],
+                [&mut t0[..n], &mut t1[..n], &mut t2[..n], &mut t3[..n]],
+            );
+        }
         Levels::One(l) => {
+            taps::<W>(n, s, t, dims.0, dims.1, tp);
             // One level: each row's pairs read by `load_pairs` (the same
             // clamp as `texel_pair`, vectorized, and no bounds check).
             let [t0, t1, t2, t3] = texels;
@@ -322,6 +360,7 @@ fn bilinear_queue<'t, W: Wrap>(
             crate::simd::load_pairs(rows, &mut i1[..n], (&mut t2[..n], &mut t3[..n]));
         }
         Levels::PerFrag(levels, lv) => {
+            taps::<W>(n, s, t, dims.0, dims.1, tp);
             for k in 0..n {
                 let rows = &levels[lv[k] as usize].padded[W::PAD];
                 (texels[0][k], texels[1][k]) = texel_pair(rows, tp.idx[0][k]);
@@ -784,6 +823,14 @@ mod tests {
         let tex = Texture {
             levels: build_chain(Level::new(w, h, texels)),
         };
+        // The same levels with their four-texel records (`Level::quads`),
+        // which the bilinear filters then read instead of the pairs.
+        let mut with_quads = tex.clone();
+        for level in &mut with_quads.levels {
+            level.with_quads(PAD_REPEAT);
+            level.with_quads(PAD_CLAMP);
+            assert!(level.quads.iter().all(|q| !q.is_empty()));
+        }
         fn check<S: Sampler>(tex: &Texture, s: &Q, t: &Q, l: &Q, n: usize) {
             let mut sc = SampleScratch::new();
             let mut out = [[0.0; QUEUE]; 3];
@@ -815,13 +862,15 @@ mod tests {
                 t[4] = f32::INFINITY;
                 l[5] = f32::NAN;
             }
-            let n = [QUEUE, 8, 1, 40][round % 4];
-            check::<Nearest<Repeat>>(&tex, &s, &t, &l, n);
-            check::<Nearest<Clamp>>(&tex, &s, &t, &l, n);
-            check::<Linear<Repeat>>(&tex, &s, &t, &l, n);
-            check::<Linear<Clamp>>(&tex, &s, &t, &l, n);
-            check::<Mipmap<Repeat>>(&tex, &s, &t, &l, n);
-            check::<Mipmap<Clamp>>(&tex, &s, &t, &l, n);
+            let n = [QUEUE, 8, 1, 40, 13][round % 5];
+            for tex in [&tex, &with_quads] {
+                check::<Nearest<Repeat>>(tex, &s, &t, &l, n);
+                check::<Nearest<Clamp>>(tex, &s, &t, &l, n);
+                check::<Linear<Repeat>>(tex, &s, &t, &l, n);
+                check::<Linear<Clamp>>(tex, &s, &t, &l, n);
+                check::<Mipmap<Repeat>>(tex, &s, &t, &l, n);
+                check::<Mipmap<Clamp>>(tex, &s, &t, &l, n);
+            }
         }
     }
 
