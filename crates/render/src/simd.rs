@@ -312,21 +312,27 @@ unsafe fn load_quads_avx2(data: &[[u32; 4]], idx: &[u32], out: [&mut [u32]; 4]) 
     load_quads_rows(data, &idx[whole..], tail);
 }
 
-/// A triangle's rows for [`walk_spans`]: row `y0 + r` covers pixels
-/// `spans[r].0..=spans[r].1` (empty when the first is past the second);
-/// the tile's first pixel (`x0`, `ty0`) and width, which place a pixel in
-/// the depth row; the triangle's reference point and depth plane (`za`
-/// + `zdx`·fx + `zdy`·fy, as `Plane::at_lanes`).
+/// A triangle in a tile as the fill kernels place and test it: the
+/// tile's first pixel (`x0`, `ty0`) and width, which place a pixel in the
+/// depth row; the triangle's reference point and depth plane (`za` +
+/// `zdx`·fx + `zdy`·fy, as `Plane::at_lanes`).
 #[derive(Clone, Copy, Debug)]
-pub struct Spans<'s> {
-    pub spans: &'s [(i32, i32)],
-    pub y0: i32,
+pub struct TileTri {
     pub tile: (u32, u32, u32),
     pub ref_x: f32,
     pub ref_y: f32,
     pub za: f32,
     pub zdx: f32,
     pub zdy: f32,
+}
+
+/// A triangle's rows for [`walk_spans`]: row `y0 + r` covers pixels
+/// `spans[r].0..=spans[r].1` (empty when the first is past the second).
+#[derive(Clone, Copy, Debug)]
+pub struct Spans<'s> {
+    pub spans: &'s [(i32, i32)],
+    pub y0: i32,
+    pub tri: TileTri,
 }
 
 /// Where [`walk_spans`] is: the row (index in `spans`) and pixel it goes
@@ -382,7 +388,7 @@ pub fn walk_spans(
         let len = rows.at.len();
         assert!(rows.pxy.len() == len && rows.fx.len() == len && rows.fy.len() == len);
         assert!(limit + 8 <= len && at.n <= len);
-        let (x0, ty0, width) = s.tile;
+        let (x0, ty0, width) = s.tri.tile;
         // Every span's pixels inside the tile's depth rows, every pixel
         // within 16 bits.
         assert!(s.y0 >= ty0 as i32 && (x0 + width) as usize <= 1 << 16);
@@ -437,15 +443,15 @@ struct DepthLanes {
 impl DepthLanes {
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn new(ref_x: f32, za: f32, zdx: f32) -> DepthLanes {
+    fn new(t: &TileTri) -> DepthLanes {
         use std::arch::x86_64::*;
         DepthLanes {
             // Exact (px + k + ½ < 2²³), so `(px as f32 + k + ½) − ref_x`
             // is `walk_groups`' `((px + k) as f32 + 0.5) − ref_x`.
             centers: _mm256_setr_ps(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5),
-            ref_x: _mm256_set1_ps(ref_x),
-            za: _mm256_set1_ps(za),
-            zdx: _mm256_set1_ps(zdx),
+            ref_x: _mm256_set1_ps(t.ref_x),
+            za: _mm256_set1_ps(t.za),
+            zdx: _mm256_set1_ps(t.zdx),
             inf: _mm256_set1_ps(f32::INFINITY),
             iota: _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
         }
@@ -505,8 +511,8 @@ unsafe fn walk_spans_avx2(
     limit: usize,
 ) -> SpanStop {
     use std::arch::x86_64::*;
-    let (x0, ty0, width) = s.tile;
-    let lanes = DepthLanes::new(s.ref_x, s.za, s.zdx);
+    let (x0, ty0, width) = s.tri.tile;
+    let lanes = DepthLanes::new(&s.tri);
     let iota = lanes.iota;
     let SpanAt {
         mut row,
@@ -528,8 +534,8 @@ unsafe fn walk_spans_avx2(
             let py = s.y0 + row as i32;
             px = px.max(sx0);
             // The row's terms, as `walk_groups` computes them.
-            let fy = py as f32 + 0.5 - s.ref_y;
-            let zdy_fy = _mm256_set1_ps(s.zdy * fy);
+            let fy = py as f32 + 0.5 - s.tri.ref_y;
+            let zdy_fy = _mm256_set1_ps(s.tri.zdy * fy);
             let fy = _mm256_set1_ps(fy);
             let row_y = (py as u32) << 16;
             let first = ((py as u32 - ty0) * width) as usize;
@@ -605,7 +611,7 @@ pub fn gouraud_spans(
 ) -> Option<SpanStop> {
     #[cfg(target_arch = "x86_64")]
     if isa() == Isa::Avx2 {
-        let (x0, ty0, width) = s.tile;
+        let (x0, ty0, width) = s.tri.tile;
         assert!(color.len() == depth.len() && (ids.is_empty() || ids.len() == depth.len()));
         assert!(s.y0 >= ty0 as i32 && (x0 + width) as usize <= 1 << 16);
         assert!(
@@ -641,8 +647,8 @@ unsafe fn gouraud_spans_avx2(
     at: &mut SpanAt,
 ) -> SpanStop {
     use std::arch::x86_64::*;
-    let (x0, ty0, width) = s.tile;
-    let depth_lanes = DepthLanes::new(s.ref_x, s.za, s.zdx);
+    let (x0, ty0, width) = s.tri.tile;
+    let depth_lanes = DepthLanes::new(&s.tri);
     let (wa, wdx) = (_mm256_set1_ps(inv_w.0), _mm256_set1_ps(inv_w.1));
     let ca = colors.map(|c| _mm256_set1_ps(c.0));
     let cdx = colors.map(|c| _mm256_set1_ps(c.1));
@@ -661,8 +667,8 @@ unsafe fn gouraud_spans_avx2(
             px = px.max(sx0);
             // The row's terms, as `walk_groups` and `Plane::at_lanes`
             // compute them.
-            let fy = py as f32 + 0.5 - s.ref_y;
-            let zdy_fy = _mm256_set1_ps(s.zdy * fy);
+            let fy = py as f32 + 0.5 - s.tri.ref_y;
+            let zdy_fy = _mm256_set1_ps(s.tri.zdy * fy);
             let wdy_fy = _mm256_set1_ps(inv_w.2 * fy);
             let cdy_fy = colors.map(|c| _mm256_set1_ps(c.2 * fy));
             let first = ((py as u32 - ty0) * width) as usize;
@@ -776,19 +782,13 @@ unsafe fn write_group(
 
 /// A narrow triangle's rows for [`gouraud_narrow`]: row `y0 + r` covers
 /// the lanes of `covers[r]` (bit k: pixel `x0 + k`, already masked to the
-/// tile); the tile's first pixel and width, the triangle's reference
-/// point and depth plane, as in [`Spans`].
+/// tile).
 #[derive(Clone, Copy, Debug)]
 pub struct NarrowRows<'c> {
     pub covers: &'c [u8],
     pub x0: i32,
     pub y0: i32,
-    pub tile: (u32, u32, u32),
-    pub ref_x: f32,
-    pub ref_y: f32,
-    pub za: f32,
-    pub zdx: f32,
-    pub zdy: f32,
+    pub tri: TileTri,
 }
 
 /// [`gouraud_spans`] for a narrow triangle (its pixels in the tile in one
@@ -808,7 +808,7 @@ pub fn gouraud_narrow(
 ) -> bool {
     #[cfg(target_arch = "x86_64")]
     if isa() == Isa::Avx2 {
-        let (x0, ty0, width) = r.tile;
+        let (x0, ty0, width) = r.tri.tile;
         assert!(color.len() == depth.len() && (ids.is_empty() || ids.len() == depth.len()));
         assert!(r.y0 >= ty0 as i32 && r.x0 >= x0 as i32);
         let last = (r.y0 as u32 - ty0 + r.covers.len() as u32).saturating_sub(1);
@@ -838,8 +838,8 @@ unsafe fn gouraud_narrow_avx2(
     (ids, id): (&mut [u32], u32),
 ) {
     use std::arch::x86_64::*;
-    let (tx0, ty0, width) = r.tile;
-    let lanes = DepthLanes::new(r.ref_x, r.za, r.zdx);
+    let (tx0, ty0, width) = r.tri.tile;
+    let lanes = DepthLanes::new(&r.tri);
     // The x terms, a + dx·fx, of every plane: the same in every row.
     let fx = _mm256_sub_ps(
         _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(r.x0)), lanes.centers),
@@ -857,8 +857,8 @@ unsafe fn gouraud_narrow_avx2(
             continue;
         }
         let py = r.y0 + row as i32;
-        let fy = py as f32 + 0.5 - r.ref_y;
-        let z = _mm256_add_ps(zx, _mm256_set1_ps(r.zdy * fy));
+        let fy = py as f32 + 0.5 - r.tri.ref_y;
+        let z = _mm256_add_ps(zx, _mm256_set1_ps(r.tri.zdy * fy));
         // Lanes not covered compare +∞ (`depth_test8`, masked).
         let cover = _mm256_and_si256(_mm256_set1_epi32(c as i32), bits);
         let cover = _mm256_cmpeq_epi32(cover, bits);

@@ -957,6 +957,14 @@ fn spans_of<'s>(
     crate::simd::Spans {
         spans,
         y0,
+        tri: tile_tri(tile, tri),
+    }
+}
+
+/// `tri` in `tile` as the fill kernels place and test it.
+#[inline(always)]
+fn tile_tri(tile: &TileBuffer, tri: &RasterTri) -> crate::simd::TileTri {
+    crate::simd::TileTri {
         tile: (tile.x0, tile.y0, tile.width),
         ref_x: tri.ref_x,
         ref_y: tri.ref_y,
@@ -1070,12 +1078,7 @@ fn fill_gouraud_narrow(
         covers: &covers[..rows],
         x0,
         y0,
-        tile: (tile.x0, tile.y0, tile.width),
-        ref_x: tri.ref_x,
-        ref_y: tri.ref_y,
-        za: tri.z.a,
-        zdx: tri.z.dx,
-        zdy: tri.z.dy,
+        tri: tile_tri(tile, tri),
     };
     let (depth, color, ids) = (&mut tile.depth, &mut tile.color, &mut tile.ids);
     crate::simd::gouraud_narrow(&narrow, planes, depth, color, (ids, tile.id))

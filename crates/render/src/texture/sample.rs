@@ -246,20 +246,26 @@ impl Default for SampleScratch {
     }
 }
 
+/// [`bilinear`]'s first tap ⌊u⌋, ⌊v⌋ at (s, t) on a level of `w` × `h`
+/// texels, and its weights u − ⌊u⌋, v − ⌊v⌋ (written to `a`, `b`).
+/// W::coord puts s and t in [0, 1] (repeat) or [−1, 2] (clamp): under
+/// repeat ⌊u⌋ is in [−1, w − 1], the taps' narrower ranges.
+#[inline(always)]
+fn tap_at<W: Wrap>(s: f32, t: f32, (w, h): (i32, i32), (a, b): (&mut f32, &mut f32)) -> (i32, i32) {
+    let u = W::coord(s) * w as f32 - 0.5;
+    let v = W::coord(t) * h as f32 - 0.5;
+    let (fu, fv) = (u.floor(), v.floor());
+    (*a, *b) = (u - fu, v - fv);
+    (to_index(fu), to_index(fv))
+}
+
 /// The taps of [`bilinear`] at `n` fragments, fragment k on a level of
 /// `w[k]` × `h[k]` texels: one loop of arithmetic only.
 #[inline(always)]
 fn taps<W: Wrap>(n: usize, s: &Q, t: &Q, w: &[i32; QUEUE], h: &[i32; QUEUE], out: &mut Taps) {
     for k in 0..n {
         let (w, h) = (w[k], h[k]);
-        let u = W::coord(s[k]) * w as f32 - 0.5;
-        let v = W::coord(t[k]) * h as f32 - 0.5;
-        let (fu, fv) = (u.floor(), v.floor());
-        out.a[k] = u - fu;
-        out.b[k] = v - fv;
-        // W::coord puts s and t in [0, 1] (repeat) or [−1, 2] (clamp):
-        // under repeat ⌊u⌋ is in [−1, w − 1], the taps' narrower ranges.
-        let (i0, j0) = (to_index(fu), to_index(fv));
+        let (i0, j0) = tap_at::<W>(s[k], t[k], (w, h), (&mut out.a[k], &mut out.b[k]));
         let j1 = W::index_high(j0 + 1, h);
         let j0 = W::index_low(j0, h);
         // Rows of w + 2 texels; the pair's first column.
@@ -274,12 +280,7 @@ fn taps<W: Wrap>(n: usize, s: &Q, t: &Q, w: &[i32; QUEUE], h: &[i32; QUEUE], out
 #[inline(always)]
 fn quad_taps<W: Wrap>(n: usize, s: &Q, t: &Q, (w, h): (i32, i32), out: &mut Taps) {
     for k in 0..n {
-        let u = W::coord(s[k]) * w as f32 - 0.5;
-        let v = W::coord(t[k]) * h as f32 - 0.5;
-        let (fu, fv) = (u.floor(), v.floor());
-        out.a[k] = u - fu;
-        out.b[k] = v - fv;
-        let (i0, j0) = (to_index(fu), to_index(fv));
+        let (i0, j0) = tap_at::<W>(s[k], t[k], (w, h), (&mut out.a[k], &mut out.b[k]));
         let (r, p) = (W::row_pair(j0, h) as u32, W::pair(i0, w) as u32);
         out.idx[0][k] = r.wrapping_mul((w + 1) as u32).wrapping_add(p);
     }
