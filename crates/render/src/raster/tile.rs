@@ -167,19 +167,33 @@ fn div_rem_euclid(k: i64, s: i64) -> (i64, i64) {
 /// centers the three edges cover: [`row_span`] without its divisions.
 #[inline]
 fn step_span(steps: &[EdgeStep; 3], x0: i32, x1: i32) -> Option<(i32, i32)> {
-    let (mut lo, mut hi) = (x0 as i64, x1 as i64);
-    for e in steps {
-        match e.side {
-            1 => lo = lo.max(-e.q),
-            -1 => hi = hi.min(e.q),
-            _ => {
-                if e.q < 0 {
-                    return None;
-                }
-            }
-        }
-    }
+    let (lo, hi) = step_bounds(steps, x0, x1);
     (lo <= hi).then_some((lo as i32, hi as i32))
+}
+
+/// The bounds of [`step_span`], `lo > hi` for an empty row, each edge's a
+/// select rather than a branch on its side (a triangle's three sides are
+/// a new pattern for the branch predictor at every triangle: photo_shapes
+/// −7 % time for +2.5 % instructions). Both within [x0 − 1, x1 + 1].
+#[inline(always)]
+fn step_bounds(steps: &[EdgeStep; 3], x0: i32, x1: i32) -> (i64, i64) {
+    let (x0, x1) = (x0 as i64, x1 as i64);
+    let (mut lo, mut hi) = (x0, x1);
+    for e in steps {
+        // A left bound raises lo, a right one lowers hi, a horizontal
+        // edge the centers are below empties the row.
+        let below = if e.q < 0 { i64::MAX } else { i64::MIN };
+        let l = match e.side {
+            1 => -e.q,
+            0 => below,
+            _ => i64::MIN,
+        };
+        let h = if e.side == -1 { e.q } else { i64::MAX };
+        lo = lo.max(l);
+        hi = hi.min(h);
+    }
+    // lo ≥ x0 and hi ≤ x1 already: clamped, an empty row stays empty.
+    (lo.min(x1 + 1), hi.max(x0 - 1))
 }
 
 /// Pixels of a row span handled together (the lanes of the raster core).
@@ -921,8 +935,8 @@ fn tail_group(
 }
 
 /// Every row's span of `tri` in the box `x0..=x1` × `y0..=y1` of a tile
-/// (at most [`TILE_SIZE`] rows), as [`walk_groups`] steps them (empty:
-/// `(1, 0)`), and the number of rows.
+/// (at most [`TILE_SIZE`] rows), as [`walk_groups`] steps them (an empty
+/// row's first past its last), and the number of rows.
 #[inline(always)]
 fn row_spans(
     tri: &RasterTri,
@@ -937,8 +951,10 @@ fn row_spans(
     ];
     let mut spans = [(1, 0); TILE_SIZE as usize];
     let rows = ((y1 - y0 + 1) as usize).min(spans.len());
+    // An empty row is any `lo > hi` (as the span kernels take it).
     for span in &mut spans[..rows] {
-        *span = step_span(&steps, x0, x1).unwrap_or((1, 0));
+        let (lo, hi) = step_bounds(&steps, x0, x1);
+        *span = (lo as i32, hi as i32);
         for s in &mut steps {
             s.next_row();
         }
