@@ -16,7 +16,9 @@
 //! the fill's span kernels, [`walk_spans`] (the queue's walk),
 //! [`gouraud_spans`] (the in-place Gouraud fill of wide triangles) and
 //! [`gouraud_narrow`] (of narrow ones, a group a row), which the compiled
-//! walk spilled its state around every group of.
+//! walk spilled its state around every group of, and the bilinear
+//! filters' [`load_quads`] (a 4×4 transpose of eight fragments' texel
+//! records).
 //!
 //! The variant is chosen once per process: AVX2 where the CPU has it (else
 //! the baseline), or the one `TILER_SIMD` names (`v2`, `avx2`, `avx512`;
@@ -335,6 +337,24 @@ pub struct Spans<'s> {
     pub tri: TileTri,
 }
 
+impl Spans<'_> {
+    /// Row `row`'s span clipped to the tile (as every span already is:
+    /// this keeps a kernel's loads in bounds whatever the spans), its
+    /// pixel row and its center's offset fy, as `walk_groups` computes it.
+    #[inline(always)]
+    fn row(&self, row: usize) -> ((i32, i32), i32, f32) {
+        let (x0, _, width) = self.tri.tile;
+        let (sx0, sx1) = self.spans[row];
+        let py = self.y0 + row as i32;
+        let fy = py as f32 + 0.5 - self.tri.ref_y;
+        (
+            (sx0.max(x0 as i32), sx1.min((x0 + width) as i32 - 1)),
+            py,
+            fy,
+        )
+    }
+}
+
 /// Where [`walk_spans`] is: the row (index in `spans`) and pixel it goes
 /// on from, and the queue's count.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -342,6 +362,16 @@ pub struct SpanAt {
     pub row: usize,
     pub px: i32,
     pub n: usize,
+}
+
+impl SpanAt {
+    /// A walk's start: the first row, from its first pixel, the queue
+    /// empty.
+    pub const START: SpanAt = SpanAt {
+        row: 0,
+        px: i32::MIN,
+        n: 0,
+    };
 }
 
 /// Why [`walk_spans`] stopped.
@@ -527,14 +557,8 @@ unsafe fn walk_spans_avx2(
     // n <= limit, limit + 8 <= len.
     unsafe {
         'rows: while row < s.spans.len() {
-            // Clipped to the tile (as every span already is: this keeps
-            // the loads in bounds whatever the spans).
-            let (sx0, sx1) = s.spans[row];
-            let (sx0, sx1) = (sx0.max(x0 as i32), sx1.min((x0 + width) as i32 - 1));
-            let py = s.y0 + row as i32;
+            let ((sx0, sx1), py, fy) = s.row(row);
             px = px.max(sx0);
-            // The row's terms, as `walk_groups` computes them.
-            let fy = py as f32 + 0.5 - s.tri.ref_y;
             let zdy_fy = _mm256_set1_ps(s.tri.zdy * fy);
             let fy = _mm256_set1_ps(fy);
             let row_y = (py as u32) << 16;
@@ -586,6 +610,10 @@ unsafe fn walk_spans_avx2(
 /// A plane's coefficients for the span kernels: `a + dx·fx + dy·fy`.
 pub type PlaneCoefs = (f32, f32, f32);
 
+/// The Gouraud kernels' planes: 1/w, the three colors, and which colors
+/// are screen-linear (not multiplied by w).
+pub type GouraudPlanes = (PlaneCoefs, [PlaneCoefs; 3], [bool; 3]);
+
 /// [`walk_spans`] for the interpolated vertex colors, written in place
 /// (no queue), in AVX2 intrinsics where AVX2 is the variant in use (else
 /// None): each group's depth tested and written as `depth_test8` does,
@@ -603,7 +631,7 @@ pub type PlaneCoefs = (f32, f32, f32);
 #[allow(clippy::too_many_arguments)]
 pub fn gouraud_spans(
     s: &Spans<'_>,
-    (inv_w, colors, linear): (PlaneCoefs, [PlaneCoefs; 3], [bool; 3]),
+    (inv_w, colors, linear): GouraudPlanes,
     depth: &mut [f32],
     color: &mut [u32],
     (ids, id): (&mut [u32], u32),
@@ -640,7 +668,7 @@ pub fn gouraud_spans(
 #[allow(clippy::too_many_arguments)]
 unsafe fn gouraud_spans_avx2(
     s: &Spans<'_>,
-    (inv_w, colors, linear): (PlaneCoefs, [PlaneCoefs; 3], [bool; 3]),
+    (inv_w, colors, linear): GouraudPlanes,
     depth: &mut [f32],
     color: &mut [u32],
     (ids, id): (&mut [u32], u32),
@@ -661,13 +689,9 @@ unsafe fn gouraud_spans_avx2(
     // where i + 8 <= depth.len(), which the others' lengths equal).
     unsafe {
         'rows: while row < s.spans.len() {
-            let (sx0, sx1) = s.spans[row];
-            let (sx0, sx1) = (sx0.max(x0 as i32), sx1.min((x0 + width) as i32 - 1));
-            let py = s.y0 + row as i32;
+            let ((sx0, sx1), py, fy) = s.row(row);
             px = px.max(sx0);
-            // The row's terms, as `walk_groups` and `Plane::at_lanes`
-            // compute them.
-            let fy = py as f32 + 0.5 - s.tri.ref_y;
+            // The row's terms, as `Plane::at_lanes` computes them.
             let zdy_fy = _mm256_set1_ps(s.tri.zdy * fy);
             let wdy_fy = _mm256_set1_ps(inv_w.2 * fy);
             let cdy_fy = colors.map(|c| _mm256_set1_ps(c.2 * fy));
@@ -801,7 +825,7 @@ pub struct NarrowRows<'c> {
 #[inline(always)]
 pub fn gouraud_narrow(
     r: &NarrowRows<'_>,
-    planes: (PlaneCoefs, [PlaneCoefs; 3], [bool; 3]),
+    planes: GouraudPlanes,
     depth: &mut [f32],
     color: &mut [u32],
     (ids, id): (&mut [u32], u32),
@@ -832,7 +856,7 @@ pub fn gouraud_narrow(
 #[inline(never)]
 unsafe fn gouraud_narrow_avx2(
     r: &NarrowRows<'_>,
-    (inv_w, colors, linear): (PlaneCoefs, [PlaneCoefs; 3], [bool; 3]),
+    (inv_w, colors, linear): GouraudPlanes,
     depth: &mut [f32],
     color: &mut [u32],
     (ids, id): (&mut [u32], u32),

@@ -350,8 +350,8 @@ where
 /// The covers of a narrow triangle's rows in the box `x0..=x1` ×
 /// `y0..=y1` of a tile (x1 − x0 < [`LANES`], at most [`TILE_SIZE`] rows):
 /// bit k of row r set where pixel (x0 + k, y0 + r)'s center is inside the
-/// three edges (lanes past x1 are to be masked off), and the number of
-/// rows.
+/// three edges (lanes past x1 are to be masked off: the callers do it
+/// where it costs nothing), and the number of rows.
 #[inline(always)]
 fn narrow_rows(
     tri: &RasterTri,
@@ -1033,11 +1033,7 @@ pub fn fill_gouraud_spans(
     }
     let (spans, rows) = row_spans(tri, (x0, y0, x1, y1));
     let walk = spans_of(tile, tri, y0, &spans[..rows]);
-    let mut at = crate::simd::SpanAt {
-        row: 0,
-        px: i32::MIN,
-        n: 0,
-    };
+    let mut at = crate::simd::SpanAt::START;
     loop {
         let (depth, color, ids) = (&mut tile.depth, &mut tile.color, &mut tile.ids);
         let stop = crate::simd::gouraud_spans(&walk, planes, depth, color, (ids, tile.id), &mut at);
@@ -1075,11 +1071,7 @@ fn fill_gouraud_narrow(
     tile: &mut TileBuffer,
     tri: &RasterTri,
     (x0, y0, x1, y1): (i32, i32, i32, i32),
-    planes: (
-        crate::simd::PlaneCoefs,
-        [crate::simd::PlaneCoefs; 3],
-        [bool; 3],
-    ),
+    planes: crate::simd::GouraudPlanes,
 ) -> bool {
     let last = ((y1 as u32 - tile.y0) * tile.width + (x0 as u32 - tile.x0)) as usize;
     if last + LANES > tile.depth.len() {
@@ -1132,11 +1124,7 @@ where
     }
     let (spans, rows) = row_spans(tri, (x0, y0, x1, y1));
     let walk = spans_of(tile, tri, y0, &spans[..rows]);
-    let mut at = crate::simd::SpanAt {
-        row: 0,
-        px: i32::MIN,
-        n: 0,
-    };
+    let mut at = crate::simd::SpanAt::START;
     loop {
         let mut queue = crate::simd::QueueRows {
             at: &mut frags.at,
