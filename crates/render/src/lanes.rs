@@ -436,11 +436,12 @@ mod tests {
             (seed >> 8) as f32 / (1u32 << 24) as f32 * 2.0 - 1.0
         };
         // Every variant of `simd` this CPU has (the kernel is dispatched).
+        let variants = crate::simd::Variants::hold();
         for (isa, local_viewer) in crate::simd::available()
             .into_iter()
             .flat_map(|i| [(i, false), (i, true)])
         {
-            assert!(crate::simd::force(isa));
+            assert!(variants.force(isa));
             for specular_model in [SpecularModel::Blinn, SpecularModel::Mirror] {
                 let state = LightingState {
                     lights: lights(),

@@ -149,6 +149,42 @@ pub fn force(isa: Isa) -> bool {
     true
 }
 
+/// A test's hold on the process's variant: while it lives no other test
+/// that holds one runs, so the variants it forces stay forced (the tests
+/// of one binary run in parallel and [`force`] is process-wide); dropped,
+/// it puts back the variant in use before it.
+#[cfg(test)]
+pub(crate) struct Variants {
+    _lock: std::sync::MutexGuard<'static, ()>,
+    before: Isa,
+}
+
+#[cfg(test)]
+impl Variants {
+    /// Waits for the other tests' holds to end (a panicked test's too).
+    pub(crate) fn hold() -> Self {
+        static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+        let lock = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+        Self {
+            _lock: lock,
+            before: isa(),
+        }
+    }
+
+    /// Uses `isa` until the next `force` or the drop (whether the CPU has
+    /// it, as [`force`]).
+    pub(crate) fn force(&self, isa: Isa) -> bool {
+        force(isa)
+    }
+}
+
+#[cfg(test)]
+impl Drop for Variants {
+    fn drop(&mut self) {
+        force(self.before);
+    }
+}
+
 /// Set: the fragment programs shade pixel by pixel, never a queue or a
 /// group of lanes at a time (`per_pixel_only`).
 static PER_PIXEL: AtomicBool = AtomicBool::new(false);
@@ -1555,9 +1591,9 @@ mod tests {
             x ^= x << 17;
             x
         };
-        let before = isa();
+        let variants = Variants::hold();
         for variant in available() {
-            assert!(force(variant));
+            assert!(variants.force(variant));
             for n in 0..=130usize {
                 for offset in [0usize, 1, 3, 5] {
                     let src: Vec<u32> = (0..n + offset).map(|_| next() as u32).collect();
@@ -1573,6 +1609,5 @@ mod tests {
                 }
             }
         }
-        force(before);
     }
 }

@@ -1325,8 +1325,9 @@ mod tests {
         let mut layout = Layout::default();
         layout.reserve(5, false);
         layout.reserve(3, true);
+        let variants = crate::simd::Variants::hold();
         for isa in crate::simd::available() {
-            assert!(crate::simd::force(isa));
+            assert!(variants.force(isa));
             for _ in 0..300 {
                 let v: [WinVertex; 3] = std::array::from_fn(|_| WinVertex {
                     x: rnd() * 60.0,
@@ -1630,7 +1631,8 @@ mod tests {
     /// group past the depth row), depths with ties, ±∞ and NaN.
     #[test]
     fn span_walk_is_the_walk() {
-        if crate::simd::isa() != crate::simd::Isa::Avx2 {
+        let variants = crate::simd::Variants::hold();
+        if !variants.force(crate::simd::Isa::Avx2) {
             return;
         }
         let mut seed = 17u64;
@@ -1661,7 +1663,8 @@ mod tests {
     /// and out of [0, 1], depths with ties, ±∞ and NaN.
     #[test]
     fn gouraud_span_fill_is_the_in_place_fill() {
-        if crate::simd::isa() != crate::simd::Isa::Avx2 {
+        let variants = crate::simd::Variants::hold();
+        if !variants.force(crate::simd::Isa::Avx2) {
             return;
         }
         let mut seed = 23u64;
