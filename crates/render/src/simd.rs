@@ -28,8 +28,11 @@
 //! kernels (512-bit registers, LLVM's gathers) was slower than AVX2's on
 //! every scene tried (interleaved, 1 thread, fastest frames: small 5.3 vs
 //! 6.8 ms, photo_shapes 9.1 vs 10.3, bump_env 12.6 vs 15.0, phong_8lights
-//! 153 vs 202). [`force`] changes it inside a process (for tests that
-//! compare the variants).
+//! 153 vs 202); on the AMD EPYC of session 16 the two were within ±3 %
+//! of each other on every scene tried, so AVX2 stays the default.
+//! [`force`] changes it inside a process (for tests that compare the
+//! variants; a library test does it through `Variants`, which keeps the
+//! others that force one from running beside it).
 
 #![allow(unsafe_code)]
 
@@ -152,7 +155,8 @@ pub fn force(isa: Isa) -> bool {
 /// A test's hold on the process's variant: while it lives no other test
 /// that holds one runs, so the variants it forces stay forced (the tests
 /// of one binary run in parallel and [`force`] is process-wide); dropped,
-/// it puts back the variant in use before it.
+/// it puts back the variant in use before it. Tests that only compare
+/// results need none: every variant gives the same bits, whichever runs.
 #[cfg(test)]
 pub(crate) struct Variants {
     _lock: std::sync::MutexGuard<'static, ()>,
