@@ -512,13 +512,16 @@ pub fn trilinear_queue<W: Wrap>(
     let hi = &*hi;
     let of = dims_of(levels, (hi, n), (&lw, &lh), (w, h));
     bilinear_queue::<W>(n, s, t, (w, h), of, (taps, texels), next);
+    // Every lane mixed, without a condition (a conditional store compiled
+    // to masked moves, microcoded on AMD cores): an unmixed lane has
+    // frac 0 and hi = lo, so next = out, and out·1 + out·0 = out + 0 is
+    // out — out is never −0 (a sum of products of channels and weights
+    // in [0, 1]), and a NaN stays a NaN.
     for k in 0..n {
-        if mix[k] {
-            let f = frac[k];
-            for c in 0..3 {
-                // Vec3::lerp: a·(1 − f) + b·f.
-                out[c][k] = out[c][k] * (1.0 - f) + next[c][k] * f;
-            }
+        let f = frac[k];
+        for c in 0..3 {
+            // Vec3::lerp: a·(1 − f) + b·f.
+            out[c][k] = out[c][k] * (1.0 - f) + next[c][k] * f;
         }
     }
 }
