@@ -831,8 +831,11 @@ unsafe fn write_group(
     let lanes = _mm256_castps_si256(lt);
     // SAFETY: the caller's 8 values at `cp` and at the ids' pointer.
     unsafe {
+        // Loaded, blended and stored (a masked store is microcoded on AMD
+        // cores; nothing else writes these values meanwhile).
         if let Some((ip, id)) = ids {
-            _mm256_maskstore_epi32(ip as *mut i32, lanes, id);
+            let ip = ip as *mut __m256i;
+            _mm256_storeu_si256(ip, _mm256_blendv_epi8(_mm256_loadu_si256(ip), id, lanes));
         }
         let cp = cp as *mut __m256i;
         let out = if pass == 0xff {
@@ -1263,11 +1266,10 @@ unsafe fn unpack_rgb_avx2(out: &mut [u8], src: &[u32]) {
     let n = src.len();
     debug_assert_eq!(out.len(), 3 * n);
     let mut i = 0;
-    // Six of the eight 4-byte words: the 24 color bytes of eight pixels.
-    let six = _mm256_setr_epi32(-1, -1, -1, -1, -1, -1, 0, 0);
     // SAFETY: each load reads src[i..i + 8] (i + 8 <= n); a full store
     // writes out[3i..3i + 32], in bounds while 3i + 32 <= 3n, i.e.
-    // i + 11 <= n; the masked store writes only out[3i..3i + 24]. AVX2 is
+    // i + 11 <= n; the last group's two stores write only out[3i..3i + 24]
+    // (the color bytes of eight pixels: the register's first 24). AVX2 is
     // enabled by this function's caller's check.
     unsafe {
         while i + 11 <= n {
@@ -1276,8 +1278,12 @@ unsafe fn unpack_rgb_avx2(out: &mut [u8], src: &[u32]) {
             i += 8;
         }
         if i + 8 <= n {
-            let v = _mm256_loadu_si256(src.as_ptr().add(i) as *const __m256i);
-            _mm256_maskstore_epi32(out.as_mut_ptr().add(3 * i) as *mut i32, six, rgb_of_8(v));
+            // The 24 bytes as a 16-byte and an 8-byte store (not a masked
+            // store: microcoded on AMD cores).
+            let v = rgb_of_8(_mm256_loadu_si256(src.as_ptr().add(i) as *const __m256i));
+            let p = out.as_mut_ptr().add(3 * i);
+            _mm_storeu_si128(p as *mut __m128i, _mm256_castsi256_si128(v));
+            _mm_storel_epi64(p.add(16) as *mut __m128i, _mm256_extracti128_si256::<1>(v));
             i += 8;
         }
     }
