@@ -104,6 +104,51 @@ fn shade_lanes_body(
     )
 }
 
+/// Points per batch of the vertex stage's lighting ([`shade_batch_parts`]):
+/// a multiple of [`LANES`] known to the compiler, so its loops are whole
+/// vector steps. (The eight-point batch's loops run over an opaque n ≤ 8,
+/// lest a loop of a known eight iterations be unrolled; the compiler folds
+/// their tail into AVX2 masked loads and stores, microcoded on AMD cores.)
+pub const BATCH: usize = 8 * LANES;
+
+crate::simd::dispatch! {
+    /// The equation at [`BATCH`] finite eye-space points `pos` with unit
+    /// normals `m`, into `out`: with `separate`, primary and secondary;
+    /// without, the whole sum in `out.primary` — lane by lane the bits of
+    /// [`shade_lanes_parts`] (and of the scalar equation).
+    pub fn shade_batch_parts(
+        state: &LightingState,
+        material: &Material,
+        points: (&[Vec4; BATCH], &[Vec3; BATCH]),
+        separate: bool,
+        out: &mut SoaLight<BATCH>,
+    ) -> () = shade_batch_body;
+}
+
+#[inline(always)]
+fn shade_batch_body(
+    state: &LightingState,
+    material: &Material,
+    (pos, m): (&[Vec4; BATCH], &[Vec3; BATCH]),
+    separate: bool,
+    out: &mut SoaLight<BATCH>,
+) {
+    let mut pts = SoaPoints {
+        n: BATCH,
+        p: [[0.0; BATCH]; 3],
+        m: [[0.0; BATCH]; 3],
+    };
+    for k in 0..BATCH {
+        pts.p[0][k] = pos[k].x / pos[k].w;
+        pts.p[1][k] = pos[k].y / pos[k].w;
+        pts.p[2][k] = pos[k].z / pos[k].w;
+        pts.m[0][k] = m[k].x;
+        pts.m[1][k] = m[k].y;
+        pts.m[2][k] = m[k].z;
+    }
+    shade_soa_body(state, material, &pts, out, (None, separate));
+}
+
 /// `n` points of the equation in structure-of-arrays form: eye-space
 /// positions (divided by w) and unit normals (the side lit).
 pub struct SoaPoints<const N: usize> {
@@ -137,6 +182,22 @@ impl<const N: usize> SoaLight<N> {
             sp: [[0.0; N]; 3],
             gate: [0.0; N],
         }
+    }
+}
+
+impl<const N: usize> SoaLight<N> {
+    /// Point k's primary color.
+    #[inline(always)]
+    pub fn primary_at(&self, k: usize) -> Vec3 {
+        let [r, g, b] = &self.primary;
+        Vec3::new(r[k], g[k], b[k])
+    }
+
+    /// Point k's secondary color.
+    #[inline(always)]
+    pub fn secondary_at(&self, k: usize) -> Vec3 {
+        let [r, g, b] = &self.secondary;
+        Vec3::new(r[k], g[k], b[k])
     }
 }
 
@@ -462,6 +523,27 @@ mod tests {
                         assert_eq!(got[k], want, "lane {k}: {:?} {:?}", pos[k], m[k]);
                         let (wp, ws) = shade_separate(&state, &material, pos[k], m[k]);
                         assert_eq!((p[k], s[k]), (wp, ws), "separate, lane {k}");
+                    }
+                }
+                // The vertex stage's batches: the scalar equation's bits.
+                let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+                let mut out = SoaLight::<BATCH>::new();
+                for _ in 0..20 {
+                    let pos: [Vec4; BATCH] = std::array::from_fn(|_| {
+                        Vec4::new(rnd(), rnd(), rnd() - 3.0, 1.0 + 0.5 * rnd().abs())
+                    });
+                    let m: [Vec3; BATCH] =
+                        std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd()).normalize_or_zero());
+                    shade_batch_parts(&state, &material, (&pos, &m), false, &mut out);
+                    for k in 0..BATCH {
+                        let want = shade(&state, &material, pos[k], m[k]);
+                        assert_eq!(bits(out.primary_at(k)), bits(want), "batch, point {k}");
+                    }
+                    shade_batch_parts(&state, &material, (&pos, &m), true, &mut out);
+                    for k in 0..BATCH {
+                        let (wp, ws) = shade_separate(&state, &material, pos[k], m[k]);
+                        assert_eq!(bits(out.primary_at(k)), bits(wp), "batch, primary {k}");
+                        assert_eq!(bits(out.secondary_at(k)), bits(ws), "batch, secondary {k}");
                     }
                 }
             }

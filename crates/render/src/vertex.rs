@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use tiler_scene::{MaterialPair, Mesh};
 
 use crate::assembly::{screen_vertex, ScreenVertex};
-use crate::lanes::{shade_lanes, shade_separate_lanes, LANES};
+use crate::lanes::{shade_batch_parts, shade_lanes, shade_separate_lanes, SoaLight, BATCH, LANES};
 use crate::lighting::{clamp_color, shade, shade_separate};
 use crate::state::LightingState;
 
@@ -149,11 +149,9 @@ pub fn transform_vertices_into(
             }
         }
     };
-    // A run of vertices from `start`: transformed, then lit eight at a time
-    // (`lanes`, the same bits as the scalar equation) where it can be.
-    let run = |start: usize, out: &mut [EyeVertex]| {
-        unlit_run(mesh, &matrices, start, out);
-        let Some(l) = lighting else { return };
+    // Vertices lit eight at a time (`lanes`, the same bits as the scalar
+    // equation) where they can be, the rest one by one.
+    let light_eights = |l: &VertexLighting, out: &mut [EyeVertex]| {
         let mut batches = out.chunks_exact_mut(LANES);
         for batch in &mut batches {
             let finite = batch.iter().all(|v| v.pos_eye.w != 0.0);
@@ -191,6 +189,43 @@ pub fn transform_vertices_into(
             }
         }
         batches.into_remainder().iter_mut().for_each(light_one);
+    };
+    // A run of vertices from `start`: transformed, then lit a `BATCH` at a
+    // time (the same bits as eight at a time), the rest by `light_eights`.
+    let run = |start: usize, out: &mut [EyeVertex]| {
+        unlit_run(mesh, &matrices, start, out);
+        let Some(l) = lighting else { return };
+        let mut light = SoaLight::<BATCH>::new();
+        let mut batches = out.chunks_exact_mut(BATCH);
+        for batch in &mut batches {
+            if batch.iter().any(|v| v.pos_eye.w == 0.0) {
+                light_eights(l, batch);
+                continue;
+            }
+            let pos: [Vec4; BATCH] = std::array::from_fn(|k| batch[k].pos_eye);
+            let m: [Vec3; BATCH] = std::array::from_fn(|k| batch[k].normal_eye);
+            let sep = l.separate_specular;
+            shade_batch_parts(l.state, &l.material.front, (&pos, &m), sep, &mut light);
+            for (k, v) in batch.iter_mut().enumerate() {
+                let (p, s) = (light.primary_at(k), light.secondary_at(k));
+                v.front = clamp_color(p);
+                if sep {
+                    v.front_specular = clamp_color(s);
+                }
+            }
+            if l.two_sided {
+                let back_m = m.map(|n| -n);
+                shade_batch_parts(l.state, &l.material.back, (&pos, &back_m), sep, &mut light);
+                for (k, v) in batch.iter_mut().enumerate() {
+                    let (p, s) = (light.primary_at(k), light.secondary_at(k));
+                    v.back = clamp_color(p);
+                    if sep {
+                        v.back_specular = clamp_color(s);
+                    }
+                }
+            }
+        }
+        light_eights(l, batches.into_remainder());
     };
     let n = mesh.positions.len();
     // Every vertex is written whole below: last frame's values are not
