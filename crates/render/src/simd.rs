@@ -261,6 +261,48 @@ pub fn load_pairs(data: &[[u8; 4]], idx: &mut [u32], (lo, hi): (&mut [u32], &mut
     }
 }
 
+/// `out[k] = c[k]` for each lane k of `pass` (bit k), the others left as
+/// they were: under AVX2 a load, a blend and a store. (Written as a select
+/// in plain code, the compiler made it an AVX2 masked store, microcoded on
+/// AMD cores.)
+#[inline(always)]
+pub fn select_lanes(out: &mut [u32; 8], c: &[u32; 8], pass: u32) {
+    #[cfg(target_arch = "x86_64")]
+    if isa() == Isa::Avx2 {
+        // SAFETY: `isa()` is `Avx2` only where the CPU has AVX2.
+        unsafe { select_lanes_avx2(out, c, pass) };
+        return;
+    }
+    for (k, (o, &c)) in out.iter_mut().zip(c).enumerate() {
+        if pass & (1 << k) != 0 {
+            *o = c;
+        }
+    }
+}
+
+/// The AVX2 [`select_lanes`].
+///
+/// # Safety
+/// AVX2 must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn select_lanes_avx2(out: &mut [u32; 8], c: &[u32; 8], pass: u32) {
+    use std::arch::x86_64::*;
+    let bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    let lanes = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(pass as i32), bits), bits);
+    let (op, cp) = (
+        out.as_mut_ptr() as *mut __m256i,
+        c.as_ptr() as *const __m256i,
+    );
+    // SAFETY: both arrays hold eight u32s (32 bytes); unaligned loads and
+    // stores.
+    unsafe {
+        let v = _mm256_blendv_epi8(_mm256_loadu_si256(op), _mm256_loadu_si256(cp), lanes);
+        _mm256_storeu_si256(op, v);
+    }
+}
+
 /// `(t0[k], t1[k], t2[k], t3[k]) = data[idx[k]]`, each index first
 /// clamped to the last record (in place, as [`load_pairs`]). `data` must
 /// not be empty; `idx` and the four rows have the same length.

@@ -351,12 +351,15 @@ where
 /// `y0..=y1` of a tile (x1 − x0 < [`LANES`], at most [`TILE_SIZE`] rows):
 /// bit k of row r set where pixel (x0 + k, y0 + r)'s center is inside the
 /// three edges (lanes past x1 are to be masked off: the callers do it
-/// where it costs nothing), and the number of rows.
+/// where it costs nothing), into `all` (zeros, the caller's: returned, the
+/// array was copied by wide loads right after the rows' byte stores, which
+/// stalled store forwarding); the number of rows.
 #[inline(always)]
 fn narrow_rows(
     tri: &RasterTri,
     (x0, y0, _, y1): (i32, i32, i32, i32),
-) -> ([u8; crate::simd::TILE_ROWS], usize) {
+    all: &mut [u8; crate::simd::TILE_ROWS],
+) -> usize {
     let e = edges(&tri.x, &tri.y);
     let half = SUBPIXEL_ONE / 2;
     let (cx0, cy0) = (
@@ -372,7 +375,6 @@ fn narrow_rows(
     let first = e.map(|g| g.at(cx0, cy0));
     let step = e.map(|g| g.a * SUBPIXEL_ONE);
     let down = e.map(|g| g.b * SUBPIXEL_ONE);
-    let mut all = [0u8; crate::simd::TILE_ROWS];
     let covers = &mut all[..rows];
     let extent = |v: &[i64; 3]| v[0].max(v[1]).max(v[2]) - v[0].min(v[1]).min(v[2]);
     let narrow = extent(&tri.x)
@@ -401,7 +403,7 @@ fn narrow_rows(
             }
         }
     }
-    (all, rows)
+    rows
 }
 
 /// [`walk_groups`] for a triangle whose pixels in the tile, columns
@@ -418,7 +420,8 @@ fn walk_narrow<F: FnMut(&Group)>(
     group: &mut F,
 ) {
     let n = (x1 - x0 + 1) as usize;
-    let (covers, rows) = narrow_rows(tri, (x0, y0, x1, y1));
+    let mut covers = [0u8; crate::simd::TILE_ROWS];
+    let rows = narrow_rows(tri, (x0, y0, x1, y1), &mut covers);
     let covers = &covers[..rows];
     let lanes = (1u32 << n) - 1;
     let fx = centers_from(x0, tri.ref_x);
@@ -847,13 +850,7 @@ fn write_passing(out: &mut [Rgbx; LANES], c: &[Rgbx; LANES], pass: u32) {
         *out = *c;
         return;
     }
-    // A lane mask (all ones where lane k passed) and a bitwise select, in
-    // integers: one vector blend (a select on `bool`s is compiled lane by
-    // lane).
-    for (k, (o, &c)) in out.iter_mut().zip(c).enumerate() {
-        let take = 0u32.wrapping_sub((pass >> k) & 1);
-        *o = (c & take) | (*o & !take);
-    }
+    crate::simd::select_lanes(out, c, pass);
 }
 
 /// The walk and the queue of [`fill_triangle_queued`].
@@ -1077,7 +1074,8 @@ fn fill_gouraud_narrow(
     if last + LANES > tile.depth.len() {
         return false;
     }
-    let (mut covers, rows) = narrow_rows(tri, (x0, y0, x1, y1));
+    let mut covers = [0u8; crate::simd::TILE_ROWS];
+    let rows = narrow_rows(tri, (x0, y0, x1, y1), &mut covers);
     let lanes = ((1u32 << (x1 - x0 + 1)) - 1) as u8;
     for c in &mut covers[..rows] {
         *c &= lanes;
@@ -1413,18 +1411,23 @@ mod tests {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
             (seed >> 33) % m
         };
-        for case in 0..3000 {
-            let pass = match case % 3 {
-                0 => 0xff,
-                _ => rnd(256) as u32,
-            };
-            let old: [Rgbx; LANES] = std::array::from_fn(|_| rnd(1 << 24) as u32);
-            let c: [Rgbx; LANES] = std::array::from_fn(|_| rnd(1 << 24) as u32);
-            let mut got = old;
-            write_passing(&mut got, &c, pass);
-            for k in 0..LANES {
-                let want = if pass & (1 << k) != 0 { c[k] } else { old[k] };
-                assert_eq!(got[k], want, "pass {pass:#x}, lane {k}");
+        // Under every variant this CPU has (`simd::select_lanes`).
+        let variants = crate::simd::Variants::hold();
+        for isa in crate::simd::available() {
+            assert!(variants.force(isa));
+            for case in 0..3000 {
+                let pass = match case % 3 {
+                    0 => 0xff,
+                    _ => rnd(256) as u32,
+                };
+                let old: [Rgbx; LANES] = std::array::from_fn(|_| rnd(1 << 24) as u32);
+                let c: [Rgbx; LANES] = std::array::from_fn(|_| rnd(1 << 24) as u32);
+                let mut got = old;
+                write_passing(&mut got, &c, pass);
+                for k in 0..LANES {
+                    let want = if pass & (1 << k) != 0 { c[k] } else { old[k] };
+                    assert_eq!(got[k], want, "{isa:?}: pass {pass:#x}, lane {k}");
+                }
             }
         }
     }
