@@ -30,6 +30,11 @@
 //! 6.8 ms, photo_shapes 9.1 vs 10.3, bump_env 12.6 vs 15.0, phong_8lights
 //! 153 vs 202); on the AMD EPYC of session 16 the two were within ±3 %
 //! of each other on every scene tried, so AVX2 stays the default.
+//! AVX2 masked loads and stores are microcoded on AMD cores (session 17:
+//! trilinear's conditional mix and the vertex stage's eight-point batches
+//! were compiled to them, −7 % and up to −20 % once gone), so a kernel
+//! blends instead ([`select_lanes`]) and no loop gives the compiler cause
+//! to make them (ARCHITECTURE.md, "Rules for a kernel").
 //! [`force`] changes it inside a process (for tests that compare the
 //! variants; a library test does it through `Variants`, which keeps the
 //! others that force one from running beside it).
