@@ -115,7 +115,7 @@ crate::simd::dispatch! {
     /// The equation at [`BATCH`] finite eye-space points `pos` with unit
     /// normals `m`, into `out`: with `separate`, primary and secondary;
     /// without, the whole sum in `out.primary` — lane by lane the bits of
-    /// [`shade_lanes_parts`] (and of the scalar equation).
+    /// `shade_lanes_parts` (and of the scalar equation).
     pub fn shade_batch_parts(
         state: &LightingState,
         material: &Material,
