@@ -20,12 +20,8 @@ use crate::state::{EyeLight, LightingState};
 /// Points per batch: the width of the lane type.
 pub const LANES: usize = crate::wide::WIDTH;
 
+#[cfg(test)]
 type L = [f32; LANES];
-
-#[inline(always)]
-fn splat(v: f32) -> L {
-    [v; LANES]
-}
 
 /// The lanes' `pow01` (`lighting::Lanes`) on eight lanes, for the test
 /// against the scalar `lighting::pow01`.
@@ -79,22 +75,10 @@ fn shade_lanes_body(
     m: &[Vec3; LANES],
     separate: bool,
 ) -> ([Vec3; LANES], [Vec3; LANES]) {
-    let mut pts = SoaPoints {
-        // Opaque to the optimizer: a loop of a known eight iterations is
-        // unrolled before the vectorizer sees it, and then only partly
-        // vectorized; a loop of n iterations becomes one of eight lanes.
-        n: std::hint::black_box(LANES),
-        p: [splat(0.0); 3],
-        m: [splat(0.0); 3],
-    };
-    for k in 0..LANES {
-        pts.p[0][k] = pos[k].x / pos[k].w;
-        pts.p[1][k] = pos[k].y / pos[k].w;
-        pts.p[2][k] = pos[k].z / pos[k].w;
-        pts.m[0][k] = m[k].x;
-        pts.m[1][k] = m[k].y;
-        pts.m[2][k] = m[k].z;
-    }
+    // n opaque to the optimizer: a loop of a known eight iterations is
+    // unrolled before the vectorizer sees it, and then only partly
+    // vectorized; a loop of n iterations becomes one of eight lanes.
+    let pts = soa_points(pos, m, std::hint::black_box(LANES));
     let mut out = SoaLight::new();
     shade_soa_body(state, material, &pts, &mut out, (None, separate));
     let (c, s) = (&out.primary, &out.secondary);
@@ -133,12 +117,25 @@ fn shade_batch_body(
     separate: bool,
     out: &mut SoaLight<BATCH>,
 ) {
+    shade_soa_body(
+        state,
+        material,
+        &soa_points(pos, m, BATCH),
+        out,
+        (None, separate),
+    );
+}
+
+/// `N` finite eye-space points (divided by their w) and their normals in
+/// structure-of-arrays form, the first `n` of them to be lit.
+#[inline(always)]
+fn soa_points<const N: usize>(pos: &[Vec4; N], m: &[Vec3; N], n: usize) -> SoaPoints<N> {
     let mut pts = SoaPoints {
-        n: BATCH,
-        p: [[0.0; BATCH]; 3],
-        m: [[0.0; BATCH]; 3],
+        n,
+        p: [[0.0; N]; 3],
+        m: [[0.0; N]; 3],
     };
-    for k in 0..BATCH {
+    for k in 0..N {
         pts.p[0][k] = pos[k].x / pos[k].w;
         pts.p[1][k] = pos[k].y / pos[k].w;
         pts.p[2][k] = pos[k].z / pos[k].w;
@@ -146,7 +143,7 @@ fn shade_batch_body(
         pts.m[1][k] = m[k].y;
         pts.m[2][k] = m[k].z;
     }
-    shade_soa_body(state, material, &pts, out, (None, separate));
+    pts
 }
 
 /// `n` points of the equation in structure-of-arrays form: eye-space

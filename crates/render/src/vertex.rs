@@ -205,24 +205,26 @@ pub fn transform_vertices_into(
             let pos: [Vec4; BATCH] = std::array::from_fn(|k| batch[k].pos_eye);
             let m: [Vec3; BATCH] = std::array::from_fn(|k| batch[k].normal_eye);
             let sep = l.separate_specular;
-            shade_batch_parts(l.state, &l.material.front, (&pos, &m), sep, &mut light);
-            for (k, v) in batch.iter_mut().enumerate() {
-                let (p, s) = (light.primary_at(k), light.secondary_at(k));
-                v.front = clamp_color(p);
-                if sep {
-                    v.front_specular = clamp_color(s);
+            // The clamped colors of one side: its color and, with
+            // `separate_specular`, its secondary color.
+            let side = |batch: &mut [EyeVertex], light: &SoaLight<BATCH>, back: bool| {
+                for (k, v) in batch.iter_mut().enumerate() {
+                    let (c, cs) = match back {
+                        false => (&mut v.front, &mut v.front_specular),
+                        true => (&mut v.back, &mut v.back_specular),
+                    };
+                    *c = clamp_color(light.primary_at(k));
+                    if sep {
+                        *cs = clamp_color(light.secondary_at(k));
+                    }
                 }
-            }
+            };
+            shade_batch_parts(l.state, &l.material.front, (&pos, &m), sep, &mut light);
+            side(batch, &light, false);
             if l.two_sided {
                 let back_m = m.map(|n| -n);
                 shade_batch_parts(l.state, &l.material.back, (&pos, &back_m), sep, &mut light);
-                for (k, v) in batch.iter_mut().enumerate() {
-                    let (p, s) = (light.primary_at(k), light.secondary_at(k));
-                    v.back = clamp_color(p);
-                    if sep {
-                        v.back_specular = clamp_color(s);
-                    }
-                }
+                side(batch, &light, true);
             }
         }
         light_eights(l, batches.into_remainder());
