@@ -1,7 +1,8 @@
 //! The lighting equation of `lighting` for many points at once, in
 //! structure-of-arrays form so that the compiler vectorizes it: the vertex
-//! stage lights a dense mesh eight vertices at a time, the per-pixel
-//! programs a queue of fragments at a time.
+//! stage lights a mesh [`BATCH`] vertices at a time, the per-pixel
+//! programs a queue of fragments at a time (and the per-pixel fallback of
+//! a mipmapped env map eight fragments at a time).
 //!
 //! The terms of each light are `lighting::point_terms`, the one writing of
 //! the equation, evaluated with `lighting::Lanes` (selects where the
@@ -34,7 +35,9 @@ fn pow01_lanes(x: &L, f: f32) -> L {
 /// The unclamped equation at eight finite eye-space points `pos` with unit
 /// normals `m` — `lighting::shade` lane by lane. Compiled for AVX2 and
 /// AVX-512 as well as the baseline, chosen at run time (`simd`); no FMA,
-/// so every variant rounds alike and gives the same bits.
+/// so every variant rounds alike and gives the same bits. (Used by the
+/// tests only: the renderer lights eight points with a separate specular.)
+#[cfg(test)]
 pub fn shade_lanes(
     state: &LightingState,
     material: &Material,
@@ -90,7 +93,7 @@ fn shade_lanes_body(
 
 /// Points per batch of the vertex stage's lighting ([`shade_batch_parts`]):
 /// a multiple of [`LANES`] known to the compiler, so its loops are whole
-/// vector steps. (The eight-point batch's loops run over an opaque n ≤ 8,
+/// vector steps. (`shade_lanes_parts`' loops run over an opaque n ≤ 8,
 /// lest a loop of a known eight iterations be unrolled; the compiler folds
 /// their tail into AVX2 masked loads and stores, microcoded on AMD cores.)
 pub const BATCH: usize = 8 * LANES;

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use tiler_scene::{MaterialPair, Mesh};
 
 use crate::assembly::{screen_vertex, ScreenVertex};
-use crate::lanes::{shade_batch_parts, shade_lanes, shade_separate_lanes, SoaLight, BATCH, LANES};
+use crate::lanes::{shade_batch_parts, SoaLight, BATCH};
 use crate::lighting::{clamp_color, shade, shade_separate};
 use crate::state::LightingState;
 
@@ -149,61 +149,22 @@ pub fn transform_vertices_into(
             }
         }
     };
-    // Vertices lit eight at a time (`lanes`, the same bits as the scalar
-    // equation) where they can be, the rest one by one.
-    let light_eights = |l: &VertexLighting, out: &mut [EyeVertex]| {
-        let mut batches = out.chunks_exact_mut(LANES);
-        for batch in &mut batches {
-            let finite = batch.iter().all(|v| v.pos_eye.w != 0.0);
-            if !finite {
-                batch.iter_mut().for_each(light_one);
-                continue;
-            }
-            let pos: [Vec4; LANES] = std::array::from_fn(|k| batch[k].pos_eye);
-            let m: [Vec3; LANES] = std::array::from_fn(|k| batch[k].normal_eye);
-            if l.separate_specular {
-                // Primary and secondary apart (`shade_separate`).
-                let (p, s) = shade_separate_lanes(l.state, &l.material.front, &pos, &m);
-                for ((v, p), s) in batch.iter_mut().zip(p).zip(s) {
-                    (v.front, v.front_specular) = (clamp_color(p), clamp_color(s));
-                }
-                if l.two_sided {
-                    let back_m = m.map(|n| -n);
-                    let (p, s) = shade_separate_lanes(l.state, &l.material.back, &pos, &back_m);
-                    for ((v, p), s) in batch.iter_mut().zip(p).zip(s) {
-                        (v.back, v.back_specular) = (clamp_color(p), clamp_color(s));
-                    }
-                }
-                continue;
-            }
-            let front = shade_lanes(l.state, &l.material.front, &pos, &m);
-            for (v, c) in batch.iter_mut().zip(front) {
-                v.front = clamp_color(c);
-            }
-            if l.two_sided {
-                let back_m = m.map(|n| -n);
-                let back = shade_lanes(l.state, &l.material.back, &pos, &back_m);
-                for (v, c) in batch.iter_mut().zip(back) {
-                    v.back = clamp_color(c);
-                }
-            }
-        }
-        batches.into_remainder().iter_mut().for_each(light_one);
-    };
     // A run of vertices from `start`: transformed, then lit a `BATCH` at a
-    // time (the same bits as eight at a time), the rest by `light_eights`.
+    // time (`lanes`, the same bits as the scalar equation; a short last
+    // batch padded with copies of its last vertex, whose lanes are not
+    // read back), a batch with a point at infinity (w = 0) one by one.
     let run = |start: usize, out: &mut [EyeVertex]| {
         unlit_run(mesh, &matrices, start, out);
         let Some(l) = lighting else { return };
         let mut light = SoaLight::<BATCH>::new();
-        let mut batches = out.chunks_exact_mut(BATCH);
-        for batch in &mut batches {
+        for batch in out.chunks_mut(BATCH) {
             if batch.iter().any(|v| v.pos_eye.w == 0.0) {
-                light_eights(l, batch);
+                batch.iter_mut().for_each(light_one);
                 continue;
             }
-            let pos: [Vec4; BATCH] = std::array::from_fn(|k| batch[k].pos_eye);
-            let m: [Vec3; BATCH] = std::array::from_fn(|k| batch[k].normal_eye);
+            let last = batch.len() - 1;
+            let pos: [Vec4; BATCH] = std::array::from_fn(|k| batch[k.min(last)].pos_eye);
+            let m: [Vec3; BATCH] = std::array::from_fn(|k| batch[k.min(last)].normal_eye);
             let sep = l.separate_specular;
             // The clamped colors of one side: its color and, with
             // `separate_specular`, its secondary color.
@@ -227,7 +188,6 @@ pub fn transform_vertices_into(
                 side(batch, &light, true);
             }
         }
-        light_eights(l, batches.into_remainder());
     };
     let n = mesh.positions.len();
     // Every vertex is written whole below: last frame's values are not
