@@ -59,9 +59,16 @@ pub struct Level {
     pub quads: [Vec<[u32; 4]>; 2],
 }
 
-/// The most records a level's [`Level::quads`] holds for one mode (4 MB):
-/// a bigger level reads [`Level::padded`].
-pub const QUAD_RECORDS: usize = 1 << 18;
+/// The most records a level's [`Level::quads`] holds for one mode
+/// (512 kB): a bigger level reads [`Level::padded`]. The records hold
+/// each texel four times; past a fraction of a core's L2 they cost more
+/// in cache misses than the one load a tap saves. On the 451 × 300
+/// photograph of photo_shapes (136k records, 2.2 MB), callgrind's cache
+/// model (48 kB L1, 2 MB last level) counts 84 % fewer last-level read
+/// misses and 30 % fewer L1 read misses reading the padded rows
+/// (0.54 MB), for 5 % more instructions; on bump_env's 256 × 256 env map
+/// (1 MB of records) 82 % and 33 % fewer, for 7 % more.
+pub const QUAD_RECORDS: usize = 1 << 15;
 
 /// The most bytes of [`Level::quads`] a scene's textures hold in all,
 /// given out in the order of the scene's shapes (the rest read
