@@ -65,12 +65,17 @@ crate::simd::dispatch! {
 /// outside the function compiled per variant (`LocalKey::with`'s closure
 /// would be compiled for the baseline) and reused by every queue (nothing
 /// cleared: a queue reads only the entries it wrote).
+#[repr(C, align(64))]
 pub struct Scratch {
     pub frags: Frags,
     pub work: Work,
 }
 
 /// The per-queue arrays of [`Scratch`]: each program uses those it needs.
+/// Every row starts on a 32-byte boundary (the rows first, each
+/// `QUEUE` × 4 = 288 bytes, then structs aligned alike): a group's
+/// 32-byte loads and stores never straddle two cache lines.
+#[repr(C, align(64))]
 pub struct Work {
     pub w: Q,
     pub var: [Q; MAX_VARYINGS],
@@ -81,14 +86,38 @@ pub struct Work {
     pub color: [Q; 3],
     pub lambda: Q,
     pub bytes: [Rgbx; QUEUE],
-    pub sample: SampleScratch,
-    pub pts: SoaPoints<QUEUE>,
-    pub light: SoaLight<QUEUE>,
     pub m: [Q; 3],
     pub env_st: [Q; 2],
     pub tmp: [Q; 3],
+    pub sample: SampleScratch,
+    pub pts: SoaPoints<QUEUE>,
+    pub light: SoaLight<QUEUE>,
     pub quads: QuadLambdas,
 }
+
+// Every row of the queue's arrays on a 32-byte boundary (`Work`'s doc).
+const _: () = {
+    use std::mem::offset_of;
+    assert!(std::mem::align_of::<Scratch>() >= 32 && (QUEUE * 4).is_multiple_of(32));
+    let rows = [
+        offset_of!(Scratch, frags) + offset_of!(Frags, at),
+        offset_of!(Scratch, frags) + offset_of!(Frags, pxy),
+        offset_of!(Scratch, frags) + offset_of!(Frags, fx),
+        offset_of!(Scratch, frags) + offset_of!(Frags, fy),
+        offset_of!(Scratch, work) + offset_of!(Work, w),
+        offset_of!(Scratch, work) + offset_of!(Work, var),
+        offset_of!(Scratch, work) + offset_of!(Work, tmp),
+        offset_of!(Scratch, work) + offset_of!(Work, sample),
+        offset_of!(Scratch, work) + offset_of!(Work, pts),
+        offset_of!(Scratch, work) + offset_of!(Work, light),
+        offset_of!(Scratch, work) + offset_of!(Work, quads),
+    ];
+    let mut k = 0;
+    while k < rows.len() {
+        assert!(rows[k].is_multiple_of(32));
+        k += 1;
+    }
+};
 
 impl Scratch {
     fn new() -> Scratch {

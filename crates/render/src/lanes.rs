@@ -151,13 +151,15 @@ fn soa_points<const N: usize>(pos: &[Vec4; N], m: &[Vec3; N], n: usize) -> SoaPo
 
 /// `n` points of the equation in structure-of-arrays form: eye-space
 /// positions (divided by w) and unit normals (the side lit).
+#[repr(C, align(64))]
 pub struct SoaPoints<const N: usize> {
-    pub n: usize,
     pub p: [[f32; N]; 3],
     pub m: [[f32; N]; 3],
+    pub n: usize,
 }
 
 /// What [`shade_soa_body`] computes at each point, and its working space.
+#[repr(C, align(64))]
 pub struct SoaLight<const N: usize> {
     /// The whole sum (or without `separate`, emission + ambient + diffuse).
     pub primary: [[f32; N]; 3],

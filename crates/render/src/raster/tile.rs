@@ -536,9 +536,10 @@ pub fn fill_triangle<F>(
 /// triangle that passed the depth test, structure of arrays. Kernels over
 /// a queue are plain loops over its `n` entries, which the compiler
 /// vectorizes at the width of the `simd` variant it compiles them for.
+/// The rows come first, each on a 32-byte boundary
+/// (`fragment::Work`'s doc).
+#[repr(C, align(64))]
 pub struct Frags {
-    /// Fragments queued.
-    pub n: usize,
     /// Tile index of each fragment's pixel.
     pub at: [u32; QUEUE],
     /// Each fragment's pixel, x in the low 16 bits and y in the high 16
@@ -548,6 +549,8 @@ pub struct Frags {
     /// Offsets of the pixel centers from the triangle's reference point.
     pub fx: [f32; QUEUE],
     pub fy: [f32; QUEUE],
+    /// Fragments queued.
+    pub n: usize,
     /// Which walk (a triangle in a tile) the queue is of: a count that
     /// changes with each walk, so that what a kernel keeps across one
     /// walk's queues is known stale at the next.

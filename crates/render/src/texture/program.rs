@@ -182,6 +182,7 @@ const CACHED_QUADS: usize = TILE_SIZE as usize / 2;
 /// tile) did not, and the rest copy it — the same bits as computing it at
 /// every fragment. Direct-mapped by quad column; a quad's key is exact,
 /// so a collision only recomputes.
+#[repr(C, align(64))]
 pub struct QuadLambdas {
     /// The quad (x/2 | y/2 << 16) each column holds, or `u32::MAX`.
     key: [u32; CACHED_QUADS],

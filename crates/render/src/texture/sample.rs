@@ -199,6 +199,7 @@ fn to_index(f: f32) -> i32 {
 /// What bilinear filtering reads at each queued fragment: the indices in
 /// [`Level::padded`] of its two pairs of taps (the lower row's, the upper
 /// row's) and its two weights.
+#[repr(C, align(64))]
 struct Taps {
     idx: [[u32; QUEUE]; 2],
     a: Q,
@@ -208,6 +209,7 @@ struct Taps {
 /// The sampling kernels' working arrays, kept by the caller across queues
 /// (so nothing is cleared per queue: only the first `n` entries are read,
 /// after they are written).
+#[repr(C, align(64))]
 pub struct SampleScratch {
     taps: Taps,
     texels: [[u32; QUEUE]; 4],
@@ -216,8 +218,8 @@ pub struct SampleScratch {
     lo: [u32; QUEUE],
     hi: [u32; QUEUE],
     frac: Q,
-    mix: [bool; QUEUE],
     next: [Q; 3],
+    mix: [bool; QUEUE],
 }
 
 impl SampleScratch {
