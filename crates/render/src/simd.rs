@@ -29,7 +29,9 @@
 //! every scene tried (interleaved, 1 thread, fastest frames: small 5.3 vs
 //! 6.8 ms, photo_shapes 9.1 vs 10.3, bump_env 12.6 vs 15.0, phong_8lights
 //! 153 vs 202); on the AMD EPYC of session 16 the two were within ±3 %
-//! of each other on every scene tried, so AVX2 stays the default.
+//! of each other on every scene tried, and on the Sapphire Rapids Xeon of
+//! session 18 AVX-512 was 18 % slower (hill_pixmap, photo_shapes), so
+//! AVX2 stays the default.
 //! AVX2 masked loads and stores are microcoded on AMD cores (session 17:
 //! trilinear's conditional mix and the vertex stage's eight-point batches
 //! were compiled to them, −7 % and up to −20 % once gone), so a kernel
