@@ -97,34 +97,99 @@ pub enum RenderError {
 }
 
 /// Worker threads, shared by every renderer given them (a clone is the
-/// same pool): frames of several scenes, or the scenes one after another
+/// same threads): frames of several scenes, or the scenes one after another
 /// of `tiler-gl`'s frames, start no thread of their own.
+///
+/// The thread that draws is itself one of the workers: a frame runs on a
+/// pool whose first worker is the calling thread ([`own_pool`]), made the
+/// first time that thread draws with this many threads, with `count − 1`
+/// more. Handing a frame to a pool's thread and waiting for it to finish
+/// cost two thread wake-ups a frame, which on a virtual machine took 90 to
+/// 210 µs (a tenth of a 640 × 480 frame of `hill_pixmap`); drawing on the
+/// calling thread costs none, and at one thread the frame is drawn with no
+/// other thread at all. A thread already a worker of another pool (of
+/// another count, or of someone else's) uses a pool shared by the clones,
+/// as before.
 #[derive(Clone)]
 pub struct Threads {
-    pool: std::sync::Arc<rayon::ThreadPool>,
+    count: usize,
+    shared: std::sync::Arc<std::sync::OnceLock<Result<rayon::ThreadPool, String>>>,
+}
+
+thread_local! {
+    /// This thread's own pool (it is worker 0) and its count: a thread can
+    /// be a worker of one pool only, so there is at most one, kept until
+    /// the thread ends (dropping it stops its other workers).
+    static OWN: std::cell::RefCell<Option<(usize, std::rc::Rc<rayon::ThreadPool>)>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// The calling thread's own pool of `count` workers, the thread itself the
+/// first: made on first use, if the thread is not a worker of some pool
+/// already. `None` when it cannot be (the caller then uses a shared pool).
+fn own_pool(count: usize) -> Option<std::rc::Rc<rayon::ThreadPool>> {
+    OWN.with(|own| {
+        let mut own = own.borrow_mut();
+        if let Some((c, pool)) = &*own {
+            return (*c == count).then(|| pool.clone());
+        }
+        if rayon::current_thread_index().is_some() {
+            return None;
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(count)
+            .use_current_thread()
+            .build()
+            .ok()?;
+        let pool = std::rc::Rc::new(pool);
+        *own = Some((count, pool.clone()));
+        Some(pool)
+    })
 }
 
 impl Threads {
-    /// A pool of `count` workers (at least one; 1 = all on the pool's one
-    /// thread).
+    /// `count` workers (at least one; 1 = all on the calling thread).
+    /// Starts them for the calling thread at once, so that a failure to
+    /// start them is reported here.
     pub fn new(count: usize) -> Result<Threads, RenderError> {
         let count = count.max(1);
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(count)
-            .build()
-            .map_err(|e| RenderError::Threads(count, e.to_string()))?;
-        Ok(Threads {
-            pool: std::sync::Arc::new(pool),
+        let threads = Threads {
+            count,
+            shared: Default::default(),
+        };
+        if own_pool(count).is_none() {
+            if let Err(e) = threads.shared_pool() {
+                return Err(RenderError::Threads(count, e.clone()));
+            }
+        }
+        Ok(threads)
+    }
+
+    fn shared_pool(&self) -> &Result<rayon::ThreadPool, String> {
+        self.shared.get_or_init(|| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(self.count)
+                .build()
+                .map_err(|e| e.to_string())
         })
     }
 
     /// How many workers the pool has.
     pub fn count(&self) -> usize {
-        self.pool.current_num_threads()
+        self.count
     }
 
+    /// Runs `f` on the workers: on the calling thread's own pool where it
+    /// can have one, or else on the shared pool (and, should even that
+    /// fail to start, on the calling thread with rayon's global pool).
     fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
-        self.pool.install(f)
+        if let Some(pool) = own_pool(self.count) {
+            return pool.install(f);
+        }
+        match self.shared_pool() {
+            Ok(pool) => pool.install(f),
+            Err(_) => f(),
+        }
     }
 }
 
@@ -392,4 +457,67 @@ pub fn render(scene: &Scene, options: RenderOptions) -> Result<Picture, RenderEr
     check_size(width, height)?;
     let renderer = Renderer::new(scene, Threads::new(threads)?);
     renderer.render(&renderer.scene_camera((width, height)), (width, height))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rayon::prelude::*;
+
+    /// Work of a pool with `count` workers, seen from inside: the thread it
+    /// ran on and the pool's size.
+    fn inside(threads: &Threads) -> (std::thread::ThreadId, usize) {
+        threads.install(|| (std::thread::current().id(), rayon::current_num_threads()))
+    }
+
+    #[test]
+    fn the_calling_thread_is_the_first_worker() {
+        std::thread::spawn(|| {
+            let me = std::thread::current().id();
+            for count in [1, 1, 0] {
+                let t = Threads::new(count).unwrap();
+                assert_eq!(t.count(), 1);
+                assert_eq!(inside(&t), (me, 1), "one thread is the caller");
+            }
+            // Another count on the same thread: a pool of its own, of that
+            // size, and the caller waits for it.
+            let three = Threads::new(3).unwrap();
+            assert_eq!(inside(&three).1, 3);
+            // The parallel loops of a frame run on both pools' workers.
+            let sum: u64 = three.install(|| (0..1000u64).into_par_iter().sum());
+            assert_eq!(sum, 499_500);
+        })
+        .join()
+        .unwrap();
+    }
+
+    #[test]
+    fn two_threads_on_the_callers_pool_share_the_work() {
+        std::thread::spawn(|| {
+            let me = std::thread::current().id();
+            let t = Threads::new(2).unwrap();
+            let clone = t.clone();
+            assert_eq!(inside(&clone), (me, 2));
+            // Both workers take part: a join whose halves wait for each
+            // other can finish only if another thread runs one of them.
+            let met = std::sync::Barrier::new(2);
+            t.install(|| rayon::join(|| met.wait(), || met.wait()));
+        })
+        .join()
+        .unwrap();
+    }
+
+    #[test]
+    fn a_worker_of_another_pool_draws_on_a_shared_pool() {
+        let other = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        other.install(|| {
+            let t = Threads::new(2).unwrap();
+            let (at, n) = inside(&t);
+            assert_eq!(n, 2);
+            assert_ne!(at, std::thread::current().id());
+        });
+    }
 }
