@@ -101,7 +101,7 @@ pub enum RenderError {
 /// of `tiler-gl`'s frames, start no thread of their own.
 ///
 /// The thread that draws is itself one of the workers: a frame runs on a
-/// pool whose first worker is the calling thread ([`own_pool`]), made the
+/// pool whose first worker is the calling thread (`own_pool`), made the
 /// first time that thread draws with this many threads, with `count − 1`
 /// more. Handing a frame to a pool's thread and waiting for it to finish
 /// cost two thread wake-ups a frame, which on a virtual machine took 90 to
