@@ -34,7 +34,7 @@ use crate::shadow::{
 };
 use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
-use crate::tiles::{draw_waves_into, lines_of, tris_of, WaveChunks};
+use crate::tiles::{draw_waves_into, for_each_tri, lines_of, tris_of, WaveChunks};
 use crate::varyings::{Layout, MAX_VARYINGS};
 use crate::vertex::{transform_vertices_into, EyeVertex, VertexLighting};
 
@@ -578,24 +578,15 @@ impl ColorPass<'_> {
             });
             CsgTile::new(tile, leaves, &csg.booleans, mirror)
         });
-        // `for_each`, not a `for` loop: the chunks' lists are walked by
-        // internal iteration (nested loops), not by the flattening
-        // iterator's `next` once a triangle.
-        tris_of(chunks, k).for_each(|(at, t, planes)| {
-            let d = &self.draws[t.info.draw as usize];
-            let gate = csg.as_mut().filter(|_| d.csg.is_some());
-            let fill = |tile: &mut TileBuffer| match gate {
-                None => fill_one(tile, t, d, planes),
-                Some(g) => g.gated(tile, tri_id(at), |tile| fill_one(tile, t, d, planes)),
-            };
-            match (&mut *stencil, d.shadow_of) {
-                (None, _) => o.fill(tile, &t.info, Some((t, planes)), fill),
-                (Some(s), None) => s.record(tile, d.stencil_id, |tile| {
-                    o.fill(tile, &t.info, Some((t, planes)), fill)
-                }),
-                (Some(_), Some(_)) => {} // after the lines
-            }
-        });
+        if csg.is_none() && stencil.is_none() {
+            // The common case, compiled per SIMD variant as one loop: the
+            // variant is chosen once a tile, not once a triangle (a dense
+            // mesh's triangles cover a few pixels each, and the choice and
+            // the two calls cost about 60 instructions a fill).
+            fill_tris_isa(self.draws, tile, o, chunks, k);
+        } else {
+            self.fill_tris_gated(tile, stencil, o, csg.as_mut(), chunks, k);
+        }
         for l in lines_of(chunks, k) {
             let d = &self.draws[l.info.draw as usize];
             let fill = |tile: &mut TileBuffer| line_one(tile, l, d);
@@ -617,6 +608,83 @@ impl ColorPass<'_> {
             });
         }
     }
+}
+
+impl ColorPass<'_> {
+    /// Tile `k`'s triangles in one wave, each through the booleans' depth
+    /// gate (`csg`) or recorded in the projected shadows' `stencil`.
+    fn fill_tris_gated<O: Observer>(
+        &self,
+        tile: &mut TileBuffer,
+        stencil: &mut Option<StencilTile>,
+        o: &mut O,
+        mut csg: Option<&mut CsgTile>,
+        chunks: &[Chunk],
+        k: usize,
+    ) {
+        // `for_each`, not a `for` loop: the chunks' lists are walked by
+        // internal iteration (nested loops), not by the flattening
+        // iterator's `next` once a triangle.
+        tris_of(chunks, k).for_each(|(at, t, planes)| {
+            let d = &self.draws[t.info.draw as usize];
+            let gate = csg.as_deref_mut().filter(|_| d.csg.is_some());
+            let fill = |tile: &mut TileBuffer| match gate {
+                None => fill_one(tile, t, d, planes),
+                Some(g) => g.gated(tile, tri_id(at), |tile| fill_one(tile, t, d, planes)),
+            };
+            match (&mut *stencil, d.shadow_of) {
+                (None, _) => o.fill(tile, &t.info, Some((t, planes)), fill),
+                (Some(s), None) => s.record(tile, d.stencil_id, |tile| {
+                    o.fill(tile, &t.info, Some((t, planes)), fill)
+                }),
+                (Some(_), Some(_)) => {} // after the lines
+            }
+        });
+    }
+}
+
+crate::simd::dispatch_generic! {
+    /// Tile `k`'s triangles in one wave, neither gated nor stenciled,
+    /// compiled for the `simd` variant in use (with the Gouraud fill,
+    /// `fragment::fill_gouraud_body`, inlined).
+    fn fill_tris_isa<O: Observer>(
+        draws: &[Draw],
+        tile: &mut TileBuffer,
+        o: &mut O,
+        chunks: &[Chunk],
+        k: usize,
+    ) = fill_tris;
+}
+
+#[inline(always)]
+fn fill_tris<O: Observer>(
+    draws: &[Draw],
+    tile: &mut TileBuffer,
+    o: &mut O,
+    chunks: &[Chunk],
+    k: usize,
+) {
+    // `for_each`: see `fill_tris_gated`.
+    // The closures inlined: one compiled apart would be compiled for the
+    // baseline, not for the variant.
+    for_each_tri(
+        chunks,
+        k,
+        #[inline(always)]
+        |t, planes| {
+            let d = &draws[t.info.draw as usize];
+            o.fill(
+                tile,
+                &t.info,
+                Some((t, planes)),
+                #[inline(always)]
+                |tile: &mut TileBuffer| match &d.texturing {
+                    Some(tx) => tx.fill(tile, t, planes),
+                    None => d.fragment.fill_inline(d.program, tile, t, planes),
+                },
+            )
+        },
+    );
 }
 
 /// Watches every fill of a tile: the plain frame's observer does nothing

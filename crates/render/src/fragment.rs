@@ -328,6 +328,22 @@ impl FragmentState<'_> {
         }
     }
 
+    /// [`Self::fill`] with the Gouraud fill inlined (not chosen per SIMD
+    /// variant here): for a caller compiled per variant itself.
+    #[inline(always)]
+    pub fn fill_inline(
+        &self,
+        program: Program,
+        tile: &mut TileBuffer,
+        t: &RasterTri,
+        planes: &[Plane],
+    ) {
+        match program {
+            Program::Gouraud => fill_gouraud_body(tile, t, planes, &self.layout),
+            _ => self.fill(program, tile, t, planes),
+        }
+    }
+
     /// Fills one triangle with `program` (this draw's [`Self::program`]).
     pub fn fill(&self, program: Program, tile: &mut TileBuffer, t: &RasterTri, planes: &[Plane]) {
         match program {

@@ -192,12 +192,7 @@ pub fn tris_of(
     chunks.iter().enumerate().flat_map(move |(c, chunk)| {
         let mut list = chunk.tri_bins.tile(tile);
         std::iter::from_fn(move || {
-            let i = list.next()?;
-            // The records of a big frame are far from cache: ask for the
-            // one a few places ahead while this one is filled.
-            if let Some(ahead) = list.ahead(PREFETCH_AHEAD - 1) {
-                crate::simd::prefetch(&chunk.tris[ahead as usize]);
-            }
+            let i = next_prefetched(&mut list, chunk)?;
             Some((
                 (c as u32, i),
                 &chunk.tris[i as usize],
@@ -205,6 +200,31 @@ pub fn tris_of(
             ))
         })
     })
+}
+
+/// [`tris_of`] as a loop calling `f`, for a caller compiled per SIMD
+/// variant: everything here is inlined into it (`Iterator::for_each`
+/// calls `f` through a closure of its own, compiled apart for the
+/// baseline), `f` too where it is an `#[inline(always)]` closure.
+#[inline(always)]
+pub fn for_each_tri(chunks: &[Chunk], tile: usize, mut f: impl FnMut(&RasterTri, &[Plane])) {
+    for chunk in chunks {
+        let mut list = chunk.tri_bins.tile(tile);
+        while let Some(i) = next_prefetched(&mut list, chunk) {
+            f(&chunk.tris[i as usize], &chunk.planes);
+        }
+    }
+}
+
+/// The next triangle of a chunk's list for a tile, with the record a few
+/// places ahead asked for: the records of a big frame are far from cache.
+#[inline(always)]
+fn next_prefetched(list: &mut crate::binning::TileList, chunk: &Chunk) -> Option<u32> {
+    let i = list.next()?;
+    if let Some(ahead) = list.ahead(PREFETCH_AHEAD - 1) {
+        crate::simd::prefetch(&chunk.tris[ahead as usize]);
+    }
+    Some(i)
 }
 
 /// Whether any triangle or wire edge of `chunks` touches tile `tile`.
