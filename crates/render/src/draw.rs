@@ -578,12 +578,13 @@ impl ColorPass<'_> {
             });
             CsgTile::new(tile, leaves, &csg.booleans, mirror)
         });
-        if csg.is_none() && stencil.is_none() {
+        if csg.is_none() {
             // The common case, compiled per SIMD variant as one loop: the
             // variant is chosen once a tile, not once a triangle (a dense
             // mesh's triangles cover a few pixels each, and the choice and
             // the two calls cost about 60 instructions a fill).
-            fill_tris_isa(self.draws, tile, o, chunks, k);
+            let s = stencil.as_mut();
+            fill_tris_isa(self.draws, tile, s, o, chunks, k, TriPass::Main);
         } else {
             self.fill_tris_gated(tile, stencil, o, csg.as_mut(), chunks, k);
         }
@@ -596,16 +597,7 @@ impl ColorPass<'_> {
             }
         }
         if let Some(s) = stencil {
-            tris_of(chunks, k).for_each(|(_, t, planes)| {
-                let d = &self.draws[t.info.draw as usize];
-                if let Some(id) = d.shadow_of {
-                    s.stenciled(tile, t.bbox, id, |tile| {
-                        o.fill(tile, &t.info, Some((t, planes)), |tile| {
-                            fill_one(tile, t, d, planes)
-                        })
-                    });
-                }
-            });
+            fill_tris_isa(self.draws, tile, Some(s), o, chunks, k, TriPass::Shadows);
         }
     }
 }
@@ -643,16 +635,27 @@ impl ColorPass<'_> {
     }
 }
 
+/// Which of a tile's triangles [`fill_tris`] draws: the frame's main
+/// pass (everything but the projected shadows' polygons, each recorded in
+/// the stencil when there is one), or those polygons, through it.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum TriPass {
+    Main,
+    Shadows,
+}
+
 crate::simd::dispatch_generic! {
-    /// Tile `k`'s triangles in one wave, neither gated nor stenciled,
+    /// Tile `k`'s triangles of `pass` in one wave, not gated by booleans,
     /// compiled for the `simd` variant in use (with the Gouraud fill,
-    /// `fragment::fill_gouraud_body`, inlined).
+    /// `fragment::fill_gouraud_body`, and the stencil's steps inlined).
     fn fill_tris_isa<O: Observer>(
         draws: &[Draw],
         tile: &mut TileBuffer,
+        stencil: Option<&mut StencilTile>,
         o: &mut O,
         chunks: &[Chunk],
         k: usize,
+        pass: TriPass,
     ) = fill_tris;
 }
 
@@ -660,11 +663,12 @@ crate::simd::dispatch_generic! {
 fn fill_tris<O: Observer>(
     draws: &[Draw],
     tile: &mut TileBuffer,
+    mut stencil: Option<&mut StencilTile>,
     o: &mut O,
     chunks: &[Chunk],
     k: usize,
+    pass: TriPass,
 ) {
-    // `for_each`: see `fill_tris_gated`.
     // The closures inlined: one compiled apart would be compiled for the
     // baseline, not for the variant.
     for_each_tri(
@@ -673,18 +677,58 @@ fn fill_tris<O: Observer>(
         #[inline(always)]
         |t, planes| {
             let d = &draws[t.info.draw as usize];
-            o.fill(
-                tile,
-                &t.info,
-                Some((t, planes)),
-                #[inline(always)]
-                |tile: &mut TileBuffer| match &d.texturing {
-                    Some(tx) => tx.fill(tile, t, planes),
-                    None => d.fragment.fill_inline(d.program, tile, t, planes),
-                },
-            )
+            let tri = Some((t, planes));
+            match (stencil.as_deref_mut(), pass, d.shadow_of) {
+                (None, _, _) => o.fill(
+                    tile,
+                    &t.info,
+                    tri,
+                    #[inline(always)]
+                    |tile| fill_one_inline(tile, t, d, planes),
+                ),
+                (Some(s), TriPass::Main, None) => s.record(
+                    tile,
+                    d.stencil_id,
+                    #[inline(always)]
+                    |tile| {
+                        o.fill(
+                            tile,
+                            &t.info,
+                            tri,
+                            #[inline(always)]
+                            |tile| fill_one_inline(tile, t, d, planes),
+                        )
+                    },
+                ),
+                (Some(s), TriPass::Shadows, Some(id)) => s.stenciled(
+                    tile,
+                    t.bbox,
+                    id,
+                    #[inline(always)]
+                    |tile| {
+                        o.fill(
+                            tile,
+                            &t.info,
+                            tri,
+                            #[inline(always)]
+                            |tile| fill_one_inline(tile, t, d, planes),
+                        )
+                    },
+                ),
+                _ => {}
+            }
         },
     );
+}
+
+/// [`fill_one`] for a caller compiled per SIMD variant: the Gouraud fill
+/// inlined ([`FragmentState::fill_inline`]).
+#[inline(always)]
+fn fill_one_inline(tile: &mut TileBuffer, t: &RasterTri, d: &Draw, planes: &[Plane]) {
+    match &d.texturing {
+        Some(tx) => tx.fill(tile, t, planes),
+        None => d.fragment.fill_inline(d.program, tile, t, planes),
+    }
 }
 
 /// Watches every fill of a tile: the plain frame's observer does nothing

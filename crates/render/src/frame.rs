@@ -41,6 +41,9 @@ fn local_box(tile: &TileBuffer, bbox: [i32; 4]) -> Option<(usize, usize, usize, 
 /// +∞ again. The only finite depths of a mask are those the last polygon
 /// wrote, so the columns are widened to whole groups of 8 from a multiple
 /// of 8 (within the row): branch-free groups, no scalar loop per row.
+/// Not inlined: compiled for AVX2 (inside `draw::fill_tris_isa`), its
+/// loops of 8 become masked moves, microcoded on AMD cores.
+#[inline(never)]
 fn reopen(depth: &mut [f32], w: usize, (x0, y0, x1, y1): (usize, usize, usize, usize)) {
     const G: usize = 8;
     let a = x0 / G * G;
@@ -91,7 +94,7 @@ impl StencilTile {
 
     /// Runs `fill` (a main-pass primitive) writing `id` wherever it passes
     /// the depth test.
-    #[inline]
+    #[inline(always)]
     pub fn record<F: FnOnce(&mut TileBuffer)>(&mut self, tile: &mut TileBuffer, id: u32, fill: F) {
         tile.id = id;
         fill(tile);
@@ -100,6 +103,7 @@ impl StencilTile {
     /// Runs `fill` (a shadow polygon of receiver `id`, pixel box `bbox`)
     /// only where the stencil holds `id`, with no depth test against the
     /// scene, every polygon passing where an earlier one wrote.
+    #[inline(always)]
     pub fn stenciled<F: FnOnce(&mut TileBuffer)>(
         &mut self,
         tile: &mut TileBuffer,
