@@ -600,9 +600,7 @@ impl ColorPass<'_> {
             fill_tris_isa(self.draws, tile, Some(s), o, chunks, k, TriPass::Shadows);
         }
     }
-}
 
-impl ColorPass<'_> {
     /// Tile `k`'s triangles in one wave, each through the booleans' depth
     /// gate (`csg`) or recorded in the projected shadows' `stencil`.
     fn fill_tris_gated<O: Observer>(
@@ -621,8 +619,8 @@ impl ColorPass<'_> {
             let d = &self.draws[t.info.draw as usize];
             let gate = csg.as_deref_mut().filter(|_| d.csg.is_some());
             let fill = |tile: &mut TileBuffer| match gate {
-                None => fill_one(tile, t, d, planes),
-                Some(g) => g.gated(tile, tri_id(at), |tile| fill_one(tile, t, d, planes)),
+                None => fill_one(tile, t, d, planes, false),
+                Some(g) => g.gated(tile, tri_id(at), |tile| fill_one(tile, t, d, planes, false)),
             };
             match (&mut *stencil, d.shadow_of) {
                 (None, _) => o.fill(tile, &t.info, Some((t, planes)), fill),
@@ -679,12 +677,12 @@ fn fill_tris<O: Observer>(
             let d = &draws[t.info.draw as usize];
             let tri = Some((t, planes));
             match (stencil.as_deref_mut(), pass, d.shadow_of) {
-                (None, _, _) => o.fill(
+                (None, TriPass::Main, _) => o.fill(
                     tile,
                     &t.info,
                     tri,
                     #[inline(always)]
-                    |tile| fill_one_inline(tile, t, d, planes),
+                    |tile| fill_one(tile, t, d, planes, true),
                 ),
                 (Some(s), TriPass::Main, None) => s.record(
                     tile,
@@ -696,7 +694,7 @@ fn fill_tris<O: Observer>(
                             &t.info,
                             tri,
                             #[inline(always)]
-                            |tile| fill_one_inline(tile, t, d, planes),
+                            |tile| fill_one(tile, t, d, planes, true),
                         )
                     },
                 ),
@@ -711,7 +709,7 @@ fn fill_tris<O: Observer>(
                             &t.info,
                             tri,
                             #[inline(always)]
-                            |tile| fill_one_inline(tile, t, d, planes),
+                            |tile| fill_one(tile, t, d, planes, true),
                         )
                     },
                 ),
@@ -719,16 +717,6 @@ fn fill_tris<O: Observer>(
             }
         },
     );
-}
-
-/// [`fill_one`] for a caller compiled per SIMD variant: the Gouraud fill
-/// inlined ([`FragmentState::fill_inline`]).
-#[inline(always)]
-fn fill_one_inline(tile: &mut TileBuffer, t: &RasterTri, d: &Draw, planes: &[Plane]) {
-    match &d.texturing {
-        Some(tx) => tx.fill(tile, t, planes),
-        None => d.fragment.fill_inline(d.program, tile, t, planes),
-    }
 }
 
 /// Watches every fill of a tile: the plain frame's observer does nothing
@@ -812,10 +800,14 @@ impl Observer for Watch<'_> {
     }
 }
 
-/// Fills one triangle of a draw into a tile (textured or not).
-fn fill_one(tile: &mut TileBuffer, t: &RasterTri, d: &Draw, planes: &[Plane]) {
+/// Fills one triangle of a draw into a tile (textured or not); `inline`:
+/// with the Gouraud fill inlined ([`FragmentState::fill_inline`]), for a
+/// caller compiled per SIMD variant ([`fill_tris_isa`]).
+#[inline(always)]
+fn fill_one(tile: &mut TileBuffer, t: &RasterTri, d: &Draw, planes: &[Plane], inline: bool) {
     match &d.texturing {
         Some(tx) => tx.fill(tile, t, planes),
+        None if inline => d.fragment.fill_inline(d.program, tile, t, planes),
         None => d.fragment.fill(d.program, tile, t, planes),
     }
 }
