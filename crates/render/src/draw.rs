@@ -675,48 +675,43 @@ fn fill_tris<O: Observer>(
         #[inline(always)]
         |t, planes| {
             let d = &draws[t.info.draw as usize];
-            let tri = Some((t, planes));
             match (stencil.as_deref_mut(), pass, d.shadow_of) {
-                (None, TriPass::Main, _) => o.fill(
-                    tile,
-                    &t.info,
-                    tri,
-                    #[inline(always)]
-                    |tile| fill_one(tile, t, d, planes, true),
-                ),
+                (None, TriPass::Main, _) => observed_fill(o, tile, t, planes, d),
                 (Some(s), TriPass::Main, None) => s.record(
                     tile,
                     d.stencil_id,
                     #[inline(always)]
-                    |tile| {
-                        o.fill(
-                            tile,
-                            &t.info,
-                            tri,
-                            #[inline(always)]
-                            |tile| fill_one(tile, t, d, planes, true),
-                        )
-                    },
+                    |tile| observed_fill(o, tile, t, planes, d),
                 ),
                 (Some(s), TriPass::Shadows, Some(id)) => s.stenciled(
                     tile,
                     t.bbox,
                     id,
                     #[inline(always)]
-                    |tile| {
-                        o.fill(
-                            tile,
-                            &t.info,
-                            tri,
-                            #[inline(always)]
-                            |tile| fill_one(tile, t, d, planes, true),
-                        )
-                    },
+                    |tile| observed_fill(o, tile, t, planes, d),
                 ),
                 _ => {}
             }
         },
     );
+}
+
+/// One triangle of [`fill_tris`] through the tile's observer.
+#[inline(always)]
+fn observed_fill<O: Observer>(
+    o: &mut O,
+    tile: &mut TileBuffer,
+    t: &RasterTri,
+    planes: &[Plane],
+    d: &Draw,
+) {
+    o.fill(
+        tile,
+        &t.info,
+        Some((t, planes)),
+        #[inline(always)]
+        |tile| fill_one(tile, t, d, planes, true),
+    )
 }
 
 /// Watches every fill of a tile: the plain frame's observer does nothing

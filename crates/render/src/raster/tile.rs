@@ -417,7 +417,7 @@ fn walk_narrow<F: FnMut(&Group)>(
     tile: &mut TileBuffer,
     tri: &RasterTri,
     (x0, y0, x1, y1): (i32, i32, i32, i32),
-    mut group: F,
+    group: &mut F,
 ) {
     let n = (x1 - x0 + 1) as usize;
     let mut covers = [0u8; crate::simd::TILE_ROWS];
@@ -432,7 +432,7 @@ fn walk_narrow<F: FnMut(&Group)>(
         }
         let fy = py as f32 + 0.5 - tri.ref_y;
         let i = ((py as u32 - tile.y0) * tile.width + (x0 as u32 - tile.x0)) as usize;
-        visit::<true, F>(tile, tri, (i, n, cover), (x0, py), fx, fy, &mut group);
+        visit::<true, F>(tile, tri, (i, n, cover), (x0, py), fx, fy, group);
     }
 }
 
@@ -1114,15 +1114,14 @@ where
     let mut colors = std::mem::take(&mut tile.color);
     if x1 - x0 < LANES as i32 {
         // Narrow: `walk_groups`' own walk of it.
-        // The closure inlined: one compiled apart would be compiled for
-        // the baseline, not for the variant of the walk.
-        walk_narrow(
-            tile,
-            tri,
-            (x0, y0, x1, y1),
+        // The closure inlined (an attribute a closure can carry only as an
+        // argument): one compiled apart is compiled for the baseline, not
+        // for the variant of the walk.
+        let mut group = std::convert::identity(
             #[inline(always)]
             |g: &Group| queue_group(frags, g, &mut colors, shade),
         );
+        walk_narrow(tile, tri, (x0, y0, x1, y1), &mut group);
         if frags.n > 0 {
             shade_queued(frags, &mut colors, shade);
         }
