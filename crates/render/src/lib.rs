@@ -96,20 +96,22 @@ pub enum RenderError {
     OutsidePicture(u32, u32, u32, u32),
 }
 
-/// Worker threads, shared by every renderer given them (a clone is the
-/// same threads): frames of several scenes, or the scenes one after another
-/// of `tiler-gl`'s frames, start no thread of their own.
+/// Worker threads, shared by every renderer given them: frames of several
+/// scenes, or the scenes one after another of `tiler-gl`'s frames, start
+/// no thread of their own.
 ///
 /// The thread that draws is itself one of the workers: a frame runs on a
-/// pool whose first worker is the calling thread (`own_pool`), made the
-/// first time that thread draws with this many threads, with `count − 1`
-/// more. Handing a frame to a pool's thread and waiting for it to finish
-/// cost two thread wake-ups a frame, which on a virtual machine took 90 to
-/// 210 µs (a tenth of a 640 × 480 frame of `hill_pixmap`); drawing on the
-/// calling thread costs none, and at one thread the frame is drawn with no
-/// other thread at all. A thread already a worker of another pool (of
-/// another count, or of someone else's) uses a pool shared by the clones,
-/// as before.
+/// pool whose first worker is the calling thread (`own_pool`), with
+/// `count − 1` more, made when that thread first creates or uses a
+/// `Threads` and kept until the thread ends (so clones used on one thread
+/// share it; used on two threads, each thread has its own). Handing a
+/// frame to a pool's thread and waiting for it to finish cost two thread
+/// wake-ups a frame, which on a virtual machine took 90 to 210 µs (a tenth
+/// of a 640 × 480 frame of `hill_pixmap`); drawing on the calling thread
+/// costs none, and at one thread the frame is drawn with no other thread
+/// at all. A thread can be a worker of one pool only: one that is already
+/// (of another count, or of someone else's pool) uses a pool shared by the
+/// clones.
 #[derive(Clone)]
 pub struct Threads {
     count: usize,
