@@ -22,7 +22,7 @@ use crate::binning::{Bins, Grid};
 use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex, MAX_POLY};
 use crate::raster::line::RasterLine;
 use crate::raster::setup::{bound_screen, setup_snapped_at, snap_i32, Snapped};
-use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, WinVertex};
+use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, TriRecord, WinVertex};
 use crate::varyings::Layout;
 
 /// Triangles per unit of parallel work, at most: a big frame's chunks.
@@ -84,9 +84,15 @@ pub trait Primitives: Sync {
 /// buffers are kept from frame to frame (cleared, never shrunk).
 #[derive(Default)]
 pub struct Chunk {
-    pub tris: Vec<RasterTri>,
-    /// The varyings' planes of `tris` (`RasterTri::planes` indexes here).
+    pub tris: Vec<TriRecord>,
+    /// What the fragment stage knows of each of `tris`' primitives, in
+    /// the same order (apart: the fill of a Gouraud triangle, most of a
+    /// big frame's, never reads it).
+    pub infos: Vec<PrimInfo>,
+    /// The varyings' planes of `tris`: `nvar` a triangle, in order.
     pub planes: Vec<Plane>,
+    /// Varyings a triangle (its draw's `Layout::count`).
+    pub nvar: u32,
     pub lines: Vec<RasterLine>,
     pub tri_bins: Bins,
     pub line_bins: Bins,
@@ -105,8 +111,19 @@ struct Kept {
 }
 
 impl Chunk {
+    /// Triangle `i` as a fill sees it.
+    #[inline(always)]
+    pub fn tri(&self, i: u32) -> RasterTri<'_> {
+        RasterTri::new(
+            &self.tris[i as usize],
+            &self.infos[i as usize],
+            i * self.nvar,
+        )
+    }
+
     fn clear(&mut self, grid: Grid) {
         self.tris.clear();
+        self.infos.clear();
         self.planes.clear();
         self.lines.clear();
         self.tri_bins.reset(grid);
@@ -236,8 +253,10 @@ pub fn assemble<'c, P: Primitives>(
         .for_each(|(chunk, (d, range))| {
             chunk.clear(grid);
             assemble_chunk_isa(*d as u32, &draws[*d], range.clone(), (width, height), chunk);
+            debug_assert_eq!(chunk.planes.len(), chunk.tris.len() * chunk.nvar as usize);
+            debug_assert_eq!(chunk.infos.len(), chunk.tris.len());
             for (i, t) in chunk.tris.iter().enumerate() {
-                chunk.tri_bins.insert(i as u32, t.bbox);
+                chunk.tri_bins.insert(i as u32, t.bbox());
             }
             for (i, l) in chunk.lines.iter().enumerate() {
                 chunk.line_bins.insert(i as u32, l.bbox);
@@ -270,6 +289,7 @@ fn assemble_chunk<P: Primitives>(
 ) {
     let layout = *draw.layout();
     let nvar = layout.count;
+    out.nvar = nvar as u32;
     let first = range.start;
     let wire = draw.wire();
     let facing = draw.facing();
@@ -345,13 +365,18 @@ fn assemble_chunk<P: Primitives>(
                 [x, y, z, inv_w]
             });
             // Set up where its record stays (`setup_snapped_at`).
-            out.tris.push(RasterTri::default());
-            let kept = out.tris.last_mut().is_some_and(|t| {
-                let var = [&cv[0].var, &cv[1].var, &cv[2].var];
-                setup_snapped_at(win, var, snapped, &layout, info, &mut out.planes, t)
-            });
-            if !kept {
-                out.tris.pop();
+            // No closure here: one would be compiled apart, for the
+            // baseline, and called (closures do not inherit the
+            // variant's target features).
+            out.tris.push(TriRecord::default());
+            let var = [&cv[0].var, &cv[1].var, &cv[2].var];
+            let kept = match out.tris.last_mut() {
+                Some(t) => setup_snapped_at(win, var, snapped, &layout, &mut out.planes, t),
+                None => false,
+            };
+            match kept {
+                true => out.infos.push(info),
+                false => _ = out.tris.pop(),
             }
             continue;
         }
@@ -368,14 +393,16 @@ fn assemble_chunk<P: Primitives>(
             win[k] = to_window(&poly.v[k], width, height);
         }
         for k in 1..poly.len - 1 {
-            out.tris.extend(setup_triangle(
+            if let Some(t) = setup_triangle(
                 [&win[0], &win[k], &win[k + 1]],
                 &layout,
                 width,
                 height,
-                info,
                 &mut out.planes,
-            ));
+            ) {
+                out.tris.push(t);
+                out.infos.push(info);
+            }
         }
     }
     out.kept = kept;

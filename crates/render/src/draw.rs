@@ -616,6 +616,7 @@ impl ColorPass<'_> {
         // internal iteration (nested loops), not by the flattening
         // iterator's `next` once a triangle.
         tris_of(chunks, k).for_each(|(at, t, planes)| {
+            let t = &t;
             let d = &self.draws[t.info.draw as usize];
             let gate = csg.as_deref_mut().filter(|_| d.csg.is_some());
             let fill = |tile: &mut TileBuffer| match gate {
@@ -623,9 +624,9 @@ impl ColorPass<'_> {
                 Some(g) => g.gated(tile, tri_id(at), |tile| fill_one(tile, t, d, planes, false)),
             };
             match (&mut *stencil, d.shadow_of) {
-                (None, _) => o.fill(tile, &t.info, Some((t, planes)), fill),
+                (None, _) => o.fill(tile, t.info, Some((t, planes)), fill),
                 (Some(s), None) => s.record(tile, d.stencil_id, |tile| {
-                    o.fill(tile, &t.info, Some((t, planes)), fill)
+                    o.fill(tile, t.info, Some((t, planes)), fill)
                 }),
                 (Some(_), Some(_)) => {} // after the lines
             }
@@ -685,7 +686,7 @@ fn fill_tris<O: Observer>(
                 ),
                 (Some(s), TriPass::Shadows, Some(id)) => s.stenciled(
                     tile,
-                    t.bbox,
+                    t.bbox(),
                     id,
                     #[inline(always)]
                     |tile| observed_fill(o, tile, t, planes, d),
@@ -707,7 +708,7 @@ fn observed_fill<O: Observer>(
 ) {
     o.fill(
         tile,
-        &t.info,
+        t.info,
         Some((t, planes)),
         #[inline(always)]
         |tile| fill_one(tile, t, d, planes, true),
@@ -775,7 +776,7 @@ impl Observer for Watch<'_> {
         let (px, py) = self.pixel;
         let texture = tri.and_then(|(t, planes)| {
             let tx = d.texturing.as_ref()?;
-            Some(tx.explain(&t.info, t, planes, px, py))
+            Some(tx.explain(t.info, t, planes, px, py))
         });
         match &mut self.captured {
             Some(c) if d.shadow_of.is_some() => {

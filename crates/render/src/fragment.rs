@@ -275,7 +275,7 @@ fn shade_phong_body(
         // A point at infinity: the scalar equation's homogeneous rules.
         for k in 0..f.n {
             let v: Varyings = std::array::from_fn(|j| var[j][k]);
-            colors[f.at[k] as usize] = pack(state.shade_pixel(&t.info, &v));
+            colors[f.at[k] as usize] = pack(state.shade_pixel(t.info, &v));
         }
         return;
     }

@@ -188,16 +188,12 @@ const PREFETCH_AHEAD: usize = 4;
 pub fn tris_of(
     chunks: &[Chunk],
     tile: usize,
-) -> impl Iterator<Item = ((u32, u32), &RasterTri, &[Plane])> {
+) -> impl Iterator<Item = ((u32, u32), RasterTri<'_>, &[Plane])> {
     chunks.iter().enumerate().flat_map(move |(c, chunk)| {
         let mut list = chunk.tri_bins.tile(tile);
         std::iter::from_fn(move || {
             let i = next_prefetched(&mut list, chunk)?;
-            Some((
-                (c as u32, i),
-                &chunk.tris[i as usize],
-                chunk.planes.as_slice(),
-            ))
+            Some(((c as u32, i), chunk.tri(i), chunk.planes.as_slice()))
         })
     })
 }
@@ -211,7 +207,7 @@ pub fn for_each_tri(chunks: &[Chunk], tile: usize, mut f: impl FnMut(&RasterTri,
     for chunk in chunks {
         let mut list = chunk.tri_bins.tile(tile);
         while let Some(i) = next_prefetched(&mut list, chunk) {
-            f(&chunk.tris[i as usize], &chunk.planes);
+            f(&chunk.tri(i), &chunk.planes);
         }
     }
 }

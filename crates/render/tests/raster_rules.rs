@@ -3,7 +3,7 @@
 
 use tiler_render::framebuffer::TileBuffer;
 use tiler_render::raster::tile::fill_triangle;
-use tiler_render::raster::{setup_triangle, PrimInfo, WinVertex};
+use tiler_render::raster::{setup_triangle, PrimInfo, RasterTri, WinVertex};
 use tiler_render::varyings::{Layout, MAX_VARYINGS};
 
 fn wv(x: f32, y: f32) -> WinVertex {
@@ -22,14 +22,9 @@ fn cover(tris: &[[WinVertex; 3]], w: u32, h: u32) -> Vec<u32> {
     let layout = Layout::default();
     for t in tris {
         let mut arena = Vec::new();
-        if let Some(rt) = setup_triangle(
-            [&t[0], &t[1], &t[2]],
-            &layout,
-            w,
-            h,
-            PrimInfo::default(),
-            &mut arena,
-        ) {
+        if let Some(rec) = setup_triangle([&t[0], &t[1], &t[2]], &layout, w, h, &mut arena) {
+            let info = PrimInfo::default();
+            let rt = RasterTri::new(&rec, &info, 0);
             let mut tile = TileBuffer::new(0, 0, w, h, [0, 0, 0]);
             fill_triangle(&mut tile, &rt, &arena, &layout, |_, _, x, y| {
                 counts[(y * w + x) as usize] += 1;

@@ -99,7 +99,7 @@ impl Resolver {
     pub fn resolve<'t>(
         &mut self,
         tile: &TileBuffer,
-        tris: impl Iterator<Item = (&'t RasterTri, Leaf)>,
+        tris: impl Iterator<Item = (RasterTri<'t>, Leaf)>,
         booleans: &[Boolean],
         mirror: bool,
     ) -> usize {
@@ -130,7 +130,7 @@ impl Resolver {
             let tag = (leaf.boolean << 8) | u32::from(leaf.leaf);
             let first = self.frags.len();
             let frags = &mut self.frags;
-            walk_groups(scratch, tri, |g| {
+            walk_groups(scratch, &tri, |g| {
                 for k in passing(g.pass) {
                     frags.push(Frag {
                         key: low,
@@ -287,7 +287,7 @@ impl CsgTile {
     /// leaf) in submission order.
     pub fn new<'t>(
         tile: &TileBuffer,
-        tris: impl Iterator<Item = (u64, &'t RasterTri, Leaf)>,
+        tris: impl Iterator<Item = (u64, RasterTri<'t>, Leaf)>,
         booleans: &[Boolean],
         mirror: bool,
     ) -> CsgTile {

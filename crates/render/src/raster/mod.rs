@@ -12,5 +12,5 @@ pub mod line;
 pub mod setup;
 pub mod tile;
 
-pub use setup::{setup_triangle, Plane, PrimInfo, RasterTri, WinVertex};
+pub use setup::{setup_triangle, Plane, PrimInfo, RasterTri, TriRecord, WinVertex};
 pub use tile::TILE_SIZE;

@@ -33,21 +33,81 @@ pub struct Plane {
     pub dy: f32,
 }
 
-/// A triangle ready for the tiles.
+/// A triangle ready for the tiles, as a chunk stores it: 64 bytes, one
+/// cache line (a big frame's records do not stay in cache between their
+/// assembly and their fill: at 128 bytes, with the triangle's
+/// [`PrimInfo`] and its planes' index inside, the 1080p OBJ of a million
+/// triangles spent about 8 % more time at 1 thread, 14 % at 2, than at
+/// 64 bytes fewer). What else a fill needs comes beside it
+/// ([`RasterTri`]).
 #[derive(Clone, Copy, Debug, Default)]
-pub struct RasterTri {
-    /// Fixed-point corners, ordered so that the edge functions are positive inside.
-    pub x: [i64; 3],
-    pub y: [i64; 3],
-    /// Pixels whose centers may be covered: min x, min y, max x, max y (inclusive).
-    pub bbox: [i32; 4],
+#[repr(C, align(64))]
+pub struct TriRecord {
+    /// Fixed-point corners, ordered so that the edge functions are
+    /// positive inside (within ±2³¹ / 256 pixels: the corners of a
+    /// clipped triangle are in the picture).
+    pub x: [i32; 3],
+    pub y: [i32; 3],
+    /// Pixels whose centers may be covered: min x, min y, max x, max y
+    /// (inclusive; a picture is at most `MAX_SIZE` ≤ 2¹⁶ pixels a side).
+    pub bbox: [u16; 4],
     pub ref_x: f32,
     pub ref_y: f32,
     pub z: Plane,
     pub inv_w: Plane,
-    /// First of this triangle's varying planes in the frame's plane arena.
+}
+
+const _: () = assert!(std::mem::size_of::<TriRecord>() == 64);
+const _: () = assert!(crate::MAX_SIZE <= 1 << 16);
+
+impl TriRecord {
+    /// The corners' fixed-point x, widened for the edge functions.
+    #[inline(always)]
+    pub fn xs(&self) -> [i64; 3] {
+        self.x.map(i64::from)
+    }
+
+    /// The corners' fixed-point y, widened for the edge functions.
+    #[inline(always)]
+    pub fn ys(&self) -> [i64; 3] {
+        self.y.map(i64::from)
+    }
+
+    /// The pixel box (min x, min y, max x, max y, inclusive).
+    #[inline(always)]
+    pub fn bbox(&self) -> [i32; 4] {
+        self.bbox.map(i32::from)
+    }
+}
+
+/// A triangle as a fill sees it: its record ([`TriRecord`], reached
+/// through `Deref`), what the fragment stage knows of its primitive, and
+/// where its varyings' planes start in its chunk's plane arena.
+#[derive(Clone, Copy, Debug)]
+pub struct RasterTri<'a> {
+    pub record: &'a TriRecord,
+    pub info: &'a PrimInfo,
+    /// First of this triangle's varying planes in its chunk's arena.
     pub planes: u32,
-    pub info: PrimInfo,
+}
+
+impl<'a> RasterTri<'a> {
+    #[inline(always)]
+    pub fn new(record: &'a TriRecord, info: &'a PrimInfo, planes: u32) -> RasterTri<'a> {
+        RasterTri {
+            record,
+            info,
+            planes,
+        }
+    }
+}
+
+impl std::ops::Deref for RasterTri<'_> {
+    type Target = TriRecord;
+    #[inline(always)]
+    fn deref(&self) -> &TriRecord {
+        self.record
+    }
 }
 
 /// What the fragment stage needs to know of the primitive a fragment came from.
@@ -177,6 +237,11 @@ pub fn orient(x: &mut [i64; 3], y: &mut [i64; 3]) -> bool {
 /// As [`snap_and_bound`] on corners already snapped.
 #[inline(always)]
 pub fn bound_snapped(mut x: [i64; 3], mut y: [i64; 3], width: u32, height: u32) -> Option<Snapped> {
+    // Corners in the picture (as every triangle's are after clipping)
+    // fit the record's 32 bits; any other is dropped.
+    if x.iter().chain(&y).any(|&v| i32::try_from(v).is_err()) {
+        return None;
+    }
     if !orient(&mut x, &mut y) {
         return None;
     }
@@ -286,9 +351,10 @@ fn covered(x: [i64; 3], y: [i64; 3], [min_x, min_y, max_x, max_y]: [i64; 4]) -> 
             }
         }
     }
+    // Every corner came from 32 bits (`bound_snapped`, `bound_screen`).
     Some((
-        x,
-        y,
+        x.map(|v| v as i32),
+        y.map(|v| v as i32),
         [min_x as i32, min_y as i32, max_x as i32, max_y as i32],
     ))
 }
@@ -301,9 +367,8 @@ pub fn setup_triangle(
     layout: &Layout,
     width: u32,
     height: u32,
-    info: PrimInfo,
     arena: &mut Vec<Plane>,
-) -> Option<RasterTri> {
+) -> Option<TriRecord> {
     let snapped = snap_and_bound(
         [(v[0].x, v[0].y), (v[1].x, v[1].y), (v[2].x, v[2].y)],
         width,
@@ -314,14 +379,13 @@ pub fn setup_triangle(
         v.map(|v| &v.var),
         snapped,
         layout,
-        info,
         arena,
     )
 }
 
 /// The snapped, oriented corners and pixel box of a triangle
 /// ([`snap_and_bound`]'s result).
-pub type Snapped = ([i64; 3], [i64; 3], [i32; 4]);
+pub type Snapped = ([i32; 3], [i32; 3], [i32; 4]);
 
 /// As [`setup_triangle`], the corners already snapped and bounded by
 /// [`snap_and_bound`] (or [`bound_snapped`]) from the same window
@@ -333,11 +397,10 @@ pub fn setup_snapped(
     var: [&Varyings; 3],
     snapped: Snapped,
     layout: &Layout,
-    info: PrimInfo,
     arena: &mut Vec<Plane>,
-) -> Option<RasterTri> {
-    let mut t = RasterTri::default();
-    setup_snapped_at(w, var, snapped, layout, info, arena, &mut t).then_some(t)
+) -> Option<TriRecord> {
+    let mut t = TriRecord::default();
+    setup_snapped_at(w, var, snapped, layout, arena, &mut t).then_some(t)
 }
 
 /// [`setup_snapped`] writing the triangle into `t`, field by field, where
@@ -351,9 +414,8 @@ pub fn setup_snapped_at(
     var: [&Varyings; 3],
     (x, y, bbox): Snapped,
     layout: &Layout,
-    info: PrimInfo,
     arena: &mut Vec<Plane>,
-    t: &mut RasterTri,
+    t: &mut TriRecord,
 ) -> bool {
     // Plane equations from the (unsnapped-order) vertices, in f64.
     let (x0, y0) = (w[0][0] as f64, w[0][1] as f64);
@@ -372,7 +434,6 @@ pub fn setup_snapped_at(
             dy: ((d2 * e1x - d1 * e2x) * inv_det) as f32,
         }
     };
-    let planes = arena.len() as u32;
     let inv_w = w.map(|w| w[3] as f64);
     for k in 0..layout.count {
         let values: [f64; 3] = if layout.screen_linear & (1 << k) != 0 {
@@ -388,13 +449,12 @@ pub fn setup_snapped_at(
     }
     t.x = x;
     t.y = y;
-    t.bbox = bbox;
+    // In the picture: 0 ≤ bbox < MAX_SIZE.
+    t.bbox = bbox.map(|v| v as u16);
     t.ref_x = w[0][0];
     t.ref_y = w[0][1];
     t.z = plane(w[0][2] as f64, w[1][2] as f64, w[2][2] as f64);
     t.inv_w = plane(inv_w[0], inv_w[1], inv_w[2]);
-    t.planes = planes;
-    t.info = info;
     true
 }
 

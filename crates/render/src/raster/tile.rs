@@ -300,17 +300,17 @@ pub fn walk_groups<F>(tile: &mut TileBuffer, tri: &RasterTri, mut group: F)
 where
     F: FnMut(&Group),
 {
-    let x0 = tri.bbox[0].max(tile.x0 as i32);
-    let y0 = tri.bbox[1].max(tile.y0 as i32);
-    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
-    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
+    let x0 = tri.bbox()[0].max(tile.x0 as i32);
+    let y0 = tri.bbox()[1].max(tile.y0 as i32);
+    let x1 = tri.bbox()[2].min((tile.x0 + tile.width) as i32 - 1);
+    let y1 = tri.bbox()[3].min((tile.y0 + tile.height) as i32 - 1);
     if x0 > x1 || y0 > y1 {
         return;
     }
     if x1 - x0 < LANES as i32 {
         return walk_narrow(tile, tri, (x0, y0, x1, y1), &mut group);
     }
-    let e = edges(&tri.x, &tri.y);
+    let e = edges(&tri.xs(), &tri.ys());
     let half = SUBPIXEL_ONE / 2;
     let cy0 = y0 as i64 * SUBPIXEL_ONE + half;
     let mut steps = [
@@ -360,7 +360,7 @@ fn narrow_rows(
     (x0, y0, _, y1): (i32, i32, i32, i32),
     all: &mut [u8; crate::simd::TILE_ROWS],
 ) -> usize {
-    let e = edges(&tri.x, &tri.y);
+    let e = edges(&tri.xs(), &tri.ys());
     let half = SUBPIXEL_ONE / 2;
     let (cx0, cy0) = (
         x0 as i64 * SUBPIXEL_ONE + half,
@@ -377,8 +377,8 @@ fn narrow_rows(
     let down = e.map(|g| g.b * SUBPIXEL_ONE);
     let covers = &mut all[..rows];
     let extent = |v: &[i64; 3]| v[0].max(v[1]).max(v[2]) - v[0].min(v[1]).min(v[2]);
-    let narrow = extent(&tri.x)
-        .checked_mul(extent(&tri.y))
+    let narrow = extent(&tri.xs())
+        .checked_mul(extent(&tri.ys()))
         .is_some_and(|a| a < 1 << 30);
     if narrow {
         crate::simd::narrow_covers(
@@ -526,7 +526,7 @@ pub fn fill_triangle<F>(
         interpolate_lanes(tri, planes, layout, g, &mut lanes);
         for k in passing(g.pass) {
             gather(&lanes, k, nvar, &mut var);
-            colors[g.i + k] = pack(shade(&tri.info, &var, g.px + k as u32, g.py));
+            colors[g.i + k] = pack(shade(tri.info, &var, g.px + k as u32, g.py));
         }
     });
     tile.color = colors;
@@ -908,10 +908,10 @@ where
 /// None when they do not meet.
 #[inline(always)]
 fn tile_box(tile: &TileBuffer, tri: &RasterTri) -> Option<(i32, i32, i32, i32)> {
-    let x0 = tri.bbox[0].max(tile.x0 as i32);
-    let y0 = tri.bbox[1].max(tile.y0 as i32);
-    let x1 = tri.bbox[2].min((tile.x0 + tile.width) as i32 - 1);
-    let y1 = tri.bbox[3].min((tile.y0 + tile.height) as i32 - 1);
+    let x0 = tri.bbox()[0].max(tile.x0 as i32);
+    let y0 = tri.bbox()[1].max(tile.y0 as i32);
+    let x1 = tri.bbox()[2].min((tile.x0 + tile.width) as i32 - 1);
+    let y1 = tri.bbox()[3].min((tile.y0 + tile.height) as i32 - 1);
     (x0 <= x1 && y0 <= y1).then_some((x0, y0, x1, y1))
 }
 
@@ -942,7 +942,7 @@ fn row_spans(
     tri: &RasterTri,
     (x0, y0, x1, y1): (i32, i32, i32, i32),
 ) -> ([(i32, i32); TILE_SIZE as usize], usize) {
-    let e = edges(&tri.x, &tri.y);
+    let e = edges(&tri.xs(), &tri.ys());
     let cy0 = y0 as i64 * SUBPIXEL_ONE + SUBPIXEL_ONE / 2;
     let mut steps = [
         EdgeStep::new(&e[0], cy0),
@@ -1214,7 +1214,7 @@ pub fn fill_triangle_batched<F>(
             at[n] = g.i + k;
             n += 1;
             if n == BATCH {
-                shade(&tri.info, &vars, n, &at, &mut out);
+                shade(tri.info, &vars, n, &at, &mut out);
                 for m in 0..n {
                     colors[at[m]] = pack(out[m]);
                 }
@@ -1223,7 +1223,7 @@ pub fn fill_triangle_batched<F>(
         }
     });
     if n > 0 {
-        shade(&tri.info, &vars, n, &at, &mut out);
+        shade(tri.info, &vars, n, &at, &mut out);
         for k in 0..n {
             colors[at[k]] = pack(out[k]);
         }
@@ -1234,7 +1234,15 @@ pub fn fill_triangle_batched<F>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::raster::setup::{bound_snapped, pixel_center};
+    use crate::raster::setup::{bound_snapped, pixel_center, TriRecord};
+
+    /// The primitive of the tests' triangles.
+    static NO_INFO: PrimInfo = PrimInfo {
+        draw: 0,
+        triangle: 0,
+        back: false,
+        flat: [0.0; 3],
+    };
 
     /// The edges of a random fixed-point triangle, oriented positively
     /// (None for zero area).
@@ -1344,11 +1352,11 @@ mod tests {
                 });
                 let mut arena = Vec::new();
                 let info = PrimInfo::default();
-                let Some(t) =
-                    setup_triangle([&v[0], &v[1], &v[2]], &layout, 64, 64, info, &mut arena)
+                let Some(rec) = setup_triangle([&v[0], &v[1], &v[2]], &layout, 64, 64, &mut arena)
                 else {
                     continue;
                 };
+                let t = RasterTri::new(&rec, &info, 0);
                 let g = Group {
                     i: 0,
                     px: 3,
@@ -1507,17 +1515,16 @@ mod tests {
             if t % 8 == 7 && bbox[0] <= bbox[2] && bbox[1] <= 192 && bbox[3] >= 128 {
                 slivers += 1;
             }
-            let tri = RasterTri {
-                x,
-                y,
-                bbox,
+            let rec = TriRecord {
+                x: x.map(|v| v as i32),
+                y: y.map(|v| v as i32),
+                bbox: bbox.map(|v| v as u16),
                 ref_x: 0.0,
                 ref_y: 0.0,
                 z: Plane::default(),
                 inv_w: Plane::default(),
-                planes: 0,
-                info: PrimInfo::default(),
             };
+            let tri = RasterTri::new(&rec, &NO_INFO, 0);
             let mut tile = TileBuffer::new(tx, ty, 64, 64, [0; 3]);
             let mut got = Vec::new();
             walk_groups(&mut tile, &tri, |g| {
@@ -1588,7 +1595,7 @@ mod tests {
 
     /// A random triangle of up to `size` subpixels a side near pixel
     /// (x, y), with a random depth plane (None: no area or no center).
-    fn random_tri(seed: &mut u64, (x, y): (i64, i64), size: i64) -> Option<RasterTri> {
+    fn random_tri(seed: &mut u64, (x, y): (i64, i64), size: i64) -> Option<TriRecord> {
         let (ox, oy) = (x * 256 + rnd(seed, 30 * 256), y * 256 + rnd(seed, 30 * 256));
         let mut x = [0; 3].map(|_| ox + rnd(seed, size));
         let mut y = [0; 3].map(|_| oy + rnd(seed, size));
@@ -1596,16 +1603,14 @@ mod tests {
             return None;
         }
         let (_, _, bbox) = bound_snapped(x, y, 4096, 4096)?;
-        Some(RasterTri {
-            x,
-            y,
-            bbox,
+        Some(TriRecord {
+            x: x.map(|v| v as i32),
+            y: y.map(|v| v as i32),
+            bbox: bbox.map(|v| v as u16),
             ref_x: x[0] as f32 / 256.0,
             ref_y: y[0] as f32 / 256.0,
             z: random_plane(seed, 1.0),
             inv_w: Plane::default(),
-            planes: 0,
-            info: PrimInfo::default(),
         })
     }
 
@@ -1650,9 +1655,10 @@ mod tests {
         let mut flushes = 0;
         for t in 0..3000 {
             let size = if t % 5 == 0 { 12 * 256 } else { 90 * 256 };
-            let Some(tri) = random_tri(&mut seed, (120, 56), size) else {
+            let Some(rec) = random_tri(&mut seed, (120, 56), size) else {
                 continue;
             };
+            let tri = RasterTri::new(&rec, &NO_INFO, 0);
             let mut tile = random_tile(&mut seed, t);
             let mut other = copy_of(&tile);
             let want = trace(&mut tile, &tri, false);
@@ -1683,11 +1689,12 @@ mod tests {
         for t in 0..4000 {
             // Every fourth one small: narrow ones (`gouraud_narrow`).
             let size = if t % 4 == 3 { 9 * 256 } else { 100 * 256 };
-            let Some(mut tri) = random_tri(&mut seed, (110, 50), size) else {
+            let Some(mut rec) = random_tri(&mut seed, (110, 50), size) else {
                 continue;
             };
-            tri.inv_w = random_plane(&mut seed, 0.01);
-            tri.inv_w.a = 1.0 + tri.inv_w.a.abs() * 100.0;
+            rec.inv_w = random_plane(&mut seed, 0.01);
+            rec.inv_w.a = 1.0 + rec.inv_w.a.abs() * 100.0;
+            let tri = RasterTri::new(&rec, &NO_INFO, 0);
             let colors = [0; 3].map(|_| random_plane(&mut seed, 2.0));
             let linear = [t % 2 == 0, t % 4 < 2, t % 5 == 0];
             let mut tile = random_tile(&mut seed, t);
@@ -1712,7 +1719,7 @@ mod tests {
                 continue;
             }
             taken += 1;
-            narrow += (tri.bbox[2] - tri.bbox[0] < LANES as i32) as usize;
+            narrow += (tri.bbox()[2] - tri.bbox()[0] < LANES as i32) as usize;
             let bits = |t: &TileBuffer| t.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&other), bits(&tile), "depths, triangle {t}");
             assert_eq!(other.ids, tile.ids, "ids, triangle {t}");

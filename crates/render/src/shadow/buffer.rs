@@ -270,7 +270,7 @@ pub fn render_depth(
         |_| (),
         |k, tile, _, chunks| {
             tris_of(chunks, k).for_each(|(_, t, planes)| {
-                fill_triangle(tile, t, planes, &layout, |_, _, _, _| [0; 3]);
+                fill_triangle(tile, &t, planes, &layout, |_, _, _, _| [0; 3]);
             });
         },
     );

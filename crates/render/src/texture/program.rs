@@ -118,7 +118,7 @@ struct TexShadow<'a> {
 /// The pixel a fragment is at, for derivatives across its quad.
 #[derive(Clone, Copy)]
 struct Quad<'t> {
-    tri: &'t RasterTri,
+    tri: &'t RasterTri<'t>,
     planes: &'t [Plane],
     px: u32,
     py: u32,
@@ -1007,7 +1007,7 @@ impl<'a> TexDraw<'a> {
             } else {
                 (0.0, 0.0)
             };
-            colors[f.at[k] as usize] = pack(self.shade::<S>(&tri.info, &v, lods));
+            colors[f.at[k] as usize] = pack(self.shade::<S>(tri.info, &v, lods));
         }
     }
 
