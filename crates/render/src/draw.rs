@@ -36,12 +36,16 @@ use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
 use crate::tiles::{draw_waves_into, for_each_tri, lines_of, tris_of, WaveChunks};
 use crate::varyings::{Layout, MAX_VARYINGS};
-use crate::vertex::{transform_vertices_into, EyeVertex, VertexLighting};
+use crate::vertex::{transform_vertices_into, EyeVertex, HotVertex, VertexLighting};
 
 /// One shape's draw: its state and its transformed vertices.
 struct Draw<'a> {
     shape: &'a Shape,
+    /// The whole vertices, when something after the vertex stage reads
+    /// more of them than `hot` holds (else empty).
     vertices: Vec<EyeVertex>,
+    /// What assembly reads of each vertex.
+    hot: Vec<HotVertex>,
     /// Each vertex's outcode and snapped window position.
     screen: Vec<ScreenVertex>,
     fragment: FragmentState<'a>,
@@ -81,6 +85,7 @@ fn layout_for(shade_model: ShadeModel) -> Layout {
 pub struct FrameMemory {
     chunks: WaveChunks,
     vertices: Vec<Vec<EyeVertex>>,
+    hots: Vec<Vec<HotVertex>>,
     screens: Vec<Vec<ScreenVertex>>,
 }
 
@@ -95,9 +100,12 @@ struct DrawInput<'a> {
 }
 
 /// A draw's vertex buffers, kept from frame to frame.
-type VertexBuffers = (Vec<EyeVertex>, Vec<ScreenVertex>);
+type VertexBuffers = (Vec<EyeVertex>, Vec<HotVertex>, Vec<ScreenVertex>);
 
-fn prepare_draw<'a>(spec: DrawSpec<'a>, (mut vertices, mut screen): VertexBuffers) -> Draw<'a> {
+fn prepare_draw<'a>(
+    spec: DrawSpec<'a>,
+    (mut vertices, mut hot, mut screen): VertexBuffers,
+) -> Draw<'a> {
     let DrawSpec {
         input:
             DrawInput {
@@ -139,12 +147,16 @@ fn prepare_draw<'a>(spec: DrawSpec<'a>, (mut vertices, mut screen): VertexBuffer
         Some(t) => t.lit_per_vertex(),
         None => shade_model != ShadeModel::Phong && !shadow_terms,
     };
+    // The whole vertices are kept for what reads more than assembly's
+    // part: textures, Phong's varyings, the shadow buffers' per-vertex terms.
+    let full = texturing.is_some() || shade_model == ShadeModel::Phong || shadow_terms;
     transform_vertices_into(
         &shape.mesh,
         eye_from_object,
         frame.clip_from_eye,
         per_vertex.then_some(&lighting),
-        &mut vertices,
+        (&mut vertices, full),
+        &mut hot,
         (&mut screen, size),
     );
     if let Some(t) = &mut texturing {
@@ -180,6 +192,7 @@ fn prepare_draw<'a>(spec: DrawSpec<'a>, (mut vertices, mut screen): VertexBuffer
     Draw {
         shape,
         vertices,
+        hot,
         screen,
         program: fragment.program(),
         fragment,
@@ -200,7 +213,7 @@ impl Primitives for Draw<'_> {
 
     #[inline(always)]
     fn position(&self, vertex: u32) -> Vec4 {
-        self.vertices[vertex as usize].pos_clip
+        Vec4::from_array(self.hot[vertex as usize].pos_clip)
     }
 
     #[inline(always)]
@@ -234,10 +247,10 @@ impl Primitives for Draw<'_> {
         back: bool,
         cv: &mut [ClipVertex; 3],
     ) -> PrimInfo {
-        let v = tri.map(|i| &self.vertices[i as usize]);
+        let h = tri.map(|i| &self.hot[i as usize]);
         // The face side's colors: back ones only for a back face lit on both sides.
         let side_back = back && self.two_sided;
-        let provoking = v[2];
+        let provoking = h[2];
         let flat = if side_back {
             provoking.back
         } else {
@@ -247,32 +260,38 @@ impl Primitives for Draw<'_> {
             draw,
             triangle,
             back,
-            flat: flat.to_array(),
+            flat,
         };
         let layout = &self.fragment.layout;
         // Written in place, corner by corner, not with `map` (whose
         // closure stayed a call in the SIMD variants of assembly).
         #[inline(always)]
-        fn corner(e: &EyeVertex, layout: &Layout, side_back: bool, c: &mut ClipVertex) {
-            c.pos = e.pos_clip;
+        fn corner(h: &HotVertex, layout: &Layout, side_back: bool, c: &mut ClipVertex) {
+            c.pos = Vec4::from_array(h.pos_clip);
             let var = &mut c.var;
             *var = [0.0; MAX_VARYINGS];
             if let Some(at) = layout.color {
-                let col = if side_back { e.back } else { e.front };
-                var[at..at + 3].copy_from_slice(&col.to_array());
-            }
-            if let Some(at) = layout.normal {
-                var[at..at + 3].copy_from_slice(&e.normal_eye.to_array());
-            }
-            if let Some(at) = layout.pos_eye {
-                var[at..at + 4].copy_from_slice(&e.pos_eye.to_array());
+                let col = if side_back { h.back } else { h.front };
+                var[at..at + 3].copy_from_slice(&col);
             }
         }
-        for (c, v) in cv.iter_mut().zip(v) {
-            corner(v, layout, side_back, c);
+        for (c, h) in cv.iter_mut().zip(h) {
+            corner(h, layout, side_back, c);
         }
-        if let Some(t) = &self.texturing {
-            t.corners(cv, v, tri, &self.shape.mesh, back);
+        // What only the whole vertices hold (kept for these draws).
+        if layout.normal.is_some() || layout.pos_eye.is_some() || self.texturing.is_some() {
+            let v = tri.map(|i| &self.vertices[i as usize]);
+            for (c, e) in cv.iter_mut().zip(v) {
+                if let Some(at) = layout.normal {
+                    c.var[at..at + 3].copy_from_slice(&e.normal_eye.to_array());
+                }
+                if let Some(at) = layout.pos_eye {
+                    c.var[at..at + 4].copy_from_slice(&e.pos_eye.to_array());
+                }
+            }
+            if let Some(t) = &self.texturing {
+                t.corners(cv, v, tri, &self.shape.mesh, back);
+            }
         }
         if let Some(at) = layout.shadow {
             for (k, c) in cv.iter_mut().enumerate() {
@@ -417,7 +436,8 @@ pub fn draw_frame(
     let buffers: Vec<VertexBuffers> = (0..specs.len())
         .map(|_| {
             let v = memory.vertices.pop().unwrap_or_default();
-            (v, memory.screens.pop().unwrap_or_default())
+            let h = memory.hots.pop().unwrap_or_default();
+            (v, h, memory.screens.pop().unwrap_or_default())
         })
         .collect();
     // The vertex stages of all draws at once (a big draw's own vertices
@@ -456,6 +476,7 @@ pub fn draw_frame(
     // buffer it had (the same size: no regrowth, no page faults).
     for d in draws.into_iter().rev() {
         memory.vertices.push(d.vertices);
+        memory.hots.push(d.hot);
         memory.screens.push(d.screen);
     }
     if let Ok(mut kept) = prepared.memory.lock() {

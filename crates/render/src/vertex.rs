@@ -31,6 +31,43 @@ pub struct EyeVertex {
     pub back_specular: Vec3,
 }
 
+/// What assembly reads of every vertex of a draw: its clip position and
+/// its clamped colors (flat/Gouraud), 40 bytes, apart from the rest of
+/// its [`EyeVertex`]. A plain flat or Gouraud draw reads nothing else
+/// after the vertex stage, so its vertices are made in a scratch run and
+/// only these go to memory (`transform_vertices_into` with `full` false):
+/// a big mesh's vertex buffers are written by the vertex stage and read
+/// back by assembly from memory, and grown by 64 bytes a vertex they cost
+/// the 1080p OBJ about 7 % at 1 thread and 16 % at 2 (session 20).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct HotVertex {
+    pub pos_clip: [f32; 4],
+    /// `EyeVertex::front`.
+    pub front: [f32; 3],
+    /// `EyeVertex::back`.
+    pub back: [f32; 3],
+}
+
+impl HotVertex {
+    #[inline(always)]
+    fn of(v: &EyeVertex) -> HotVertex {
+        HotVertex {
+            pos_clip: v.pos_clip.to_array(),
+            front: v.front.to_array(),
+            back: v.back.to_array(),
+        }
+    }
+}
+
+/// Vertices of a run of the vertex stage.
+const RUN: usize = 1024;
+
+thread_local! {
+    /// The scratch run of a draw whose whole vertices are not kept.
+    static SCRATCH: std::cell::RefCell<Vec<EyeVertex>> =
+        std::cell::RefCell::new(vec![EyeVertex::default(); RUN]);
+}
+
 /// What the vertex stage needs to light vertices.
 pub struct VertexLighting<'a> {
     pub state: &'a LightingState,
@@ -102,7 +139,7 @@ pub fn transform_vertices(
     clip_from_eye: Mat4,
     lighting: Option<&VertexLighting>,
 ) -> Vec<EyeVertex> {
-    let (mut out, mut screen) = (Vec::new(), Vec::new());
+    let (mut out, mut hot, mut screen) = (Vec::new(), Vec::new(), Vec::new());
     // Its callers read no screen vertices (any size would do).
     let size = (1, 1);
     transform_vertices_into(
@@ -110,22 +147,26 @@ pub fn transform_vertices(
         eye_from_object,
         clip_from_eye,
         lighting,
-        &mut out,
+        (&mut out, true),
+        &mut hot,
         (&mut screen, size),
     );
     out
 }
 
-/// As [`transform_vertices`], into `out` (its memory reused from frame to
-/// frame), and each vertex's screen vertex (`assembly::screen_vertex`) for
-/// a target of the given size into `screen`, computed run by run while the
-/// run's vertices are still in cache.
+/// As [`transform_vertices`], into `out` when `full` (else `out` is left
+/// empty, each run made in a scratch buffer), always into `hot` (the
+/// part assembly reads, [`HotVertex`]), and each vertex's screen vertex
+/// (`assembly::screen_vertex`) for a target of the given size into
+/// `screen`, computed run by run while the run's vertices are still in
+/// cache. The buffers' memory is reused from frame to frame.
 pub fn transform_vertices_into(
     mesh: &Mesh,
     eye_from_object: Mat4,
     clip_from_eye: Mat4,
     lighting: Option<&VertexLighting>,
-    out: &mut Vec<EyeVertex>,
+    (out, full): (&mut Vec<EyeVertex>, bool),
+    hot: &mut Vec<HotVertex>,
     (screen, size): (&mut Vec<ScreenVertex>, (u32, u32)),
 ) {
     let matrices = Matrices {
@@ -193,22 +234,46 @@ pub fn transform_vertices_into(
     // Every vertex is written whole below: last frame's values are not
     // cleared first (a mesh's ~100 MB of vertices would be written twice;
     // `resize` keeps them, and only fills what it adds).
-    out.resize(n, EyeVertex::default());
+    out.resize(if full { n } else { 0 }, EyeVertex::default());
+    hot.resize(n, HotVertex::default());
     screen.resize(n, ScreenVertex::default());
-    let both = |start: usize, v: &mut [EyeVertex], s: &mut [ScreenVertex]| {
-        run(start, v);
-        for (s, v) in s.iter_mut().zip(v.iter()) {
+    let rest = |v: &[EyeVertex], h: &mut [HotVertex], s: &mut [ScreenVertex]| {
+        for ((s, h), v) in s.iter_mut().zip(h.iter_mut()).zip(v) {
+            *h = HotVertex::of(v);
             *s = screen_vertex(v.pos_clip, size);
         }
     };
-    const RUN: usize = 1024;
-    if n >= PAR_THRESHOLD {
-        out.par_chunks_mut(RUN)
+    // A run from `start` (at most `RUN` vertices): in `v` when the whole
+    // vertices are kept, else in this thread's scratch run.
+    let both = |start: usize, v: &mut [EyeVertex], h: &mut [HotVertex], s: &mut [ScreenVertex]| {
+        if full {
+            run(start, v);
+            rest(v, h, s);
+            return;
+        }
+        SCRATCH.with_borrow_mut(|scratch| {
+            for (k, (h, s)) in h.chunks_mut(RUN).zip(s.chunks_mut(RUN)).enumerate() {
+                let v = &mut scratch[..h.len()];
+                run(start + k * RUN, v);
+                rest(v, h, s);
+            }
+        });
+    };
+    let parallel = n >= PAR_THRESHOLD;
+    match (parallel, full) {
+        (true, true) => out
+            .par_chunks_mut(RUN)
+            .zip(hot.par_chunks_mut(RUN))
             .zip(screen.par_chunks_mut(RUN))
             .enumerate()
             .with_max_len(1)
-            .for_each(|(c, (v, s))| both(c * RUN, v, s));
-    } else {
-        both(0, out, screen);
+            .for_each(|(c, ((v, h), s))| both(c * RUN, v, h, s)),
+        (true, false) => hot
+            .par_chunks_mut(RUN)
+            .zip(screen.par_chunks_mut(RUN))
+            .enumerate()
+            .with_max_len(1)
+            .for_each(|(c, (h, s))| both(c * RUN, &mut [], h, s)),
+        (false, _) => both(0, out, hot, screen),
     }
 }
