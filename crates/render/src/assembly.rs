@@ -93,6 +93,8 @@ pub struct Chunk {
     pub planes: Vec<Plane>,
     /// Varyings a triangle (its draw's `Layout::count`).
     pub nvar: u32,
+    /// The draw the chunk's primitives come from.
+    pub draw: u32,
     pub lines: Vec<RasterLine>,
     pub tri_bins: Bins,
     pub line_bins: Bins,
@@ -114,11 +116,12 @@ impl Chunk {
     /// Triangle `i` as a fill sees it.
     #[inline(always)]
     pub fn tri(&self, i: u32) -> RasterTri<'_> {
-        RasterTri::new(
-            &self.tris[i as usize],
-            &self.infos[i as usize],
-            i * self.nvar,
-        )
+        RasterTri {
+            record: &self.tris[i as usize],
+            info: &self.infos[i as usize],
+            planes: i * self.nvar,
+            draw: self.draw,
+        }
     }
 
     fn clear(&mut self, grid: Grid) {
@@ -290,6 +293,7 @@ fn assemble_chunk<P: Primitives>(
     let layout = *draw.layout();
     let nvar = layout.count;
     out.nvar = nvar as u32;
+    out.draw = draw_index;
     let first = range.start;
     let wire = draw.wire();
     let facing = draw.facing();

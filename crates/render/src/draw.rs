@@ -315,8 +315,9 @@ pub struct Prepared<'a> {
     pub tiles: &'a TilePool,
     /// The frame's buffers, kept from frame to frame.
     pub memory: &'a std::sync::Mutex<FrameMemory>,
-    /// Assembly chunks per wave (`tiles::draw_waves`).
-    pub wave: usize,
+    /// Assembly chunks per wave (`tiles::draw_waves`; None: the frame's
+    /// own, `tiles::wave_for`).
+    pub wave: Option<usize>,
 }
 
 impl Prepared<'_> {
@@ -456,7 +457,14 @@ pub fn draw_frame(
         tile_pool: prepared.tiles,
         size: (width, height),
         // A boolean's tile needs all of its leaves at once.
-        wave: if csg.any() { usize::MAX } else { prepared.wave },
+        wave: match (csg.any(), prepared.wave) {
+            (true, _) => usize::MAX,
+            (false, Some(wave)) => wave,
+            (false, None) => {
+                let n = draws.iter().map(|d| d.shape.mesh.triangles.len()).sum();
+                crate::tiles::wave_for(n, rayon::current_num_threads())
+            }
+        },
         csg: csg.any().then(|| {
             let clip_from_world =
                 frame_state.clip_from_eye.as_dmat4() * frame_state.eye_from_world.as_dmat4();
@@ -594,7 +602,7 @@ impl ColorPass<'_> {
         } = state;
         let mut csg = self.csg.map(|(csg, mirror)| {
             let leaves = tris_of(chunks, k).filter_map(|(at, t, _)| {
-                let leaf = self.draws[t.info.draw as usize].csg?;
+                let leaf = self.draws[t.draw as usize].csg?;
                 Some((tri_id(at), t, leaf))
             });
             CsgTile::new(tile, leaves, &csg.booleans, mirror)
@@ -638,7 +646,7 @@ impl ColorPass<'_> {
         // iterator's `next` once a triangle.
         tris_of(chunks, k).for_each(|(at, t, planes)| {
             let t = &t;
-            let d = &self.draws[t.info.draw as usize];
+            let d = &self.draws[t.draw as usize];
             let gate = csg.as_deref_mut().filter(|_| d.csg.is_some());
             let fill = |tile: &mut TileBuffer| match gate {
                 None => fill_one(tile, t, d, planes, false),
@@ -696,7 +704,7 @@ fn fill_tris<O: Observer>(
         k,
         #[inline(always)]
         |t, planes| {
-            let d = &draws[t.info.draw as usize];
+            let d = &draws[t.draw as usize];
             match (stencil.as_deref_mut(), pass, d.shadow_of) {
                 (None, TriPass::Main, _) => observed_fill(o, tile, t, planes, d),
                 (Some(s), TriPass::Main, None) => s.record(

@@ -243,8 +243,9 @@ pub struct Renderer<S: Borrow<Scene>> {
     tiles: framebuffer::TilePool,
     /// The buffers of a frame, reused by the next.
     memory: std::sync::Mutex<draw::FrameMemory>,
-    /// Assembly chunks per wave ([`Renderer::set_wave`]).
-    wave: usize,
+    /// Assembly chunks per wave ([`Renderer::set_wave`]; None: each
+    /// frame's own, [`tiles::wave_for`]).
+    wave: Option<usize>,
 }
 
 impl<S: Borrow<Scene>> Renderer<S> {
@@ -260,7 +261,7 @@ impl<S: Borrow<Scene>> Renderer<S> {
             map_builds: 0,
             tiles: framebuffer::TilePool::default(),
             memory: Default::default(),
-            wave: tiles::WAVE,
+            wave: None,
         };
         r.prepare();
         r
@@ -288,11 +289,12 @@ impl<S: Borrow<Scene>> Renderer<S> {
     }
 
     /// Draws frames in waves of `chunks` assembly chunks of 4096 triangles
-    /// (at least 1; by default 64): the memory a frame's primitives and
+    /// (at least 1; by default as [`tiles::wave_for`] says for the frame
+    /// and the thread count): the memory a frame's primitives and
     /// their bins take is bounded by a wave. The picture is the same bytes
     /// whatever the wave (frames with booleans are drawn in one wave).
     pub fn set_wave(&mut self, chunks: usize) {
-        self.wave = chunks.max(1);
+        self.wave = Some(chunks.max(1));
     }
 
     /// The scene drawn.

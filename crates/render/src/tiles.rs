@@ -20,6 +20,27 @@ use crate::raster::{Plane, RasterTri, TILE_SIZE};
 /// order, so the picture does not depend on where the waves are cut.
 pub const WAVE: usize = 64;
 
+/// Chunks a wave of a frame of `triangles` triangles holds by default,
+/// drawn by `threads` threads. One thread: those of 8 chunks of the
+/// biggest size ([`crate::assembly::CHUNK`], 32k triangles), so that a
+/// big frame's wave (~4 MB of records and bins) stays in cache from its
+/// assembly to its fill, and a small frame is one wave. More threads:
+/// [`WAVE`] chunks — each wave ends in a wait for its last tile or
+/// chunk, and a small wave covers few tiles, so fewer threads fill it.
+/// Measured (session 20, interleaved, min of medians): the 1080p OBJ at
+/// 1 thread 124.0 → 114.7 ms (waves of 4: about as 8; 16: between),
+/// gouraud_1m 63.4 → 61.5, tiny_2m 68.9 → 67.6; at 2 threads waves of 16
+/// were no faster on the OBJ and 8 % slower on tiny_2m (4 and 8 slower
+/// still); small and projected in waves of 8 small chunks slower than in
+/// one (about 10 %, in the noise of those runs).
+pub fn wave_for(triangles: usize, threads: usize) -> usize {
+    if threads > 1 {
+        return WAVE;
+    }
+    let chunk = crate::assembly::chunk_size(triangles);
+    (8 * crate::assembly::CHUNK).div_ceil(chunk).clamp(8, WAVE)
+}
+
 /// The chunks of two waves: the one being filled and the next, being
 /// assembled meanwhile. Their buffers are kept from wave to wave and from
 /// frame to frame.
@@ -128,11 +149,19 @@ where
         // order, often cover a few tiles), the assembly fills the gaps.
         rayon::join(
             || match out {
-                None => tiles
-                    .par_iter_mut()
-                    .enumerate()
-                    .with_max_len(1)
-                    .for_each(|(k, slot)| fill(k, slot)),
+                // Only the tiles the wave touches are handed to rayon: a
+                // loop over every tile cuts as many jobs, each wave.
+                None => {
+                    let busy_tiles: Vec<(usize, &mut Option<(TileBuffer, S)>)> = tiles
+                        .iter_mut()
+                        .enumerate()
+                        .filter(|(k, _)| busy(chunks, *k))
+                        .collect();
+                    busy_tiles
+                        .into_par_iter()
+                        .with_max_len(1)
+                        .for_each(|(k, slot)| fill(k, slot))
+                }
                 Some(out) => {
                     let mut rows = tile_rows(out, (width, height));
                     tiles

@@ -53,7 +53,7 @@ pub fn render_booleans_depth(
         |_| Vec::new(),
         |k, tile, won, chunks| {
             with_resolver(|r| {
-                let tris = tris_of(chunks, k).map(|(_, t, _)| (t, leaves[t.info.draw as usize]));
+                let tris = tris_of(chunks, k).map(|(_, t, _)| (t, leaves[t.draw as usize]));
                 r.resolve(tile, tris, &csg.booleans, mirror);
                 won.extend(r.winners.iter().map(|w| (w.pixel, w.z)));
             })

@@ -89,6 +89,9 @@ pub struct RasterTri<'a> {
     pub info: &'a PrimInfo,
     /// First of this triangle's varying planes in its chunk's arena.
     pub planes: u32,
+    /// `info.draw`, known from its chunk (a fill that needs nothing else
+    /// of `info` does not read it).
+    pub draw: u32,
 }
 
 impl<'a> RasterTri<'a> {
@@ -98,6 +101,7 @@ impl<'a> RasterTri<'a> {
             record,
             info,
             planes,
+            draw: info.draw,
         }
     }
 }
