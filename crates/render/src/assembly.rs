@@ -65,6 +65,12 @@ pub trait Primitives: Sync {
     fn facing(&self) -> Facing;
     /// Drawn as wire edges (`drawMode wire`).
     fn wire(&self) -> bool;
+    /// Whether its fills read the triangles' [`PrimInfo`]s: when not, a
+    /// chunk does not write them (24 bytes a triangle to memory), and its
+    /// triangles all show [`PrimInfo::NONE`].
+    fn keep_info(&self) -> bool {
+        true
+    }
     fn layout(&self) -> &Layout;
     /// Mesh triangle `triangle` (vertices `tri`) seen from its `back` or
     /// front: what the fragment stage keeps of it; its corners with their
@@ -87,7 +93,8 @@ pub struct Chunk {
     pub tris: Vec<TriRecord>,
     /// What the fragment stage knows of each of `tris`' primitives, in
     /// the same order (apart: the fill of a Gouraud triangle, most of a
-    /// big frame's, never reads it).
+    /// big frame's, never reads it); empty when the draw does not keep
+    /// them ([`Primitives::keep_info`]).
     pub infos: Vec<PrimInfo>,
     /// The varyings' planes of `tris`: `nvar` a triangle, in order.
     pub planes: Vec<Plane>,
@@ -118,7 +125,7 @@ impl Chunk {
     pub fn tri(&self, i: u32) -> RasterTri<'_> {
         RasterTri {
             record: &self.tris[i as usize],
-            info: &self.infos[i as usize],
+            info: self.infos.get(i as usize).unwrap_or(&PrimInfo::NONE),
             planes: i * self.nvar,
             draw: self.draw,
         }
@@ -257,7 +264,7 @@ pub fn assemble<'c, P: Primitives>(
             chunk.clear(grid);
             assemble_chunk_isa(*d as u32, &draws[*d], range.clone(), (width, height), chunk);
             debug_assert_eq!(chunk.planes.len(), chunk.tris.len() * chunk.nvar as usize);
-            debug_assert_eq!(chunk.infos.len(), chunk.tris.len());
+            debug_assert!(chunk.infos.is_empty() || chunk.infos.len() == chunk.tris.len());
             for (i, t) in chunk.tris.iter().enumerate() {
                 chunk.tri_bins.insert(i as u32, t.bbox());
             }
@@ -296,6 +303,7 @@ fn assemble_chunk<P: Primitives>(
     out.draw = draw_index;
     let first = range.start;
     let wire = draw.wire();
+    let keep_info = draw.keep_info();
     let facing = draw.facing();
     let triangles = &draw.triangles()[range];
     // Two passes. The first rejects from the screen vertices alone (any
@@ -379,7 +387,8 @@ fn assemble_chunk<P: Primitives>(
                 None => false,
             };
             match kept {
-                true => out.infos.push(info),
+                true if keep_info => out.infos.push(info),
+                true => {}
                 false => _ = out.tris.pop(),
             }
             continue;
@@ -405,7 +414,9 @@ fn assemble_chunk<P: Primitives>(
                 &mut out.planes,
             ) {
                 out.tris.push(t);
-                out.infos.push(info);
+                if keep_info {
+                    out.infos.push(info);
+                }
             }
         }
     }

@@ -53,6 +53,8 @@ struct Draw<'a> {
     program: Program,
     /// The textured fragment program, when the shape needs one (`texture`).
     texturing: Option<TexDraw<'a>>,
+    /// Its triangles' `PrimInfo`s are kept (`Primitives::keep_info`).
+    keep_info: bool,
     cull_back: bool,
     two_sided: bool,
     wire: bool,
@@ -97,6 +99,8 @@ struct DrawInput<'a> {
     textures: &'a ShapeTextures,
     lighting: &'a LightingState,
     shadows: Option<&'a FrameShadows<'a>>,
+    /// The frame is a probe's (whose observer reads every `PrimInfo`).
+    probing: bool,
 }
 
 /// A draw's vertex buffers, kept from frame to frame.
@@ -115,6 +119,7 @@ fn prepare_draw<'a>(
                 textures,
                 lighting: lighting_state,
                 shadows,
+                probing,
             },
         shape,
         stencil_id,
@@ -189,12 +194,17 @@ fn prepare_draw<'a>(
         two_sided: settings.two_sided,
         shadow,
     };
+    let program = fragment.program();
     Draw {
         shape,
         vertices,
         hot,
         screen,
-        program: fragment.program(),
+        // Only the Gouraud program's fill reads nothing of a triangle's
+        // `PrimInfo` (flat reads its color, the others its facing, a
+        // boolean's leaves their facing, a probe all of it).
+        keep_info: program != Program::Gouraud || texturing.is_some() || csg.is_some() || probing,
+        program,
         fragment,
         texturing,
         cull_back: settings.cull_back_faces,
@@ -232,6 +242,10 @@ impl Primitives for Draw<'_> {
 
     fn wire(&self) -> bool {
         self.wire && self.shadow_of.is_none()
+    }
+
+    fn keep_info(&self) -> bool {
+        self.keep_info
     }
 
     fn layout(&self) -> &Layout {
@@ -413,6 +427,7 @@ pub fn draw_frame(
         textures,
         lighting,
         shadows,
+        probing: probe.is_some(),
     };
     let mut specs = Vec::with_capacity(scene.shapes.len() + projected.len());
     for (i, s) in scene.shapes.iter().enumerate() {

@@ -127,6 +127,17 @@ pub struct PrimInfo {
     pub flat: [f32; 3],
 }
 
+impl PrimInfo {
+    /// What a triangle of a draw that keeps no `PrimInfo`s shows
+    /// (`assembly::Primitives::keep_info`).
+    pub const NONE: PrimInfo = PrimInfo {
+        draw: 0,
+        triangle: 0,
+        back: false,
+        flat: [0.0; 3],
+    };
+}
+
 /// v on the sub-pixel grid, rounded half away from zero (without a libm
 /// call), before its conversion to an integer.
 #[inline(always)]

@@ -1236,14 +1236,6 @@ mod tests {
     use super::*;
     use crate::raster::setup::{bound_snapped, pixel_center, TriRecord};
 
-    /// The primitive of the tests' triangles.
-    static NO_INFO: PrimInfo = PrimInfo {
-        draw: 0,
-        triangle: 0,
-        back: false,
-        flat: [0.0; 3],
-    };
-
     /// The edges of a random fixed-point triangle, oriented positively
     /// (None for zero area).
     fn oriented_edges(x: &mut [i64; 3], y: &mut [i64; 3]) -> Option<[Edge; 3]> {
@@ -1524,7 +1516,7 @@ mod tests {
                 z: Plane::default(),
                 inv_w: Plane::default(),
             };
-            let tri = RasterTri::new(&rec, &NO_INFO, 0);
+            let tri = RasterTri::new(&rec, &PrimInfo::NONE, 0);
             let mut tile = TileBuffer::new(tx, ty, 64, 64, [0; 3]);
             let mut got = Vec::new();
             walk_groups(&mut tile, &tri, |g| {
@@ -1658,7 +1650,7 @@ mod tests {
             let Some(rec) = random_tri(&mut seed, (120, 56), size) else {
                 continue;
             };
-            let tri = RasterTri::new(&rec, &NO_INFO, 0);
+            let tri = RasterTri::new(&rec, &PrimInfo::NONE, 0);
             let mut tile = random_tile(&mut seed, t);
             let mut other = copy_of(&tile);
             let want = trace(&mut tile, &tri, false);
@@ -1694,7 +1686,7 @@ mod tests {
             };
             rec.inv_w = random_plane(&mut seed, 0.01);
             rec.inv_w.a = 1.0 + rec.inv_w.a.abs() * 100.0;
-            let tri = RasterTri::new(&rec, &NO_INFO, 0);
+            let tri = RasterTri::new(&rec, &PrimInfo::NONE, 0);
             let colors = [0; 3].map(|_| random_plane(&mut seed, 2.0));
             let linear = [t % 2 == 0, t % 4 < 2, t % 5 == 0];
             let mut tile = random_tile(&mut seed, t);
