@@ -97,21 +97,16 @@ pub fn normal_matrix(eye_from_object: Mat4) -> Mat3 {
 /// vertices, was otherwise one thread's work while the other waited).
 const PAR_THRESHOLD: usize = 2048;
 
-/// The matrices of [`unlit_run`].
+/// The matrices of [`unlit_run_body`].
 struct Matrices {
     eye_from_object: Mat4,
     normal_from_object: Mat3,
     clip_from_eye: Mat4,
 }
 
-crate::simd::dispatch! {
-    /// The vertices from `start` of `mesh` transformed into `out` (all of
-    /// each written; the colors zero), compiled for each `simd` variant
-    /// (the same operations in the same order: the same bits).
-    fn unlit_run(mesh: &Mesh, m: &Matrices, start: usize, out: &mut [EyeVertex]) -> () =
-        unlit_run_body;
-}
-
+/// The vertices from `start` of `mesh` transformed into `out` (all of
+/// each written; the colors zero), inlined into [`vertex_run`]'s
+/// variants (the same operations in the same order: the same bits).
 #[inline(always)]
 fn unlit_run_body(mesh: &Mesh, m: &Matrices, start: usize, out: &mut [EyeVertex]) {
     let end = start + out.len();
@@ -154,6 +149,117 @@ pub fn transform_vertices(
     out
 }
 
+crate::simd::dispatch! {
+    /// One run of the vertex stage, compiled for each `simd` variant:
+    /// the vertices from `start` of `mesh` transformed into `v`
+    /// ([`unlit_run_body`]), lit ([`light_run`]), and their parts for assembly
+    /// into `h` and `s` (the screen vertices for a target of `size`).
+    #[allow(clippy::too_many_arguments)]
+    fn vertex_run(
+        mesh: &Mesh,
+        m: &Matrices,
+        lighting: Option<&VertexLighting>,
+        start: usize,
+        v: &mut [EyeVertex],
+        h: &mut [HotVertex],
+        s: &mut [ScreenVertex],
+        size: (u32, u32),
+    ) -> () = vertex_run_body;
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn vertex_run_body(
+    mesh: &Mesh,
+    m: &Matrices,
+    lighting: Option<&VertexLighting>,
+    start: usize,
+    v: &mut [EyeVertex],
+    h: &mut [HotVertex],
+    s: &mut [ScreenVertex],
+    size: (u32, u32),
+) {
+    unlit_run_body(mesh, m, start, v);
+    if let Some(l) = lighting {
+        light_run(l, v);
+    }
+    for ((s, h), v) in s.iter_mut().zip(h.iter_mut()).zip(v.iter()) {
+        *h = HotVertex::of(v);
+        *s = screen_vertex(v.pos_clip, size);
+    }
+}
+
+/// A run's vertices lit a `BATCH` at a time (`lanes`, the same bits as
+/// the scalar equation; a short last batch padded with copies of its last
+/// vertex, whose lanes are not read back), a batch with a point at
+/// infinity (w = 0) one by one ([`light_one`]).
+#[inline(always)]
+fn light_run(l: &VertexLighting, out: &mut [EyeVertex]) {
+    let mut light = SoaLight::<BATCH>::new();
+    let sep = l.separate_specular;
+    for batch in out.chunks_mut(BATCH) {
+        if batch.iter().any(|v| v.pos_eye.w == 0.0) {
+            for v in batch.iter_mut() {
+                light_one(l, v);
+            }
+            continue;
+        }
+        let last = batch.len() - 1;
+        let pos: [Vec4; BATCH] = std::array::from_fn(
+            #[inline(always)]
+            |k| batch[k.min(last)].pos_eye,
+        );
+        let m: [Vec3; BATCH] = std::array::from_fn(
+            #[inline(always)]
+            |k| batch[k.min(last)].normal_eye,
+        );
+        shade_batch_parts(l.state, &l.material.front, (&pos, &m), sep, &mut light);
+        side(batch, &light, false, sep);
+        if l.two_sided {
+            let back_m = m.map(
+                #[inline(always)]
+                |n| -n,
+            );
+            shade_batch_parts(l.state, &l.material.back, (&pos, &back_m), sep, &mut light);
+            side(batch, &light, true, sep);
+        }
+    }
+}
+
+/// The clamped colors of one side of a batch: its color and, with `sep`
+/// (`separate_specular`), its secondary color.
+#[inline(always)]
+fn side(batch: &mut [EyeVertex], light: &SoaLight<BATCH>, back: bool, sep: bool) {
+    for (k, v) in batch.iter_mut().enumerate() {
+        let (c, cs) = match back {
+            false => (&mut v.front, &mut v.front_specular),
+            true => (&mut v.back, &mut v.back_specular),
+        };
+        *c = clamp_color(light.primary_at(k));
+        if sep {
+            *cs = clamp_color(light.secondary_at(k));
+        }
+    }
+}
+
+/// One vertex lit by the scalar equation.
+fn light_one(l: &VertexLighting, v: &mut EyeVertex) {
+    let (pos_eye, normal_eye) = (v.pos_eye, v.normal_eye);
+    if l.separate_specular {
+        let (p, s) = shade_separate(l.state, &l.material.front, pos_eye, normal_eye);
+        (v.front, v.front_specular) = (clamp_color(p), clamp_color(s));
+        if l.two_sided {
+            let (p, s) = shade_separate(l.state, &l.material.back, pos_eye, -normal_eye);
+            (v.back, v.back_specular) = (clamp_color(p), clamp_color(s));
+        }
+    } else {
+        v.front = clamp_color(shade(l.state, &l.material.front, pos_eye, normal_eye));
+        if l.two_sided {
+            v.back = clamp_color(shade(l.state, &l.material.back, pos_eye, -normal_eye));
+        }
+    }
+}
+
 /// As [`transform_vertices`], into `out` when `full` (else `out` is left
 /// empty, each run made in a scratch buffer), always into `hot` (the
 /// part assembly reads, [`HotVertex`]), and each vertex's screen vertex
@@ -174,62 +280,6 @@ pub fn transform_vertices_into(
         normal_from_object: normal_matrix(eye_from_object),
         clip_from_eye,
     };
-    let light_one = |v: &mut EyeVertex| {
-        let (pos_eye, normal_eye) = (v.pos_eye, v.normal_eye);
-        if let Some(l) = lighting.filter(|l| l.separate_specular) {
-            let (p, s) = shade_separate(l.state, &l.material.front, pos_eye, normal_eye);
-            (v.front, v.front_specular) = (clamp_color(p), clamp_color(s));
-            if l.two_sided {
-                let (p, s) = shade_separate(l.state, &l.material.back, pos_eye, -normal_eye);
-                (v.back, v.back_specular) = (clamp_color(p), clamp_color(s));
-            }
-        } else if let Some(l) = lighting {
-            v.front = clamp_color(shade(l.state, &l.material.front, pos_eye, normal_eye));
-            if l.two_sided {
-                v.back = clamp_color(shade(l.state, &l.material.back, pos_eye, -normal_eye));
-            }
-        }
-    };
-    // A run of vertices from `start`: transformed, then lit a `BATCH` at a
-    // time (`lanes`, the same bits as the scalar equation; a short last
-    // batch padded with copies of its last vertex, whose lanes are not
-    // read back), a batch with a point at infinity (w = 0) one by one.
-    let run = |start: usize, out: &mut [EyeVertex]| {
-        unlit_run(mesh, &matrices, start, out);
-        let Some(l) = lighting else { return };
-        let mut light = SoaLight::<BATCH>::new();
-        for batch in out.chunks_mut(BATCH) {
-            if batch.iter().any(|v| v.pos_eye.w == 0.0) {
-                batch.iter_mut().for_each(light_one);
-                continue;
-            }
-            let last = batch.len() - 1;
-            let pos: [Vec4; BATCH] = std::array::from_fn(|k| batch[k.min(last)].pos_eye);
-            let m: [Vec3; BATCH] = std::array::from_fn(|k| batch[k.min(last)].normal_eye);
-            let sep = l.separate_specular;
-            // The clamped colors of one side: its color and, with
-            // `separate_specular`, its secondary color.
-            let side = |batch: &mut [EyeVertex], light: &SoaLight<BATCH>, back: bool| {
-                for (k, v) in batch.iter_mut().enumerate() {
-                    let (c, cs) = match back {
-                        false => (&mut v.front, &mut v.front_specular),
-                        true => (&mut v.back, &mut v.back_specular),
-                    };
-                    *c = clamp_color(light.primary_at(k));
-                    if sep {
-                        *cs = clamp_color(light.secondary_at(k));
-                    }
-                }
-            };
-            shade_batch_parts(l.state, &l.material.front, (&pos, &m), sep, &mut light);
-            side(batch, &light, false);
-            if l.two_sided {
-                let back_m = m.map(|n| -n);
-                shade_batch_parts(l.state, &l.material.back, (&pos, &back_m), sep, &mut light);
-                side(batch, &light, true);
-            }
-        }
-    };
     let n = mesh.positions.len();
     // Every vertex is written whole below: last frame's values are not
     // cleared first (a mesh's ~100 MB of vertices would be written twice;
@@ -237,25 +287,21 @@ pub fn transform_vertices_into(
     out.resize(if full { n } else { 0 }, EyeVertex::default());
     hot.resize(n, HotVertex::default());
     screen.resize(n, ScreenVertex::default());
-    let rest = |v: &[EyeVertex], h: &mut [HotVertex], s: &mut [ScreenVertex]| {
-        for ((s, h), v) in s.iter_mut().zip(h.iter_mut()).zip(v) {
-            *h = HotVertex::of(v);
-            *s = screen_vertex(v.pos_clip, size);
-        }
-    };
+    let m = &matrices;
     // A run from `start` (at most `RUN` vertices): in `v` when the whole
-    // vertices are kept, else in this thread's scratch run.
+    // vertices are kept, else in this thread's scratch run (borrowed
+    // here, outside the run's kernel: a `LocalKey::with` closure is
+    // compiled for the baseline; nothing in a run goes back to rayon, so
+    // the borrow is never taken twice on one thread).
     let both = |start: usize, v: &mut [EyeVertex], h: &mut [HotVertex], s: &mut [ScreenVertex]| {
         if full {
-            run(start, v);
-            rest(v, h, s);
+            vertex_run(mesh, m, lighting, start, v, h, s, size);
             return;
         }
         SCRATCH.with_borrow_mut(|scratch| {
             for (k, (h, s)) in h.chunks_mut(RUN).zip(s.chunks_mut(RUN)).enumerate() {
                 let v = &mut scratch[..h.len()];
-                run(start + k * RUN, v);
-                rest(v, h, s);
+                vertex_run(mesh, m, lighting, start + k * RUN, v, h, s, size);
             }
         });
     };
