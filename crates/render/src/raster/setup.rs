@@ -44,8 +44,8 @@ pub struct Plane {
 #[repr(C, align(64))]
 pub struct TriRecord {
     /// Fixed-point corners, ordered so that the edge functions are
-    /// positive inside (within ±2³¹ / 256 pixels: the corners of a
-    /// clipped triangle are in the picture).
+    /// positive inside (within ±2³¹ / 256 pixels: `bound_snapped` drops
+    /// a triangle with a corner farther out).
     pub x: [i32; 3],
     pub y: [i32; 3],
     /// Pixels whose centers may be covered: min x, min y, max x, max y
@@ -252,8 +252,11 @@ pub fn orient(x: &mut [i64; 3], y: &mut [i64; 3]) -> bool {
 /// As [`snap_and_bound`] on corners already snapped.
 #[inline(always)]
 pub fn bound_snapped(mut x: [i64; 3], mut y: [i64; 3], width: u32, height: u32) -> Option<Snapped> {
-    // Corners in the picture (as every triangle's are after clipping)
-    // fit the record's 32 bits; any other is dropped.
+    // The record holds corners in 32 bits (±2³¹ / 256: 8.4 million
+    // pixels). A clipped triangle's corners are in the picture but for
+    // the clipper's rounding, which only degenerate input (w near 0)
+    // blows up this far: such a triangle is dropped (before, in 64 bits,
+    // it was drawn as a sliver).
     if x.iter().chain(&y).any(|&v| i32::try_from(v).is_err()) {
         return None;
     }
