@@ -386,10 +386,10 @@ fn assemble_chunk<P: Primitives>(
                 Some(t) => setup_snapped_at(win, var, snapped, &layout, &mut out.planes, t),
                 None => false,
             };
-            match kept {
-                true if keep_info => out.infos.push(info),
-                true => {}
-                false => _ = out.tris.pop(),
+            if !kept {
+                out.tris.pop();
+            } else if keep_info {
+                out.infos.push(info);
             }
             continue;
         }

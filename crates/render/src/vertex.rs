@@ -149,43 +149,40 @@ pub fn transform_vertices(
     out
 }
 
-crate::simd::dispatch! {
-    /// One run of the vertex stage, compiled for each `simd` variant:
-    /// the vertices from `start` of `mesh` transformed into `v`
-    /// ([`unlit_run_body`]), lit ([`light_run`]), and their parts for assembly
-    /// into `h` and `s` (the screen vertices for a target of `size`).
-    #[allow(clippy::too_many_arguments)]
-    fn vertex_run(
-        mesh: &Mesh,
-        m: &Matrices,
-        lighting: Option<&VertexLighting>,
-        start: usize,
-        v: &mut [EyeVertex],
-        h: &mut [HotVertex],
-        s: &mut [ScreenVertex],
-        size: (u32, u32),
-    ) -> () = vertex_run_body;
+/// What a run of the vertex stage reads besides its vertices.
+struct RunInput<'a> {
+    mesh: &'a Mesh,
+    matrices: Matrices,
+    lighting: Option<&'a VertexLighting<'a>>,
+    /// The target's size, for the screen vertices.
+    size: (u32, u32),
 }
 
-#[allow(clippy::too_many_arguments)]
+/// Where a run of the vertex stage writes: its whole vertices, their
+/// parts for assembly, their screen vertices (as many of each).
+struct RunOut<'a> {
+    v: &'a mut [EyeVertex],
+    h: &'a mut [HotVertex],
+    s: &'a mut [ScreenVertex],
+}
+
+crate::simd::dispatch! {
+    /// One run of the vertex stage, compiled for each `simd` variant:
+    /// the vertices from `start` of the mesh transformed into `out.v`
+    /// ([`unlit_run_body`]), lit ([`light_run`]), and their parts for
+    /// assembly into `out.h` and `out.s`.
+    fn vertex_run(input: &RunInput<'_>, start: usize, out: RunOut<'_>) -> () = vertex_run_body;
+}
+
 #[inline(always)]
-fn vertex_run_body(
-    mesh: &Mesh,
-    m: &Matrices,
-    lighting: Option<&VertexLighting>,
-    start: usize,
-    v: &mut [EyeVertex],
-    h: &mut [HotVertex],
-    s: &mut [ScreenVertex],
-    size: (u32, u32),
-) {
-    unlit_run_body(mesh, m, start, v);
-    if let Some(l) = lighting {
+fn vertex_run_body(input: &RunInput<'_>, start: usize, RunOut { v, h, s }: RunOut<'_>) {
+    unlit_run_body(input.mesh, &input.matrices, start, v);
+    if let Some(l) = input.lighting {
         light_run(l, v);
     }
     for ((s, h), v) in s.iter_mut().zip(h.iter_mut()).zip(v.iter()) {
         *h = HotVertex::of(v);
-        *s = screen_vertex(v.pos_clip, size);
+        *s = screen_vertex(v.pos_clip, input.size);
     }
 }
 
@@ -275,10 +272,15 @@ pub fn transform_vertices_into(
     hot: &mut Vec<HotVertex>,
     (screen, size): (&mut Vec<ScreenVertex>, (u32, u32)),
 ) {
-    let matrices = Matrices {
-        eye_from_object,
-        normal_from_object: normal_matrix(eye_from_object),
-        clip_from_eye,
+    let input = RunInput {
+        mesh,
+        matrices: Matrices {
+            eye_from_object,
+            normal_from_object: normal_matrix(eye_from_object),
+            clip_from_eye,
+        },
+        lighting,
+        size,
     };
     let n = mesh.positions.len();
     // Every vertex is written whole below: last frame's values are not
@@ -287,7 +289,6 @@ pub fn transform_vertices_into(
     out.resize(if full { n } else { 0 }, EyeVertex::default());
     hot.resize(n, HotVertex::default());
     screen.resize(n, ScreenVertex::default());
-    let m = &matrices;
     // A run from `start` (at most `RUN` vertices): in `v` when the whole
     // vertices are kept, else in this thread's scratch run (borrowed
     // here, outside the run's kernel: a `LocalKey::with` closure is
@@ -295,13 +296,13 @@ pub fn transform_vertices_into(
     // the borrow is never taken twice on one thread).
     let both = |start: usize, v: &mut [EyeVertex], h: &mut [HotVertex], s: &mut [ScreenVertex]| {
         if full {
-            vertex_run(mesh, m, lighting, start, v, h, s, size);
+            vertex_run(&input, start, RunOut { v, h, s });
             return;
         }
         SCRATCH.with_borrow_mut(|scratch| {
             for (k, (h, s)) in h.chunks_mut(RUN).zip(s.chunks_mut(RUN)).enumerate() {
                 let v = &mut scratch[..h.len()];
-                vertex_run(mesh, m, lighting, start + k * RUN, v, h, s, size);
+                vertex_run(&input, start + k * RUN, RunOut { v, h, s });
             }
         });
     };
