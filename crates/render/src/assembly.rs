@@ -1,7 +1,7 @@
 //! Stage 3, assembly: triangles in submission order, in chunks of
 //! [`MIN_CHUNK`] to [`CHUNK`] triangles, sized from the frame's triangle
 //! count (so the work split never depends on the thread count), each
-//! chunk on its own thread → first, from the screen vertices alone, the
+//! chunk one unit of work (`tiles`, `waves`) → first, from the screen vertices alone, the
 //! rejections (outside one clip plane, or a box that holds no pixel
 //! center), then facing from det[x y w] of the clip-space corners (CCW =
 //! front), culling, the face side's varyings, Sutherland–Hodgman clipping
@@ -10,7 +10,7 @@
 //! primitives (`binning`), so no serial merge follows.
 //!
 //! The color pass (draw.rs) and the depth-only pass of shadow maps
-//! (`shadow::buffer`) both assemble through [`assemble`]; a draw says what
+//! (`shadow::buffer`) both assemble through [`assemble_job`]; a draw says what
 //! it is through [`Primitives`].
 
 use std::ops::Range;
@@ -239,42 +239,28 @@ pub fn jobs<P: Primitives>(draws: &[P]) -> Vec<(usize, Range<usize>)> {
     jobs
 }
 
-/// Assembles the chunks `jobs` (from [`jobs`]) of `draws` into the first
-/// `jobs.len()` of `chunks` (grown if needed, never shrunk: their buffers
-/// are reused by the next wave and the next frame), each binned, for a
-/// `width`×`height` target; returns them. Must run inside the renderer's
-/// thread pool.
-pub fn assemble<'c, P: Primitives>(
+/// Assembles chunk `range` of draw `d` of `draws` (a job of [`jobs`])
+/// into `chunk` (its buffers reused), binned, for a `width`×`height`
+/// target.
+pub fn assemble_job<P: Primitives>(
     draws: &[P],
-    jobs: &[(usize, Range<usize>)],
+    d: usize,
+    range: Range<usize>,
     (width, height): (u32, u32),
-    chunks: &'c mut Vec<Chunk>,
-) -> &'c [Chunk] {
-    let grid = Grid::new(width, height);
-    if chunks.len() < jobs.len() {
-        chunks.resize_with(jobs.len(), Chunk::default);
+    chunk: &mut Chunk,
+) {
+    chunk.clear(Grid::new(width, height));
+    assemble_chunk_isa(d as u32, &draws[d], range, (width, height), chunk);
+    debug_assert_eq!(chunk.planes.len(), chunk.tris.len() * chunk.nvar as usize);
+    debug_assert!(chunk.infos.is_empty() || chunk.infos.len() == chunk.tris.len());
+    for (i, t) in chunk.tris.iter().enumerate() {
+        chunk.tri_bins.insert(i as u32, t.bbox());
     }
-    let chunks = &mut chunks[..jobs.len()];
-    // Each chunk its own unit of work (see `tiles::draw_waves_into`).
-    chunks
-        .par_iter_mut()
-        .zip(jobs)
-        .with_max_len(1)
-        .for_each(|(chunk, (d, range))| {
-            chunk.clear(grid);
-            assemble_chunk_isa(*d as u32, &draws[*d], range.clone(), (width, height), chunk);
-            debug_assert_eq!(chunk.planes.len(), chunk.tris.len() * chunk.nvar as usize);
-            debug_assert!(chunk.infos.is_empty() || chunk.infos.len() == chunk.tris.len());
-            for (i, t) in chunk.tris.iter().enumerate() {
-                chunk.tri_bins.insert(i as u32, t.bbox());
-            }
-            for (i, l) in chunk.lines.iter().enumerate() {
-                chunk.line_bins.insert(i as u32, l.bbox);
-            }
-            chunk.tri_bins.finish();
-            chunk.line_bins.finish();
-        });
-    chunks
+    for (i, l) in chunk.lines.iter().enumerate() {
+        chunk.line_bins.insert(i as u32, l.bbox);
+    }
+    chunk.tri_bins.finish();
+    chunk.line_bins.finish();
 }
 
 crate::simd::dispatch_generic! {

@@ -477,7 +477,7 @@ pub fn draw_frame(
             (false, Some(wave)) => wave,
             (false, None) => {
                 let n = draws.iter().map(|d| d.shape.mesh.triangles.len()).sum();
-                crate::tiles::wave_for(n, rayon::current_num_threads())
+                crate::tiles::wave_for(n)
             }
         },
         csg: csg.any().then(|| {

@@ -26,6 +26,7 @@ pub mod texture;
 pub mod tiles;
 pub mod varyings;
 pub mod vertex;
+pub mod waves;
 pub mod wide;
 
 use std::borrow::Borrow;

@@ -5,12 +5,15 @@
 //! bit for bit whatever the number of threads.
 
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Condvar, Mutex, MutexGuard, RwLock, RwLockReadGuard, RwLockWriteGuard};
 
-use crate::assembly::{assemble, jobs, Chunk, Primitives};
+use crate::assembly::{assemble_job, jobs, Chunk, Primitives};
 use crate::binning::Grid;
 use crate::framebuffer::{tile_rows, write_tile, TileBuffer, TilePool};
 use crate::raster::line::RasterLine;
 use crate::raster::{Plane, RasterTri, TILE_SIZE};
+use crate::waves::{Schedule, Task};
 
 /// Chunks assembled (and binned) at a time: a frame is drawn in waves of
 /// at most this many chunks — assemble a wave, fill every tile it touches,
@@ -20,44 +23,51 @@ use crate::raster::{Plane, RasterTri, TILE_SIZE};
 /// order, so the picture does not depend on where the waves are cut.
 pub const WAVE: usize = 64;
 
-/// Chunks a wave of a frame of `triangles` triangles holds by default,
-/// drawn by `threads` threads. One thread: those of 8 chunks of the
-/// biggest size ([`crate::assembly::CHUNK`], 32k triangles), so that a
-/// big frame's wave (~4 MB of records and bins) stays in cache from its
-/// assembly to its fill, and a small frame is one wave. More threads:
-/// [`WAVE`] chunks — each wave ends in a wait for its last tile or
-/// chunk, and a small wave covers few tiles, so fewer threads fill it.
-/// Measured (session 20, interleaved, min of medians): the 1080p OBJ at
-/// 1 thread 124.0 → 114.7 ms (waves of 4: about as 8; 16: between),
-/// gouraud_1m 63.4 → 61.5, tiny_2m 68.9 → 67.6; at 2 threads waves of 16
-/// were no faster on the OBJ and 8 % slower on tiny_2m (4 and 8 slower
-/// still); small and projected in waves of 8 small chunks slower than in
-/// one (about 10 %, in the noise of those runs).
-pub fn wave_for(triangles: usize, threads: usize) -> usize {
-    if threads > 1 {
-        return WAVE;
-    }
+/// Chunks a wave of a frame of `triangles` triangles holds by default:
+/// those of 8 chunks of the biggest size ([`crate::assembly::CHUNK`],
+/// 32k triangles), so that a big frame's wave (~3 MB of records and
+/// bins) stays in its worker's cache from its assembly to its fill; a
+/// small frame is one wave. The same at any thread count (the picture
+/// does not depend on it anyway). Measured, at 1 thread (session 20,
+/// interleaved, min of medians): the 1080p OBJ 124.0 → 114.7 ms against
+/// waves of [`WAVE`] (waves of 4: about as 8; 16: between), gouraud_1m
+/// 63.4 → 61.5, tiny_2m 68.9 → 67.6; small and projected in waves of 8
+/// small chunks slower than in one (about 10 %). At 2 threads see
+/// [`crate::waves`].
+pub fn wave_for(triangles: usize) -> usize {
     let chunk = crate::assembly::chunk_size(triangles);
     (8 * crate::assembly::CHUNK).div_ceil(chunk).clamp(8, WAVE)
 }
 
-/// The chunks of two waves: the one being filled and the next, being
-/// assembled meanwhile. Their buffers are kept from wave to wave and from
-/// frame to frame.
-#[derive(Default)]
-pub struct WaveChunks {
-    now: Vec<Chunk>,
-    next: Vec<Chunk>,
+/// Waves in flight at once for `workers` workers ([`crate::waves`]): two
+/// each (one being filled, the next assembled meanwhile); one for a
+/// single worker, whose next wave then reuses the buffers it just read,
+/// still in cache. Measured (session 21, interleaved, 1080p OBJ): 1
+/// thread, 4 slots 6 % slower than 1 or 2; 2 threads, 4 slots a little
+/// faster than 2, 3 or 6 (within the noise).
+pub fn ring_for(workers: usize) -> usize {
+    match workers {
+        0 | 1 => 1,
+        n => 2 * n,
+    }
 }
 
-/// The frame's tiles: `draws` assembled ([`assemble`]) wave by wave into
-/// `chunks` (their memory reused), and `body` run, in parallel, on every
-/// tile that some primitive of the wave touches, with that wave's chunks
-/// and the tile's state. A tile touched for the first time gets a cleared
-/// buffer from `pool` and the state `open` makes for it; a tile never
-/// touched stays blank (`TileBuffer::blank`: not cleared, not drawn).
-/// A wave holds `wave` chunks (`usize::MAX`: every chunk in one wave, what
-/// a boolean's tile needs: all of its leaves at once). The buffers come back in tile order
+/// The chunk buffers of a frame's waves in flight: one slot a wave, kept
+/// from wave to wave and from frame to frame.
+#[derive(Default)]
+pub struct WaveChunks {
+    slots: Vec<Vec<Chunk>>,
+}
+
+/// The frame's tiles: `draws` assembled ([`assemble_job`]) wave by wave
+/// into `chunks` (their memory reused), and `body` run on every tile that
+/// some primitive of a wave touches, with that wave's chunks and the
+/// tile's state; the threads share the work as [`crate::waves`] says. A
+/// tile touched for the first time gets a cleared buffer from `pool` and
+/// the state `open` makes for it; a tile never touched stays blank
+/// (`TileBuffer::blank`: not cleared, not drawn). A wave holds `wave`
+/// chunks (`usize::MAX`: every chunk in one wave, what a boolean's tile
+/// needs: all of its leaves at once). The buffers come back in tile order
 /// (row by row), with their states.
 #[allow(clippy::too_many_arguments)]
 pub fn draw_waves<P, S>(
@@ -77,15 +87,18 @@ where
     draw_waves_into(draws, size, chunks, pool, clear, wave, open, body, None)
 }
 
+/// A tile's buffer and state, once a wave touched it.
+type Slot<S> = Mutex<Option<(TileBuffer, S)>>;
+
 /// [`draw_waves`], and with `picture` (`width × height` RGB bytes, top row
-/// first) each tile written into it as RGB (`framebuffer::write_tile`) by
-/// the thread that filled it, right after its part of the last wave (its
-/// color still in cache); a tile never touched is written as `clear`.
-/// A tile written gives its buffer back to `pool` at once, so that the
-/// next tile that thread opens reuses memory still in cache (a frame of
-/// one wave clears and fills a few buffers, not one per tile): the caller
+/// first) each tile written into it as RGB (`framebuffer::write_tile`)
+/// once its last fill is done; a tile never touched is written as
+/// `clear`. A tile written gives its buffer back to `pool` at once, so
+/// that the next tile opened reuses memory still in cache: the caller
 /// gets [`TileBuffer::blank`] ones in their place, with the tiles'
 /// states. So a caller must not want the buffers after the last wave.
+/// Must run inside the renderer's thread pool: its threads are the
+/// workers.
 #[allow(clippy::too_many_arguments)]
 pub fn draw_waves_into<P, S>(
     draws: &[P],
@@ -96,7 +109,7 @@ pub fn draw_waves_into<P, S>(
     wave: usize,
     open: impl Fn(&mut TileBuffer) -> S + Sync,
     body: impl Fn(usize, &mut TileBuffer, &mut S, &[Chunk]) + Sync,
-    mut picture: Option<&mut [u8]>,
+    picture: Option<&mut [u8]>,
 ) -> Vec<(TileBuffer, Option<S>)>
 where
     P: Primitives,
@@ -115,19 +128,72 @@ where
     };
     let jobs = jobs(draws);
     let wave = wave.clamp(1, jobs.len().max(1));
-    let mut tiles: Vec<Option<(TileBuffer, S)>> = (0..grid.len()).map(|_| None).collect();
     let waves: Vec<_> = jobs.chunks(wave).collect();
-    let WaveChunks { now, next } = chunks;
-    if let Some(first) = waves.first() {
-        assemble(draws, first, (width, height), now);
+    if waves.len() <= 1 {
+        let jobs = waves.first().copied().unwrap_or_default();
+        let tiles = one_wave(
+            draws,
+            jobs,
+            (width, height),
+            chunks,
+            pool,
+            clear,
+            &open,
+            &body,
+            picture,
+        );
+        return close_tiles(tiles.into_iter(), place, clear);
     }
+    let write = picture.is_some();
+    let workers = rayon::current_num_threads();
+    let ring = ring_for(workers);
+    let schedule = Schedule::new(waves.len(), grid.len(), ring, workers, write);
+    let ring = schedule.ring();
+    if chunks.slots.len() < ring {
+        chunks.slots.resize_with(ring, Vec::new);
+    }
+    for slot in &mut chunks.slots[..ring] {
+        if slot.len() < wave {
+            slot.resize_with(wave, Chunk::default);
+        }
+    }
+    let slots: Vec<RwLock<Vec<Chunk>>> = chunks.slots.drain(..ring).map(RwLock::new).collect();
+    let tiles: Vec<Slot<S>> = (0..grid.len()).map(|_| Mutex::new(None)).collect();
     let ts = TILE_SIZE as usize;
-    for (w, jobs) in waves.iter().enumerate() {
-        let chunks = &now[..jobs.len()];
-        let fill = |k: usize, slot: &mut Option<(TileBuffer, S)>| {
-            if !busy(chunks, k) {
-                return;
+    let mut rows = picture.map(|out| tile_rows(out, (width, height)));
+    let rows: Vec<Mutex<&mut [&mut [u8]]>> = match &mut rows {
+        Some(rows) => rows.chunks_mut(ts).map(Mutex::new).collect(),
+        None => Vec::new(),
+    };
+    // A tile into the picture, its buffer back to the pool.
+    let write_out = |k: usize, slot: &mut Option<(TileBuffer, S)>| {
+        write_tile(&mut lock(&rows[k]), slot.as_ref().map(|(t, _)| t), clear);
+        if let Some((tile, _)) = slot {
+            let (x0, y0, w, h) = place(k);
+            let blank = TileBuffer::blank(x0, y0, w, h, clear);
+            pool.give_back_one(std::mem::replace(tile, blank));
+        }
+    };
+    let shared = Shared {
+        state: Mutex::new((schedule, 0)),
+        wake: Condvar::new(),
+        epoch: AtomicUsize::new(0),
+    };
+    let run = |task: Task| match task {
+        Task::Assemble { wave: w } => {
+            let mut slot = write_lock(&slots[w % ring]);
+            for (chunk, (d, range)) in slot.iter_mut().zip(waves[w]) {
+                assemble_job(draws, *d, range.clone(), (width, height), chunk);
             }
+        }
+        Task::Fill {
+            wave: w,
+            tile: k,
+            last,
+        } => {
+            let chunks = read_lock(&slots[w % ring]);
+            let chunks = &chunks[..waves[w].len()];
+            let mut slot = lock(&tiles[k]);
             let (tile, state) = slot.get_or_insert_with(|| {
                 let (x0, y0, w, h) = place(k);
                 let mut tile = pool.take(x0, y0, w, h, clear);
@@ -135,67 +201,50 @@ where
                 (tile, state)
             });
             body(k, tile, state, chunks);
-        };
-        let out = match w + 1 == waves.len() {
-            true => picture.take(),
-            false => None,
-        };
-        // Every tile its own unit of work (`with_max_len(1)`): rayon
-        // otherwise cuts the tiles into a few ranges, each filled by one
-        // thread from start to end, and a range holding the busy tiles
-        // leaves the other thread idle (in a small scene, half the fill).
-        // The tiles filled with this wave while the next is assembled: the
-        // fill of a wave is unbalanced (its triangles, in submission
-        // order, often cover a few tiles), the assembly fills the gaps.
-        rayon::join(
-            || match out {
-                // Only the tiles the wave touches are handed to rayon: a
-                // loop over every tile cuts as many jobs, each wave.
-                None => {
-                    let busy_tiles: Vec<(usize, &mut Option<(TileBuffer, S)>)> = tiles
-                        .iter_mut()
-                        .enumerate()
-                        .filter(|(k, _)| busy(chunks, *k))
-                        .collect();
-                    busy_tiles
-                        .into_par_iter()
-                        .with_max_len(1)
-                        .for_each(|(k, slot)| fill(k, slot))
-                }
-                Some(out) => {
-                    let mut rows = tile_rows(out, (width, height));
-                    tiles
-                        .par_iter_mut()
-                        .zip(rows.par_chunks_mut(ts))
-                        .enumerate()
-                        .with_max_len(1)
-                        .for_each(|(k, (slot, rows))| {
-                            fill(k, slot);
-                            write_tile(rows, slot.as_ref().map(|(t, _)| t), clear);
-                            if let Some((tile, _)) = slot {
-                                let (x0, y0, w, h) = place(k);
-                                let blank = TileBuffer::blank(x0, y0, w, h, clear);
-                                pool.give_back_one(std::mem::replace(tile, blank));
-                            }
-                        })
-                }
-            },
-            || {
-                if let Some(jobs) = waves.get(w + 1) {
-                    assemble(draws, jobs, (width, height), next);
-                }
-            },
-        );
-        std::mem::swap(now, next);
-    }
-    // No wave (nothing to draw): every tile is the background.
-    if let Some(out) = picture {
-        tile_rows(out, (width, height))
-            .par_chunks_mut(ts)
-            .for_each(|rows| write_tile(rows, None, clear));
-    }
-    tiles
+            if last {
+                write_out(k, &mut slot);
+            }
+        }
+        Task::Write { tiles: ks, count } => {
+            for &k in &ks[..count] {
+                write_out(k as usize, &mut lock(&tiles[k as usize]));
+            }
+        }
+    };
+    let busy_tiles = |w: usize| -> Vec<u32> {
+        let chunks = read_lock(&slots[w % ring]);
+        let chunks = &chunks[..waves[w].len()];
+        (0..grid.len() as u32)
+            .filter(|&k| busy(chunks, k as usize))
+            .collect()
+    };
+    let worker = |id: usize| work(id, &shared, &run, &busy_tiles);
+    rayon::scope(|s| {
+        for id in 1..workers {
+            s.spawn(move |_| worker(id));
+        }
+        worker(0);
+    });
+    chunks.slots.splice(
+        0..0,
+        slots
+            .into_iter()
+            .map(|s| s.into_inner().unwrap_or_else(|e| e.into_inner())),
+    );
+    let tiles = tiles
         .into_iter()
+        .map(|slot| slot.into_inner().unwrap_or_else(|e| e.into_inner()));
+    close_tiles(tiles, place, clear)
+}
+
+/// The tiles as [`draw_waves_into`] gives them back: a tile never opened
+/// as a blank buffer.
+fn close_tiles<S>(
+    tiles: impl Iterator<Item = Option<(TileBuffer, S)>>,
+    place: impl Fn(usize) -> (u32, u32, u32, u32),
+    clear: [u8; 3],
+) -> Vec<(TileBuffer, Option<S>)> {
+    tiles
         .enumerate()
         .map(|(k, slot)| match slot {
             Some((tile, state)) => (tile, Some(state)),
@@ -205,6 +254,184 @@ where
             }
         })
         .collect()
+}
+
+/// [`draw_waves_into`] for a frame of one wave (every small frame): no
+/// pipeline to schedule, so plain rayon loops (cheaper to start and to
+/// end than the schedule's workers): its chunks assembled, then each
+/// tile filled and, with `picture`, written at once (its color in cache)
+/// and its buffer given back to `pool`.
+#[allow(clippy::too_many_arguments)]
+fn one_wave<P, S>(
+    draws: &[P],
+    jobs: &[(usize, std::ops::Range<usize>)],
+    (width, height): (u32, u32),
+    chunks: &mut WaveChunks,
+    pool: &TilePool,
+    clear: [u8; 3],
+    open: &(impl Fn(&mut TileBuffer) -> S + Sync),
+    body: &(impl Fn(usize, &mut TileBuffer, &mut S, &[Chunk]) + Sync),
+    picture: Option<&mut [u8]>,
+) -> Vec<Option<(TileBuffer, S)>>
+where
+    P: Primitives,
+    S: Send,
+{
+    let grid = Grid::new(width, height);
+    if chunks.slots.is_empty() {
+        chunks.slots.push(Vec::new());
+    }
+    let slot = &mut chunks.slots[0];
+    if slot.len() < jobs.len() {
+        slot.resize_with(jobs.len(), Chunk::default);
+    }
+    // Each chunk, and below each tile, its own unit of work
+    // (`with_max_len(1)`): rayon otherwise cuts them into a few ranges,
+    // each run by one thread from start to end, and a range holding the
+    // busy tiles leaves the other thread idle.
+    slot[..jobs.len()]
+        .par_iter_mut()
+        .zip(jobs)
+        .with_max_len(1)
+        .for_each(|(chunk, (d, range))| {
+            assemble_job(draws, *d, range.clone(), (width, height), chunk)
+        });
+    let chunks = &slot[..jobs.len()];
+    let fill = |k: usize, slot: &mut Option<(TileBuffer, S)>| {
+        if !busy(chunks, k) {
+            return;
+        }
+        let (tile, state) = slot.get_or_insert_with(|| {
+            let (tx, ty) = (k as u32 % grid.tiles_x, k as u32 / grid.tiles_x);
+            let (x0, y0) = (tx * TILE_SIZE, ty * TILE_SIZE);
+            let (w, h) = (TILE_SIZE.min(width - x0), TILE_SIZE.min(height - y0));
+            let mut tile = pool.take(x0, y0, w, h, clear);
+            let state = open(&mut tile);
+            (tile, state)
+        });
+        body(k, tile, state, chunks);
+    };
+    let mut tiles: Vec<Option<(TileBuffer, S)>> = (0..grid.len()).map(|_| None).collect();
+    match picture {
+        None => tiles
+            .par_iter_mut()
+            .enumerate()
+            .with_max_len(1)
+            .for_each(|(k, slot)| fill(k, slot)),
+        Some(out) => {
+            let mut rows = tile_rows(out, (width, height));
+            tiles
+                .par_iter_mut()
+                .zip(rows.par_chunks_mut(TILE_SIZE as usize))
+                .enumerate()
+                .with_max_len(1)
+                .for_each(|(k, (slot, rows))| {
+                    fill(k, slot);
+                    write_tile(rows, slot.as_ref().map(|(t, _)| t), clear);
+                    if let Some((tile, _)) = slot {
+                        let blank =
+                            TileBuffer::blank(tile.x0, tile.y0, tile.width, tile.height, clear);
+                        pool.give_back_one(std::mem::replace(tile, blank));
+                    }
+                })
+        }
+    }
+    tiles
+}
+
+/// A frame's schedule shared by its workers.
+struct Shared {
+    /// The schedule, and how many workers sleep on `wake`.
+    state: Mutex<(Schedule, usize)>,
+    wake: Condvar,
+    /// Bumped (under the lock) whenever a task ends: a waiting worker
+    /// watches it.
+    epoch: AtomicUsize,
+}
+
+/// Checks of `Shared::epoch` a worker spins for before it sleeps: a
+/// frame's tasks are short, and waking a sleeping thread costs more (in
+/// a VM, tens of microseconds).
+const SPINS: usize = 2000;
+
+/// One worker of a frame: runs the tasks the schedule hands out until the
+/// frame is done, waiting only while another worker runs a task (first
+/// spinning, then asleep). A task that panics aborts the schedule, so
+/// that the others stop too (the panic goes on to the caller).
+fn work(
+    id: usize,
+    shared: &Shared,
+    run: &(impl Fn(Task) + Sync),
+    busy_tiles: &(impl Fn(usize) -> Vec<u32> + Sync),
+) {
+    struct Abort<'a>(&'a Shared);
+    impl Drop for Abort<'_> {
+        fn drop(&mut self) {
+            if std::thread::panicking() {
+                lock(&self.0.state).0.abort();
+                self.0.epoch.fetch_add(1, Ordering::Release);
+                self.0.wake.notify_all();
+            }
+        }
+    }
+    let _abort = Abort(shared);
+    let mut s = lock(&shared.state);
+    loop {
+        if let Some(task) = s.0.next_task(id) {
+            drop(s);
+            run(task);
+            let busy = match task {
+                Task::Assemble { wave } => Some(busy_tiles(wave)),
+                _ => None,
+            };
+            s = lock(&shared.state);
+            s.0.finish(task);
+            if let (Task::Assemble { wave }, Some(busy)) = (task, busy) {
+                s.0.assembled(wave, busy);
+            }
+            shared.epoch.fetch_add(1, Ordering::Release);
+            if s.1 > 0 {
+                shared.wake.notify_all();
+            }
+            continue;
+        }
+        if s.0.done() {
+            return;
+        }
+        assert!(s.0.running() > 0, "the frame's schedule is stuck");
+        let seen = shared.epoch.load(Ordering::Acquire);
+        drop(s);
+        for i in 1..=SPINS {
+            if shared.epoch.load(Ordering::Acquire) != seen {
+                break;
+            }
+            match i % 256 {
+                0 => std::thread::yield_now(),
+                _ => std::hint::spin_loop(),
+            }
+        }
+        s = lock(&shared.state);
+        if shared.epoch.load(Ordering::Acquire) == seen {
+            s.1 += 1;
+            s = shared
+                .wake
+                .wait_while(s, |_| shared.epoch.load(Ordering::Acquire) == seen)
+                .unwrap_or_else(|e| e.into_inner());
+            s.1 -= 1;
+        }
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+fn read_lock<T>(m: &RwLock<T>) -> RwLockReadGuard<'_, T> {
+    m.read().unwrap_or_else(|e| e.into_inner())
+}
+
+fn write_lock<T>(m: &RwLock<T>) -> RwLockWriteGuard<'_, T> {
+    m.write().unwrap_or_else(|e| e.into_inner())
 }
 
 /// How many triangles ahead of the one being filled [`tris_of`] asks the
