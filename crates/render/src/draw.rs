@@ -36,7 +36,7 @@ use crate::state::{FrameState, LightingState};
 use crate::texture::{SceneTextures, ShapeTextures, TexDraw};
 use crate::tiles::{draw_waves_into, for_each_tri, lines_of, tris_of, WaveChunks};
 use crate::varyings::{Layout, MAX_VARYINGS};
-use crate::vertex::{transform_vertices_into, EyeVertex, HotVertex, VertexLighting};
+use crate::vertex::{transform_vertices_into, EyeVertex, HotVertex, RunOwners, VertexLighting};
 
 /// One shape's draw: its state and its transformed vertices.
 struct Draw<'a> {
@@ -109,6 +109,7 @@ type VertexBuffers = (Vec<EyeVertex>, Vec<HotVertex>, Vec<ScreenVertex>);
 fn prepare_draw<'a>(
     spec: DrawSpec<'a>,
     (mut vertices, mut hot, mut screen): VertexBuffers,
+    owners: RunOwners,
 ) -> Draw<'a> {
     let DrawSpec {
         input:
@@ -157,12 +158,12 @@ fn prepare_draw<'a>(
     let full = texturing.is_some() || shade_model == ShadeModel::Phong || shadow_terms;
     transform_vertices_into(
         &shape.mesh,
-        eye_from_object,
-        frame.clip_from_eye,
+        (eye_from_object, frame.clip_from_eye),
         per_vertex.then_some(&lighting),
         (&mut vertices, full),
         &mut hot,
         (&mut screen, size),
+        owners,
     );
     if let Some(t) = &mut texturing {
         t.light_vertices(&vertices);
@@ -456,13 +457,39 @@ pub fn draw_frame(
             (v, h, memory.screens.pop().unwrap_or_default())
         })
         .collect();
+    // A boolean's tile needs all of its leaves at once.
+    let triangles: usize = specs.iter().map(|s| s.shape.mesh.triangles.len()).sum();
+    let wave = match (csg.any(), prepared.wave) {
+        (true, _) => usize::MAX,
+        (false, Some(wave)) => wave,
+        (false, None) => crate::tiles::wave_for(triangles),
+    };
+    // Each draw's vertex runs for the threads that will assemble the
+    // triangles using them (`vertex::RunOwners`).
+    let workers = rayon::current_num_threads();
+    let wave_triangles = wave.saturating_mul(crate::assembly::chunk_size(triangles));
+    let owners: Vec<RunOwners> = specs
+        .iter()
+        .scan(0, |first, s| {
+            let n = s.shape.mesh.triangles.len();
+            let owners = RunOwners {
+                first_triangle: *first,
+                triangles: n,
+                wave_triangles,
+                workers,
+            };
+            *first += n;
+            Some(owners)
+        })
+        .collect();
     // The vertex stages of all draws at once (a big draw's own vertices
     // are split further, `vertex`): the same work as one by one.
     let draws: Vec<Draw> = specs
         .into_par_iter()
         .zip(buffers)
+        .zip(owners)
         .with_max_len(1)
-        .map(|(spec, buffers)| prepare_draw(spec, buffers))
+        .map(|((spec, buffers), owners)| prepare_draw(spec, buffers, owners))
         .collect();
     let bg = scene.settings.background;
     let pass = ColorPass {
@@ -471,15 +498,7 @@ pub fn draw_frame(
         clear: [to_unorm8(bg.x), to_unorm8(bg.y), to_unorm8(bg.z)],
         tile_pool: prepared.tiles,
         size: (width, height),
-        // A boolean's tile needs all of its leaves at once.
-        wave: match (csg.any(), prepared.wave) {
-            (true, _) => usize::MAX,
-            (false, Some(wave)) => wave,
-            (false, None) => {
-                let n = draws.iter().map(|d| d.shape.mesh.triangles.len()).sum();
-                crate::tiles::wave_for(n)
-            }
-        },
+        wave,
         csg: csg.any().then(|| {
             let clip_from_world =
                 frame_state.clip_from_eye.as_dmat4() * frame_state.eye_from_world.as_dmat4();

@@ -218,12 +218,18 @@ where
             .filter(|&k| busy(chunks, k as usize))
             .collect()
     };
-    let worker = |id: usize| work(id, &shared, &run, &busy_tiles);
+    // A worker is known by its thread's index in the pool, as the vertex
+    // stage's runs were (`vertex::RunOwners`): wave w's vertices were made
+    // by the thread that assembles it.
+    let worker = || {
+        let id = rayon::current_thread_index().unwrap_or(0) % workers;
+        work(id, &shared, &run, &busy_tiles)
+    };
     rayon::scope(|s| {
-        for id in 1..workers {
-            s.spawn(move |_| worker(id));
+        for _ in 1..workers {
+            s.spawn(|_| worker());
         }
-        worker(0);
+        worker();
     });
     chunks.slots.splice(
         0..0,

@@ -5,7 +5,6 @@
 //! side with the equation of `lighting`, the color clamped as OpenGL does.
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
-use rayon::prelude::*;
 use tiler_scene::{MaterialPair, Mesh};
 
 use crate::assembly::{screen_vertex, ScreenVertex};
@@ -127,6 +126,73 @@ fn unlit_run_body(mesh: &Mesh, m: &Matrices, start: usize, out: &mut [EyeVertex]
     }
 }
 
+/// Which worker a run of a draw's vertex stage is for: the one that will
+/// assemble the wave ([`crate::waves`]) whose triangles use the run's
+/// vertices, so that assembly reads them from its own core's cache —
+/// as far as the mesh's order tells: the run's vertices are taken to be
+/// used by the triangles at the same place in the triangle list (a mesh
+/// made row by row or read from a file is so ordered; any other order
+/// costs only speed). Workers are the pool's threads (their index).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunOwners {
+    /// The frame's index of the draw's first triangle.
+    pub first_triangle: usize,
+    /// The draw's triangles.
+    pub triangles: usize,
+    /// Triangles of the frame a wave holds (0: one wave).
+    pub wave_triangles: usize,
+    /// Threads of the pool.
+    pub workers: usize,
+}
+
+impl RunOwners {
+    /// The worker of run `run` of a draw of `vertices` vertices.
+    pub fn of(&self, run: usize, vertices: usize) -> usize {
+        if self.workers <= 1 || vertices == 0 || self.wave_triangles == 0 {
+            return 0;
+        }
+        let v = (run * RUN + RUN / 2).min(vertices) as u64;
+        let t = self.first_triangle as u64 + v * self.triangles as u64 / vertices as u64;
+        ((t / self.wave_triangles as u64) % self.workers as u64) as usize
+    }
+}
+
+/// Runs `body` on every item of `runs`, in parallel over the pool's
+/// threads: each thread first the items `owner` gives it (by its index),
+/// in order, then whatever is left, from the end. Must run inside the
+/// pool; `body` must not call back into rayon.
+fn for_each_owned<R: Send>(
+    runs: Vec<R>,
+    owner: impl Fn(usize) -> usize + Sync,
+    body: impl Fn(usize, R) + Sync,
+) {
+    let workers = rayon::current_num_threads().max(1);
+    let slots: Vec<std::sync::Mutex<Option<R>>> = runs
+        .into_iter()
+        .map(|r| std::sync::Mutex::new(Some(r)))
+        .collect();
+    let take = |i: usize| slots[i].lock().unwrap_or_else(|e| e.into_inner()).take();
+    let worker = || {
+        let me = rayon::current_thread_index().unwrap_or(0) % workers;
+        for i in (0..slots.len()).filter(|&i| owner(i) == me) {
+            if let Some(r) = take(i) {
+                body(i, r);
+            }
+        }
+        for i in (0..slots.len()).rev() {
+            if let Some(r) = take(i) {
+                body(i, r);
+            }
+        }
+    };
+    rayon::scope(|s| {
+        for _ in 1..workers {
+            s.spawn(|_| worker());
+        }
+        worker();
+    });
+}
+
 /// Transforms (and lights, when `lighting` is given) every vertex of `mesh`.
 pub fn transform_vertices(
     mesh: &Mesh,
@@ -139,12 +205,12 @@ pub fn transform_vertices(
     let size = (1, 1);
     transform_vertices_into(
         mesh,
-        eye_from_object,
-        clip_from_eye,
+        (eye_from_object, clip_from_eye),
         lighting,
         (&mut out, true),
         &mut hot,
         (&mut screen, size),
+        RunOwners::default(),
     );
     out
 }
@@ -262,15 +328,16 @@ fn light_one(l: &VertexLighting, v: &mut EyeVertex) {
 /// part assembly reads, [`HotVertex`]), and each vertex's screen vertex
 /// (`assembly::screen_vertex`) for a target of the given size into
 /// `screen`, computed run by run while the run's vertices are still in
-/// cache. The buffers' memory is reused from frame to frame.
+/// cache. The buffers' memory is reused from frame to frame. A big mesh's
+/// runs are made in parallel, each first by the thread `owners` names.
 pub fn transform_vertices_into(
     mesh: &Mesh,
-    eye_from_object: Mat4,
-    clip_from_eye: Mat4,
+    (eye_from_object, clip_from_eye): (Mat4, Mat4),
     lighting: Option<&VertexLighting>,
     (out, full): (&mut Vec<EyeVertex>, bool),
     hot: &mut Vec<HotVertex>,
     (screen, size): (&mut Vec<ScreenVertex>, (u32, u32)),
+    owners: RunOwners,
 ) {
     let input = RunInput {
         mesh,
@@ -307,20 +374,62 @@ pub fn transform_vertices_into(
         });
     };
     let parallel = n >= PAR_THRESHOLD;
+    let owner = |run: usize| owners.of(run, n);
     match (parallel, full) {
-        (true, true) => out
-            .par_chunks_mut(RUN)
-            .zip(hot.par_chunks_mut(RUN))
-            .zip(screen.par_chunks_mut(RUN))
-            .enumerate()
-            .with_max_len(1)
-            .for_each(|(c, ((v, h), s))| both(c * RUN, v, h, s)),
-        (true, false) => hot
-            .par_chunks_mut(RUN)
-            .zip(screen.par_chunks_mut(RUN))
-            .enumerate()
-            .with_max_len(1)
-            .for_each(|(c, (h, s))| both(c * RUN, &mut [], h, s)),
+        (true, true) => {
+            let runs = out
+                .chunks_mut(RUN)
+                .zip(hot.chunks_mut(RUN))
+                .zip(screen.chunks_mut(RUN))
+                .collect();
+            for_each_owned(runs, owner, |c, ((v, h), s)| both(c * RUN, v, h, s))
+        }
+        (true, false) => {
+            let runs = hot.chunks_mut(RUN).zip(screen.chunks_mut(RUN)).collect();
+            for_each_owned(runs, owner, |c, (h, s)| both(c * RUN, &mut [], h, s))
+        }
         (false, _) => both(0, out, hot, screen),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_goes_to_the_worker_of_the_wave_at_its_place() {
+        // 4 runs of 1024 vertices, 2 triangles a vertex, waves of 4096
+        // triangles: run r's middle vertex 1024 r + 512 is at triangle
+        // 2048 r + 1024, in wave 0, 0, 1, 1; the draw's first triangle
+        // moves them on.
+        let owners = RunOwners {
+            first_triangle: 0,
+            triangles: 8192,
+            wave_triangles: 4096,
+            workers: 2,
+        };
+        let of = |o: RunOwners| (0..4).map(|r| o.of(r, 4096)).collect::<Vec<_>>();
+        assert_eq!(of(owners), [0, 0, 1, 1]);
+        let later = RunOwners {
+            first_triangle: 4096,
+            ..owners
+        };
+        assert_eq!(of(later), [1, 1, 0, 0]);
+        // One worker, one wave, no vertex: all the first worker's.
+        assert_eq!(
+            of(RunOwners {
+                workers: 1,
+                ..owners
+            }),
+            [0; 4]
+        );
+        assert_eq!(
+            of(RunOwners {
+                wave_triangles: 0,
+                ..owners
+            }),
+            [0; 4]
+        );
+        assert_eq!(owners.of(0, 0), 0);
     }
 }
