@@ -1,7 +1,7 @@
 //! Stage 3, assembly: triangles in submission order, in chunks of
 //! [`MIN_CHUNK`] to [`CHUNK`] triangles, sized from the frame's triangle
-//! count (so the work split never depends on the thread count), each
-//! chunk one unit of work (`tiles`, `waves`) → first, from the screen vertices alone, the
+//! count (so the work split never depends on the thread count), a unit
+//! of work (`tiles`, `waves`) → first, from the screen vertices alone, the
 //! rejections (outside one clip plane, or a box that holds no pixel
 //! center), then facing from det[x y w] of the clip-space corners (CCW =
 //! front), culling, the face side's varyings, Sutherland–Hodgman clipping

@@ -289,11 +289,12 @@ impl<S: Borrow<Scene>> Renderer<S> {
         self.csg = csg::SceneCsg::new(scene);
     }
 
-    /// Draws frames in waves of `chunks` assembly chunks of 4096 triangles
-    /// (at least 1; by default as [`tiles::wave_for`] says for the frame
-    /// and the thread count): the memory a frame's primitives and
-    /// their bins take is bounded by a wave. The picture is the same bytes
-    /// whatever the wave (frames with booleans are drawn in one wave).
+    /// Draws frames in waves of `chunks` assembly chunks (of up to 4096
+    /// triangles; at least 1 chunk; by default as [`tiles::wave_for`]
+    /// says for the frame): the memory a frame's primitives and their
+    /// bins take is bounded by the waves in flight ([`waves`]). The
+    /// picture is the same bytes whatever the wave (frames with booleans
+    /// are drawn in one wave).
     pub fn set_wave(&mut self, chunks: usize) {
         self.wave = Some(chunks.max(1));
     }

@@ -15,17 +15,18 @@ use crate::raster::line::RasterLine;
 use crate::raster::{Plane, RasterTri, TILE_SIZE};
 use crate::waves::{Schedule, Task};
 
-/// Chunks assembled (and binned) at a time: a frame is drawn in waves of
-/// at most this many chunks — assemble a wave, fill every tile it touches,
-/// go on with the next — so the memory of the primitives and their bins is
-/// bounded by a wave, not by the scene. Each tile keeps its buffers (and
+/// Chunks a wave holds at most: a frame is drawn in waves — each
+/// assembled (and binned), then every tile it touches filled, a few
+/// waves in flight at once ([`crate::waves`]) — so the memory of the
+/// primitives and their bins is bounded by the waves in flight, not by
+/// the scene. Each tile keeps its buffers (and
 /// the caller's state for it) from wave to wave and visits the waves in
 /// order, so the picture does not depend on where the waves are cut.
 pub const WAVE: usize = 64;
 
 /// Chunks a wave of a frame of `triangles` triangles holds by default:
-/// those of 8 chunks of the biggest size ([`crate::assembly::CHUNK`],
-/// 32k triangles), so that a big frame's wave (~3 MB of records and
+/// those of 8 chunks of the biggest size (8 × [`crate::assembly::CHUNK`]
+/// = 32k triangles), so that a big frame's wave (~3 MB of records and
 /// bins) stays in its worker's cache from its assembly to its fill; a
 /// small frame is one wave. The same at any thread count (the picture
 /// does not depend on it anyway). Measured, at 1 thread (session 20,
@@ -374,9 +375,13 @@ fn work(
     impl Drop for Abort<'_> {
         fn drop(&mut self) {
             if std::thread::panicking() {
-                lock(&self.0.state).0.abort();
+                // All under the lock, as every other change: a worker
+                // checking the epoch under it cannot miss this one.
+                let mut s = lock(&self.0.state);
+                s.0.abort();
                 self.0.epoch.fetch_add(1, Ordering::Release);
                 self.0.wake.notify_all();
+                drop(s);
             }
         }
     }
@@ -421,7 +426,9 @@ fn work(
             s.1 += 1;
             s = shared
                 .wake
-                .wait_while(s, |_| shared.epoch.load(Ordering::Acquire) == seen)
+                .wait_while(s, |s| {
+                    shared.epoch.load(Ordering::Acquire) == seen && !s.0.done()
+                })
                 .unwrap_or_else(|e| e.into_inner());
             s.1 -= 1;
         }
@@ -501,4 +508,169 @@ pub fn lines_of(chunks: &[Chunk], tile: usize) -> impl Iterator<Item = &RasterLi
             .tile(tile)
             .map(move |i| &chunk.lines[i as usize])
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec4;
+
+    use super::*;
+    use crate::assembly::{screen_vertices, Facing, ScreenVertex};
+    use crate::clip::ClipVertex;
+    use crate::raster::PrimInfo;
+    use crate::varyings::{Layout, MAX_VARYINGS};
+
+    /// A draw of `n`×`n` quads over the whole view, in rows.
+    struct Quads {
+        positions: Vec<Vec4>,
+        screen: Vec<ScreenVertex>,
+        triangles: Vec<[u32; 3]>,
+        layout: Layout,
+    }
+
+    impl Quads {
+        fn new(n: u32, size: (u32, u32)) -> Quads {
+            let at = |i: u32| -1.0 + 2.0 * i as f32 / n as f32;
+            let positions: Vec<Vec4> = (0..=n)
+                .flat_map(|y| (0..=n).map(move |x| Vec4::new(at(x), at(y), 0.0, 1.0)))
+                .collect();
+            let v = |x: u32, y: u32| y * (n + 1) + x;
+            let triangles = (0..n)
+                .flat_map(|y| {
+                    (0..n).flat_map(move |x| {
+                        [
+                            [v(x, y), v(x + 1, y), v(x + 1, y + 1)],
+                            [v(x, y), v(x + 1, y + 1), v(x, y + 1)],
+                        ]
+                    })
+                })
+                .collect();
+            let mut screen = Vec::new();
+            screen_vertices(positions.len(), |i| positions[i], size, &mut screen);
+            Quads {
+                positions,
+                screen,
+                triangles,
+                layout: Layout::default(),
+            }
+        }
+    }
+
+    impl Primitives for Quads {
+        fn triangles(&self) -> &[[u32; 3]] {
+            &self.triangles
+        }
+        fn position(&self, vertex: u32) -> Vec4 {
+            self.positions[vertex as usize]
+        }
+        fn screen(&self, vertex: u32) -> ScreenVertex {
+            self.screen[vertex as usize]
+        }
+        fn facing(&self) -> Facing {
+            Facing::Ignored
+        }
+        fn wire(&self) -> bool {
+            false
+        }
+        fn layout(&self) -> &Layout {
+            &self.layout
+        }
+        fn corners(
+            &self,
+            draw: u32,
+            triangle: u32,
+            tri: [u32; 3],
+            back: bool,
+            cv: &mut [ClipVertex; 3],
+        ) -> PrimInfo {
+            for (c, &i) in cv.iter_mut().zip(&tri) {
+                c.pos = self.positions[i as usize];
+                c.var = [0.0; MAX_VARYINGS];
+            }
+            PrimInfo {
+                draw,
+                triangle,
+                back,
+                flat: [0.0; 3],
+            }
+        }
+    }
+
+    /// Each tile's triangles as the waves gave them, in order.
+    fn seen(draws: &[Quads], size: (u32, u32), wave: usize) -> Vec<Vec<(u32, u32)>> {
+        let mut chunks = WaveChunks::default();
+        let pool = TilePool::default();
+        let tiles = draw_waves(
+            draws,
+            size,
+            &mut chunks,
+            &pool,
+            [0; 3],
+            wave,
+            |_| Vec::new(),
+            |k, _, seen: &mut Vec<(u32, u32)>, chunks| {
+                for (_, t, _) in tris_of(chunks, k) {
+                    seen.push((t.draw, t.info.triangle));
+                }
+            },
+        );
+        tiles
+            .into_iter()
+            .map(|(_, s)| s.unwrap_or_default())
+            .collect()
+    }
+
+    #[test]
+    fn every_tile_sees_its_triangles_in_order_whatever_the_waves_and_threads() {
+        let size = (300, 200);
+        // 3 draws of 2 × 40² triangles: 13 chunks of 768 (`chunk_size`).
+        let draws: Vec<Quads> = (0..3).map(|_| Quads::new(40, size)).collect();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let want = one.install(|| seen(&draws, size, usize::MAX));
+        assert!(want.iter().all(|s| !s.is_empty()));
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            for wave in [1, 2, 5] {
+                assert_eq!(
+                    pool.install(|| seen(&draws, size, wave)),
+                    want,
+                    "{threads} threads, waves of {wave}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_panicking_fill_reaches_the_caller_and_stops_every_worker() {
+        let size = (300, 200);
+        let draws: Vec<Quads> = (0..3).map(|_| Quads::new(40, size)).collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let run = std::panic::AssertUnwindSafe(|| {
+            pool.install(|| {
+                let mut chunks = WaveChunks::default();
+                draw_waves(
+                    &draws,
+                    size,
+                    &mut chunks,
+                    &TilePool::default(),
+                    [0; 3],
+                    1,
+                    |_| (),
+                    |k, _, _, _| {
+                        assert!(k != 7, "tile 7");
+                    },
+                )
+            })
+        });
+        assert!(std::panic::catch_unwind(run).is_err());
+    }
 }

@@ -139,7 +139,10 @@ pub struct RunOwners {
     pub first_triangle: usize,
     /// The draw's triangles.
     pub triangles: usize,
-    /// Triangles of the frame a wave holds (0: one wave).
+    /// Triangles of the frame a wave holds (0 or beyond the frame: one
+    /// wave). Taken as the waves' exact cut: a draw's last chunk may be
+    /// short, which moves the cut of the later draws' waves a little
+    /// (their runs' owners then are a guess a little off: only speed).
     pub wave_triangles: usize,
     /// Threads of the pool.
     pub workers: usize,
@@ -151,9 +154,10 @@ impl RunOwners {
         if self.workers <= 1 || vertices == 0 || self.wave_triangles == 0 {
             return 0;
         }
-        let v = (run * RUN + RUN / 2).min(vertices) as u64;
-        let t = self.first_triangle as u64 + v * self.triangles as u64 / vertices as u64;
-        ((t / self.wave_triangles as u64) % self.workers as u64) as usize
+        // In 128 bits: vertices × triangles may pass 2⁶⁴.
+        let v = (run * RUN + RUN / 2).min(vertices) as u128;
+        let t = self.first_triangle as u128 + v * self.triangles as u128 / vertices as u128;
+        ((t / self.wave_triangles as u128) % self.workers as u128) as usize
     }
 }
 
