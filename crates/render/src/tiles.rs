@@ -41,17 +41,23 @@ pub fn wave_for(triangles: usize) -> usize {
 }
 
 /// Waves in flight at once for `workers` workers ([`crate::waves`]): two
-/// each (one being filled, the next assembled meanwhile); one for a
-/// single worker, whose next wave then reuses the buffers it just read,
-/// still in cache. Measured (session 21, interleaved, 1080p OBJ): 1
-/// thread, 4 slots 6 % slower than 1 or 2; 2 threads, 4 slots a little
-/// faster than 2, 3 or 6 (within the noise).
+/// each (one being filled, the next assembled meanwhile), at most
+/// [`RING_MAX`]; one for a single worker, whose next wave then reuses the
+/// buffers it just read, still in cache. Measured (session 21,
+/// interleaved, 1080p OBJ): 1 thread, 4 slots 6 % slower than 1 or 2; 2
+/// threads, 4 slots a little faster than 2, 3 or 6 (within the noise).
 pub fn ring_for(workers: usize) -> usize {
     match workers {
         0 | 1 => 1,
-        n => 2 * n,
+        n => (2 * n).min(RING_MAX),
     }
 }
+
+/// Waves in flight at most, whatever the threads: each slot keeps up to
+/// a wave's chunks (~3 MB for a dense mesh) from frame to frame. With
+/// more threads than half of it, some workers own no wave of their own
+/// and fill or take others' (`waves::Schedule::next_task`).
+pub const RING_MAX: usize = 8;
 
 /// The chunk buffers of a frame's waves in flight: one slot a wave, kept
 /// from wave to wave and from frame to frame.
@@ -644,6 +650,12 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn waves_in_flight_grow_with_the_threads_up_to_a_bound() {
+        let rings: Vec<usize> = [0, 1, 2, 3, 4, 64].map(ring_for).to_vec();
+        assert_eq!(rings, [1, 1, 4, 6, 8, RING_MAX]);
     }
 
     #[test]
