@@ -518,107 +518,60 @@ pub fn lines_of(chunks: &[Chunk], tile: usize) -> impl Iterator<Item = &RasterLi
 
 #[cfg(test)]
 mod tests {
-    use glam::Vec4;
+    use std::sync::Arc;
+
+    use glam::{DMat4, Mat4, Vec4};
+    use tiler_scene::{Material, Mesh, Shape};
 
     use super::*;
-    use crate::assembly::{screen_vertices, Facing, ScreenVertex};
-    use crate::clip::ClipVertex;
-    use crate::raster::PrimInfo;
-    use crate::varyings::{Layout, MAX_VARYINGS};
+    use crate::assembly::Facing;
+    use crate::shadow::buffer::DepthDraw;
 
-    /// A draw of `n`×`n` quads over the whole view, in rows.
-    struct Quads {
-        positions: Vec<Vec4>,
-        screen: Vec<ScreenVertex>,
-        triangles: Vec<[u32; 3]>,
-        layout: Layout,
-    }
-
-    impl Quads {
-        fn new(n: u32, size: (u32, u32)) -> Quads {
-            let at = |i: u32| -1.0 + 2.0 * i as f32 / n as f32;
-            let positions: Vec<Vec4> = (0..=n)
-                .flat_map(|y| (0..=n).map(move |x| Vec4::new(at(x), at(y), 0.0, 1.0)))
-                .collect();
-            let v = |x: u32, y: u32| y * (n + 1) + x;
-            let triangles = (0..n)
-                .flat_map(|y| {
-                    (0..n).flat_map(move |x| {
-                        [
-                            [v(x, y), v(x + 1, y), v(x + 1, y + 1)],
-                            [v(x, y), v(x + 1, y + 1), v(x, y + 1)],
-                        ]
-                    })
+    /// `n`×`n` quads over the whole view, in rows.
+    fn quads(n: u32) -> Shape {
+        let at = |i: u32| -1.0 + 2.0 * i as f32 / n as f32;
+        let positions: Vec<Vec4> = (0..=n)
+            .flat_map(|y| (0..=n).map(move |x| Vec4::new(at(x), at(y), 0.0, 1.0)))
+            .collect();
+        let v = |x: u32, y: u32| y * (n + 1) + x;
+        let triangles = (0..n)
+            .flat_map(|y| {
+                (0..n).flat_map(move |x| {
+                    let (a, b, c, d) = (v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1));
+                    [[a, b, c], [a, c, d]]
                 })
-                .collect();
-            let mut screen = Vec::new();
-            screen_vertices(positions.len(), |i| positions[i], size, &mut screen);
-            Quads {
-                positions,
-                screen,
-                triangles,
-                layout: Layout::default(),
-            }
-        }
+            })
+            .collect();
+        let mesh = Mesh {
+            normals: vec![glam::Vec3::Z; positions.len()],
+            texcoords: vec![glam::Vec2::ZERO; positions.len()],
+            positions,
+            triangles,
+        };
+        Shape::new("quads", Arc::new(mesh), Mat4::IDENTITY, Material::default())
     }
 
-    impl Primitives for Quads {
-        fn triangles(&self) -> &[[u32; 3]] {
-            &self.triangles
-        }
-        fn position(&self, vertex: u32) -> Vec4 {
-            self.positions[vertex as usize]
-        }
-        fn screen(&self, vertex: u32) -> ScreenVertex {
-            self.screen[vertex as usize]
-        }
-        fn facing(&self) -> Facing {
-            Facing::Ignored
-        }
-        fn wire(&self) -> bool {
-            false
-        }
-        fn layout(&self) -> &Layout {
-            &self.layout
-        }
-        fn corners(
-            &self,
-            draw: u32,
-            triangle: u32,
-            tri: [u32; 3],
-            back: bool,
-            cv: &mut [ClipVertex; 3],
-        ) -> PrimInfo {
-            for (c, &i) in cv.iter_mut().zip(&tri) {
-                c.pos = self.positions[i as usize];
-                c.var = [0.0; MAX_VARYINGS];
-            }
-            PrimInfo {
-                draw,
-                triangle,
-                back,
-                flat: [0.0; 3],
-            }
-        }
-    }
-
-    /// Each tile's triangles as the waves gave them, in order.
-    fn seen(draws: &[Quads], size: (u32, u32), wave: usize) -> Vec<Vec<(u32, u32)>> {
-        let mut chunks = WaveChunks::default();
-        let pool = TilePool::default();
+    /// Each tile's triangles (draw, triangle) as the waves gave them, in
+    /// order, for `size`×`size`.
+    fn seen(shapes: &[Shape], size: u32, wave: usize) -> Vec<Vec<(u32, u32)>> {
+        let draws: Vec<DepthDraw> = shapes
+            .iter()
+            .map(|s| DepthDraw::new(s, DMat4::IDENTITY, size, Facing::Ignored))
+            .collect();
+        let (mut chunks, pool) = (WaveChunks::default(), TilePool::default());
+        let open = |_: &mut TileBuffer| Vec::new();
+        let body = |k, _: &mut TileBuffer, seen: &mut Vec<(u32, u32)>, chunks: &[Chunk]| {
+            seen.extend(tris_of(chunks, k).map(|(_, t, _)| (t.draw, t.info.triangle)));
+        };
         let tiles = draw_waves(
-            draws,
-            size,
+            &draws,
+            (size, size),
             &mut chunks,
             &pool,
             [0; 3],
             wave,
-            |_| Vec::new(),
-            |k, _, seen: &mut Vec<(u32, u32)>, chunks| {
-                for (_, t, _) in tris_of(chunks, k) {
-                    seen.push((t.draw, t.info.triangle));
-                }
-            },
+            open,
+            body,
         );
         tiles
             .into_iter()
@@ -626,28 +579,24 @@ mod tests {
             .collect()
     }
 
+    fn pool(threads: usize) -> rayon::ThreadPool {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+    }
+
     #[test]
     fn every_tile_sees_its_triangles_in_order_whatever_the_waves_and_threads() {
-        let size = (300, 200);
-        // 3 draws of 2 × 40² triangles: 13 chunks of 768 (`chunk_size`).
-        let draws: Vec<Quads> = (0..3).map(|_| Quads::new(40, size)).collect();
-        let one = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
-        let want = one.install(|| seen(&draws, size, usize::MAX));
+        // 3 draws of 2 × 40² triangles: 16 chunks of 600 (`chunk_size`),
+        // over 5 × 5 tiles.
+        let shapes: Vec<Shape> = (0..3).map(|_| quads(40)).collect();
+        let want = pool(1).install(|| seen(&shapes, 300, usize::MAX));
         assert!(want.iter().all(|s| !s.is_empty()));
         for threads in [1, 2, 3] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
             for wave in [1, 2, 5] {
-                assert_eq!(
-                    pool.install(|| seen(&draws, size, wave)),
-                    want,
-                    "{threads} threads, waves of {wave}"
-                );
+                let got = pool(threads).install(|| seen(&shapes, 300, wave));
+                assert_eq!(got, want, "{threads} threads, waves of {wave}");
             }
         }
     }
@@ -660,26 +609,24 @@ mod tests {
 
     #[test]
     fn a_panicking_fill_reaches_the_caller_and_stops_every_worker() {
-        let size = (300, 200);
-        let draws: Vec<Quads> = (0..3).map(|_| Quads::new(40, size)).collect();
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(2)
-            .build()
-            .unwrap();
+        let shapes: Vec<Shape> = (0..3).map(|_| quads(40)).collect();
+        let draws: Vec<DepthDraw> = shapes
+            .iter()
+            .map(|s| DepthDraw::new(s, DMat4::IDENTITY, 300, Facing::Ignored))
+            .collect();
         let run = std::panic::AssertUnwindSafe(|| {
-            pool.install(|| {
-                let mut chunks = WaveChunks::default();
+            pool(2).install(|| {
+                let (mut chunks, tiles) = (WaveChunks::default(), TilePool::default());
+                let body = |k, _: &mut TileBuffer, _: &mut (), _: &[Chunk]| assert!(k != 7);
                 draw_waves(
                     &draws,
-                    size,
+                    (300, 300),
                     &mut chunks,
-                    &TilePool::default(),
+                    &tiles,
                     [0; 3],
                     1,
                     |_| (),
-                    |k, _, _, _| {
-                        assert!(k != 7, "tile 7");
-                    },
+                    body,
                 )
             })
         });
