@@ -129,6 +129,22 @@ impl Bins {
     pub fn is_empty_at(&self, tile: usize) -> bool {
         self.tile(tile).next().is_none()
     }
+
+    /// Sets `busy[t]` (one entry per tile of the grid, after
+    /// [`Bins::finish`]) for every tile `t` some primitive touches: the
+    /// tiles where [`Bins::is_empty_at`] is false, in one pass.
+    pub fn mark_busy(&self, busy: &mut [bool]) {
+        for (b, w) in busy.iter_mut().zip(self.start.windows(2)) {
+            *b |= w[1] > w[0];
+        }
+        let tiles_x = self.grid.tiles_x;
+        for &(_, [tx0, ty0, tx1, ty1]) in &self.big {
+            for ty in ty0..=ty1 {
+                let row = (ty * tiles_x) as usize;
+                busy[row + tx0 as usize..=row + tx1 as usize].fill(true);
+            }
+        }
+    }
 }
 
 /// One tile's primitives ([`Bins::tile`]): its own list merged with the
@@ -178,6 +194,31 @@ impl Iterator for TileList<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_busy_tiles_are_those_with_a_primitive() {
+        let grid = Grid::new(2000, 1300);
+        let mut bins = Bins::default();
+        bins.reset(grid);
+        // Small boxes, one of BIG_TILES tiles exactly, and big ones.
+        let boxes = [
+            [0, 0, 10, 10],
+            [130, 64, 130, 64],
+            [63, 0, 64, 0],
+            [1000, 200, 1000 + 8 * 64 - 1, 200 + 8 * 64 - 1],
+            [300, 700, 1100, 1200],
+            [1990, 1290, 1999, 1299],
+        ];
+        for (i, b) in boxes.iter().enumerate() {
+            bins.insert(i as u32, *b);
+        }
+        bins.finish();
+        let mut busy = vec![false; grid.len()];
+        bins.mark_busy(&mut busy);
+        let want: Vec<bool> = (0..grid.len()).map(|t| !bins.is_empty_at(t)).collect();
+        assert_eq!(busy, want);
+        assert!(busy.iter().any(|b| !b) && busy.iter().any(|b| *b));
+    }
 
     #[test]
     fn each_tile_lists_its_primitives_in_order() {
@@ -238,5 +279,8 @@ mod tests {
         bins.reset(grid);
         bins.finish();
         assert!(bins.is_empty_at(3));
+        let mut busy = vec![false; grid.len()];
+        bins.mark_busy(&mut busy);
+        assert!(busy.iter().all(|b| !b));
     }
 }

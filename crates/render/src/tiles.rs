@@ -220,9 +220,13 @@ where
     };
     let busy_tiles = |w: usize| -> Vec<u32> {
         let chunks = read_lock(&slots[w % ring]);
-        let chunks = &chunks[..waves[w].len()];
+        let mut busy = vec![false; grid.len()];
+        for c in &chunks[..waves[w].len()] {
+            c.tri_bins.mark_busy(&mut busy);
+            c.line_bins.mark_busy(&mut busy);
+        }
         (0..grid.len() as u32)
-            .filter(|&k| busy(chunks, k as usize))
+            .filter(|&k| busy[k as usize])
             .collect()
     };
     // A worker is known by its thread's index in the pool, as the vertex
