@@ -401,13 +401,13 @@ fn work(
         if let Some(task) = s.0.next_task(id) {
             drop(s);
             run(task);
-            let busy = match task {
-                Task::Assemble { wave } => Some(busy_tiles(wave)),
+            let assembled = match task {
+                Task::Assemble { wave } => Some((wave, busy_tiles(wave))),
                 _ => None,
             };
             s = lock(&shared.state);
             s.0.finish(task);
-            if let (Task::Assemble { wave }, Some(busy)) = (task, busy) {
+            if let Some((wave, busy)) = assembled {
                 s.0.assembled(wave, busy);
             }
             shared.epoch.fetch_add(1, Ordering::Release);

@@ -157,7 +157,8 @@ impl RunOwners {
         // In 128 bits: vertices × triangles may pass 2⁶⁴.
         let v = (run * RUN + RUN / 2).min(vertices) as u128;
         let t = self.first_triangle as u128 + v * self.triangles as u128 / vertices as u128;
-        ((t / self.wave_triangles as u128) % self.workers as u128) as usize
+        let wave = (t / self.wave_triangles as u128).min(usize::MAX as u128) as usize;
+        crate::waves::owner(wave, self.workers)
     }
 }
 

@@ -37,6 +37,13 @@
 
 use std::collections::VecDeque;
 
+/// The worker that assembles wave `wave` of a frame drawn by `workers`
+/// workers when it can (and fills it): `wave % workers`. The vertex stage
+/// makes a wave's vertices on the same one (`vertex::RunOwners`).
+pub fn owner(wave: usize, workers: usize) -> usize {
+    wave % workers.max(1)
+}
+
 /// One unit of a frame's work.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Task {
@@ -150,7 +157,7 @@ impl Schedule {
         }
         let task = if let Some(fill) = self.ready[worker].pop_front() {
             self.fill(fill)
-        } else if let Some(wave) = self.free_wave(|w| w % self.workers == worker) {
+        } else if let Some(wave) = self.free_wave(|w| owner(w, self.workers) == worker) {
             self.assembler[wave] = Some(worker);
             Task::Assemble { wave }
         } else if let Some(wave) = self.free_wave(|_| true) {
