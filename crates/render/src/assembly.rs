@@ -84,6 +84,20 @@ pub trait Primitives: Sync {
         back: bool,
         cv: &mut [ClipVertex; 3],
     ) -> PrimInfo;
+    /// Whether the draw's varyings are its corners' lit colors and nothing
+    /// else (the layout's first three: the Gouraud program, untextured).
+    /// Then a filled triangle that needs no clipping is set up from
+    /// [`Primitives::position`] and [`Primitives::colors`], read where
+    /// they are, without [`Primitives::corners`]'s copies.
+    fn colors_only(&self) -> bool {
+        false
+    }
+    /// The lit colors of `tri`'s corners seen from its `back` or front,
+    /// as [`Primitives::corners`] writes them, for a draw whose varyings
+    /// are [`Primitives::colors_only`] (black for any other).
+    fn colors(&self, _tri: [u32; 3], _back: bool) -> [[f32; 3]; 3] {
+        [[0.0; 3]; 3]
+    }
 }
 
 /// The primitives one chunk of triangles produced, binned per tile. Its
@@ -291,6 +305,9 @@ fn assemble_chunk<P: Primitives>(
     let wire = draw.wire();
     let keep_info = draw.keep_info();
     let facing = draw.facing();
+    // No info to keep and colors alone: such a triangle needing no
+    // clipping skips `corners` (the same planes, from the same values).
+    let colors_only = !wire && !keep_info && draw.colors_only() && layout.count == 3;
     let triangles = &draw.triangles()[range];
     // Two passes. The first rejects from the screen vertices alone (any
     // order of the rejections gives the same triangles): most triangles
@@ -345,6 +362,24 @@ fn assemble_chunk<P: Primitives>(
                 det < 0.0
             }
         };
+        if let (true, Some(snapped)) = (colors_only, snapped) {
+            let mut win = [[0.0; 4]; 3];
+            for (w, &p) in win.iter_mut().zip(&p) {
+                let (x, y, z, inv_w) = window_position(p, width, height);
+                *w = [x, y, z, inv_w];
+            }
+            let colors = draw.colors(*tri, back);
+            out.tris.push(TriRecord::default());
+            let var = [&colors[0], &colors[1], &colors[2]];
+            let kept = match out.tris.last_mut() {
+                Some(t) => setup_snapped_at(win, var, snapped, &layout, &mut out.planes, t),
+                None => false,
+            };
+            if !kept {
+                out.tris.pop();
+            }
+            continue;
+        }
         let info = draw.corners(draw_index, (first + ti) as u32, *tri, back, &mut cv);
         if wire {
             for k in 0..3 {

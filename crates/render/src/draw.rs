@@ -253,6 +253,28 @@ impl Primitives for Draw<'_> {
         &self.fragment.layout
     }
 
+    fn colors_only(&self) -> bool {
+        let layout = &self.fragment.layout;
+        layout.color == Some(0) && layout.count == 3 && self.texturing.is_none()
+    }
+
+    #[inline(always)]
+    fn colors(&self, tri: [u32; 3], back: bool) -> [[f32; 3]; 3] {
+        // Not `map`: its closure stayed a call in the SIMD variants.
+        let hot = &self.hot;
+        let h = [
+            &hot[tri[0] as usize],
+            &hot[tri[1] as usize],
+            &hot[tri[2] as usize],
+        ];
+        // The face side's colors, as `corners` picks them.
+        if back && self.two_sided {
+            [h[0].back, h[1].back, h[2].back]
+        } else {
+            [h[0].front, h[1].front, h[2].front]
+        }
+    }
+
     #[inline(always)]
     fn corners(
         &self,

@@ -427,9 +427,9 @@ pub fn setup_snapped(
 /// and copied, its fields' narrow stores were read back by wide loads,
 /// stalling store forwarding.
 #[inline(always)]
-pub fn setup_snapped_at(
+pub fn setup_snapped_at<const N: usize>(
     w: [[f32; 4]; 3],
-    var: [&Varyings; 3],
+    var: [&[f32; N]; 3],
     (x, y, bbox): Snapped,
     layout: &Layout,
     arena: &mut Vec<Plane>,
