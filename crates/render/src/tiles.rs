@@ -277,7 +277,9 @@ fn close_tiles<S>(
 /// pipeline to schedule, so plain rayon loops (cheaper to start and to
 /// end than the schedule's workers): its chunks assembled, then each
 /// tile filled and, with `picture`, written at once (its color in cache)
-/// and its buffer given back to `pool`.
+/// and its buffer given back to `pool`, first by its own thread
+/// ([`tile_owner`]; the others' left over taken from the end by whoever
+/// is free, `waves::for_each_owned`).
 #[allow(clippy::too_many_arguments)]
 fn one_wave<P, S>(
     draws: &[P],
@@ -337,12 +339,15 @@ where
             .for_each(|(k, slot)| fill(k, slot)),
         Some(out) => {
             let mut rows = tile_rows(out, (width, height));
-            tiles
-                .par_iter_mut()
-                .zip(rows.par_chunks_mut(TILE_SIZE as usize))
-                .enumerate()
-                .with_max_len(1)
-                .for_each(|(k, (slot, rows))| {
+            let items: Vec<_> = tiles
+                .iter_mut()
+                .zip(rows.chunks_mut(TILE_SIZE as usize))
+                .collect();
+            let workers = rayon::current_num_threads();
+            crate::waves::for_each_owned(
+                items,
+                |k| tile_owner(k, grid.tiles_x as usize, workers),
+                |k, (slot, rows)| {
                     fill(k, slot);
                     write_tile(rows, slot.as_ref().map(|(t, _)| t), clear);
                     if let Some((tile, _)) = slot {
@@ -350,10 +355,23 @@ where
                             TileBuffer::blank(tile.x0, tile.y0, tile.width, tile.height, clear);
                         pool.give_back_one(std::mem::replace(tile, blank));
                     }
-                })
+                },
+            )
         }
     }
     tiles
+}
+
+/// The thread that fills and writes tile `k` of a frame of one wave
+/// (`one_wave`) when it can, `tiles_x` tiles a row: rows of tiles dealt
+/// in turn (a receding plane's busy rows shared out), the same from frame
+/// to frame, so that the tile's part of the picture stays in that core's
+/// cache. Handed to whichever thread was free, half of a 640×480
+/// picture's lines came from the other core each frame (hill_pixmap at 2
+/// threads, perf: writing the tiles out took 4 times the CPU time of 1
+/// thread).
+pub fn tile_owner(k: usize, tiles_x: usize, workers: usize) -> usize {
+    (k / tiles_x.max(1)) % workers.max(1)
 }
 
 /// A frame's schedule shared by its workers.

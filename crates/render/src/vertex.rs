@@ -162,42 +162,6 @@ impl RunOwners {
     }
 }
 
-/// Runs `body` on every item of `runs`, in parallel over the pool's
-/// threads: each thread first the items `owner` gives it (by its index),
-/// in order, then whatever is left, from the end. Must run inside the
-/// pool; `body` must not call back into rayon.
-fn for_each_owned<R: Send>(
-    runs: Vec<R>,
-    owner: impl Fn(usize) -> usize + Sync,
-    body: impl Fn(usize, R) + Sync,
-) {
-    let workers = rayon::current_num_threads().max(1);
-    let slots: Vec<std::sync::Mutex<Option<R>>> = runs
-        .into_iter()
-        .map(|r| std::sync::Mutex::new(Some(r)))
-        .collect();
-    let take = |i: usize| slots[i].lock().unwrap_or_else(|e| e.into_inner()).take();
-    let worker = || {
-        let me = rayon::current_thread_index().unwrap_or(0) % workers;
-        for i in (0..slots.len()).filter(|&i| owner(i) == me) {
-            if let Some(r) = take(i) {
-                body(i, r);
-            }
-        }
-        for i in (0..slots.len()).rev() {
-            if let Some(r) = take(i) {
-                body(i, r);
-            }
-        }
-    };
-    rayon::scope(|s| {
-        for _ in 1..workers {
-            s.spawn(|_| worker());
-        }
-        worker();
-    });
-}
-
 /// Transforms (and lights, when `lighting` is given) every vertex of `mesh`.
 pub fn transform_vertices(
     mesh: &Mesh,
@@ -387,11 +351,11 @@ pub fn transform_vertices_into(
                 .zip(hot.chunks_mut(RUN))
                 .zip(screen.chunks_mut(RUN))
                 .collect();
-            for_each_owned(runs, owner, |c, ((v, h), s)| both(c * RUN, v, h, s))
+            crate::waves::for_each_owned(runs, owner, |c, ((v, h), s)| both(c * RUN, v, h, s))
         }
         (true, false) => {
             let runs = hot.chunks_mut(RUN).zip(screen.chunks_mut(RUN)).collect();
-            for_each_owned(runs, owner, |c, (h, s)| both(c * RUN, &mut [], h, s))
+            crate::waves::for_each_owned(runs, owner, |c, (h, s)| both(c * RUN, &mut [], h, s))
         }
         (false, _) => both(0, out, hot, screen),
     }

@@ -44,6 +44,46 @@ pub fn owner(wave: usize, workers: usize) -> usize {
     wave % workers.max(1)
 }
 
+/// Runs `body` on every item of `runs`, in parallel over the pool's
+/// threads: each thread first the items `owner` gives it (by its index in
+/// the pool; an owner no thread has is nobody's), in order, then
+/// whatever is left, from the end. With an owner that stays the same from frame to frame, an
+/// item's data stays in one core's cache: the vertex stage's runs
+/// (`vertex::RunOwners`), a frame of one wave's tiles
+/// (`tiles::tile_owner`). Must run inside the pool; `body` must not call
+/// back into rayon.
+pub fn for_each_owned<R: Send>(
+    runs: Vec<R>,
+    owner: impl Fn(usize) -> usize + Sync,
+    body: impl Fn(usize, R) + Sync,
+) {
+    let workers = rayon::current_num_threads().max(1);
+    let slots: Vec<std::sync::Mutex<Option<R>>> = runs
+        .into_iter()
+        .map(|r| std::sync::Mutex::new(Some(r)))
+        .collect();
+    let take = |i: usize| slots[i].lock().unwrap_or_else(|e| e.into_inner()).take();
+    let worker = || {
+        let me = rayon::current_thread_index().unwrap_or(0) % workers;
+        for i in (0..slots.len()).filter(|&i| owner(i) == me) {
+            if let Some(r) = take(i) {
+                body(i, r);
+            }
+        }
+        for i in (0..slots.len()).rev() {
+            if let Some(r) = take(i) {
+                body(i, r);
+            }
+        }
+    };
+    rayon::scope(|s| {
+        for _ in 1..workers {
+            s.spawn(|_| worker());
+        }
+        worker();
+    });
+}
+
 /// One unit of a frame's work.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Task {
@@ -316,6 +356,39 @@ impl Schedule {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_item_runs_once_and_its_owner_takes_it_first() {
+        use std::sync::Mutex;
+        // Owners 0..4 for 1 to 3 threads: an owner no thread has is
+        // nobody's own, its items left for whoever is free.
+        let owner = |i: usize| (i / 7) % 4;
+        for threads in 1..=3 {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a pool");
+            let ran: Mutex<Vec<(usize, usize)>> = Mutex::new(Vec::new());
+            pool.install(|| {
+                for_each_owned((0..50).collect(), owner, |i, item: usize| {
+                    assert_eq!(i, item);
+                    let me = rayon::current_thread_index().unwrap_or(0);
+                    ran.lock().unwrap().push((i, me));
+                })
+            });
+            let ran = ran.into_inner().unwrap();
+            if threads == 1 {
+                // Alone: its own items in order, then the rest from the end.
+                let own = (0..50).filter(|&i| owner(i) == 0);
+                let rest = (0..50).rev().filter(|&i| owner(i) != 0);
+                let order: Vec<usize> = ran.iter().map(|&(i, _)| i).collect();
+                assert_eq!(order, own.chain(rest).collect::<Vec<_>>());
+            }
+            let mut items: Vec<usize> = ran.iter().map(|&(i, _)| i).collect();
+            items.sort();
+            assert_eq!(items, (0..50).collect::<Vec<_>>(), "{threads} threads");
+        }
+    }
 
     /// A small deterministic generator (xorshift).
     struct Rng(u64);
