@@ -308,13 +308,7 @@ where
     // (`with_max_len(1)`): rayon otherwise cuts them into a few ranges,
     // each run by one thread from start to end, and a range holding the
     // busy tiles leaves the other thread idle.
-    slot[..jobs.len()]
-        .par_iter_mut()
-        .zip(jobs)
-        .with_max_len(1)
-        .for_each(|(chunk, (d, range))| {
-            assemble_job(draws, *d, range.clone(), (width, height), chunk)
-        });
+    assemble_wave(draws, jobs, (width, height), &mut slot[..jobs.len()]);
     let chunks = &slot[..jobs.len()];
     let fill = |k: usize, slot: &mut Option<(TileBuffer, S)>| {
         if !busy(chunks, k) {
@@ -343,10 +337,9 @@ where
                 .iter_mut()
                 .zip(rows.chunks_mut(TILE_SIZE as usize))
                 .collect();
-            let workers = rayon::current_num_threads();
             crate::waves::for_each_owned(
                 items,
-                |k| tile_owner(k, grid.tiles_x as usize, workers),
+                |k| tile_owner(k, grid.tiles_x as usize, rayon::current_num_threads()),
                 |k, (slot, rows)| {
                     fill(k, slot);
                     write_tile(rows, slot.as_ref().map(|(t, _)| t), clear);
@@ -360,6 +353,27 @@ where
         }
     }
     tiles
+}
+
+/// The chunks of a frame of one wave (`one_wave`), chunk j first by
+/// its own thread (`waves::owner`, the same from frame to frame: its
+/// buffers stay in that core's cache), the others' left over by whoever
+/// is free. Apart from `one_wave` (not inlined into it): there, the same
+/// loop changed how the fill kernels compiled (+0.6 % instructions on
+/// small at 1 thread).
+#[inline(never)]
+fn assemble_wave<P: Primitives>(
+    draws: &[P],
+    jobs: &[(usize, std::ops::Range<usize>)],
+    size: (u32, u32),
+    chunks: &mut [Chunk],
+) {
+    let workers = rayon::current_num_threads();
+    crate::waves::for_each_owned(
+        chunks.iter_mut().zip(jobs).collect(),
+        |j| crate::waves::owner(j, workers),
+        |_, (chunk, (d, range))| assemble_job(draws, *d, range.clone(), size, chunk),
+    );
 }
 
 /// The thread that fills and writes tile `k` of a frame of one wave

@@ -47,17 +47,24 @@ pub fn owner(wave: usize, workers: usize) -> usize {
 /// Runs `body` on every item of `runs`, in parallel over the pool's
 /// threads: each thread first the items `owner` gives it (by its index in
 /// the pool; an owner no thread has is nobody's), in order, then
-/// whatever is left, from the end. With an owner that stays the same from frame to frame, an
-/// item's data stays in one core's cache: the vertex stage's runs
-/// (`vertex::RunOwners`), a frame of one wave's tiles
-/// (`tiles::tile_owner`). Must run inside the pool; `body` must not call
-/// back into rayon.
+/// whatever is left, from the end (alone, every item in order). With an
+/// owner that stays the same from frame to frame, an item's data stays in
+/// one core's cache: the vertex stage's runs (`vertex::RunOwners`), a
+/// frame of one wave's chunks (`owner`) and tiles (`tiles::tile_owner`).
+/// Must run inside the pool; `body` must not call back into rayon.
 pub fn for_each_owned<R: Send>(
     runs: Vec<R>,
     owner: impl Fn(usize) -> usize + Sync,
     body: impl Fn(usize, R) + Sync,
 ) {
     let workers = rayon::current_num_threads().max(1);
+    if workers == 1 {
+        // Alone: every item in order, without the locks.
+        for (i, r) in runs.into_iter().enumerate() {
+            body(i, r);
+        }
+        return;
+    }
     let slots: Vec<std::sync::Mutex<Option<R>>> = runs
         .into_iter()
         .map(|r| std::sync::Mutex::new(Some(r)))
@@ -378,11 +385,9 @@ mod tests {
             });
             let ran = ran.into_inner().unwrap();
             if threads == 1 {
-                // Alone: its own items in order, then the rest from the end.
-                let own = (0..50).filter(|&i| owner(i) == 0);
-                let rest = (0..50).rev().filter(|&i| owner(i) != 0);
+                // Alone: every item in order.
                 let order: Vec<usize> = ran.iter().map(|&(i, _)| i).collect();
-                assert_eq!(order, own.chain(rest).collect::<Vec<_>>());
+                assert_eq!(order, (0..50).collect::<Vec<_>>());
             }
             let mut items: Vec<usize> = ran.iter().map(|&(i, _)| i).collect();
             items.sort();
