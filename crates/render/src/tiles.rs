@@ -274,12 +274,13 @@ fn close_tiles<S>(
 }
 
 /// [`draw_waves_into`] for a frame of one wave (every small frame): no
-/// pipeline to schedule, so plain rayon loops (cheaper to start and to
-/// end than the schedule's workers): its chunks assembled, then each
-/// tile filled and, with `picture`, written at once (its color in cache)
-/// and its buffer given back to `pool`, first by its own thread
+/// pipeline to schedule, so no schedule's workers (dearer to start and
+/// to end): its chunks assembled ([`assemble_wave`]), then each tile
+/// filled and, with `picture`, written at once (its color in cache) and
+/// its buffer given back to `pool`, each first by its own thread
 /// ([`tile_owner`]; the others' left over taken from the end by whoever
-/// is free, `waves::for_each_owned`).
+/// is free, `waves::for_each_owned`). Without `picture` (the tiles kept
+/// whole for the caller), a rayon loop, a tile a unit of work.
 #[allow(clippy::too_many_arguments)]
 fn one_wave<P, S>(
     draws: &[P],
@@ -304,10 +305,6 @@ where
     if slot.len() < jobs.len() {
         slot.resize_with(jobs.len(), Chunk::default);
     }
-    // Each chunk, and below each tile, its own unit of work
-    // (`with_max_len(1)`): rayon otherwise cuts them into a few ranges,
-    // each run by one thread from start to end, and a range holding the
-    // busy tiles leaves the other thread idle.
     assemble_wave(draws, jobs, (width, height), &mut slot[..jobs.len()]);
     let chunks = &slot[..jobs.len()];
     let fill = |k: usize, slot: &mut Option<(TileBuffer, S)>| {
@@ -326,6 +323,10 @@ where
     };
     let mut tiles: Vec<Option<(TileBuffer, S)>> = (0..grid.len()).map(|_| None).collect();
     match picture {
+        // Each tile its own unit of work (`with_max_len(1)`): rayon
+        // otherwise cuts them into a few ranges, each run by one thread
+        // from start to end, and a range holding the busy tiles leaves the
+        // other thread idle.
         None => tiles
             .par_iter_mut()
             .enumerate()
@@ -384,7 +385,7 @@ fn assemble_wave<P: Primitives>(
 /// picture's lines came from the other core each frame (hill_pixmap at 2
 /// threads, perf: writing the tiles out took 4 times the CPU time of 1
 /// thread).
-pub fn tile_owner(k: usize, tiles_x: usize, workers: usize) -> usize {
+fn tile_owner(k: usize, tiles_x: usize, workers: usize) -> usize {
     (k / tiles_x.max(1)) % workers.max(1)
 }
 

@@ -28,8 +28,10 @@
 //! tiles handed to whichever thread was free. Small waves kept the
 //! records in cache at 1 thread, but at 2 threads their waits cost more
 //! than the cache won, so waves were 64 chunks (~25 MB for a dense mesh)
-//! streamed through memory. A frame of one wave (every small frame)
-//! still draws that way: it has nothing to pipeline.
+//! streamed through memory. A frame of one wave (every small frame) has
+//! nothing to pipeline and no schedule: its chunks, then its tiles, each
+//! first on its own thread ([`for_each_owned`]), the rest on whoever is
+//! free.
 //!
 //! Whoever waits (nothing to hand out, the frame not done) waits only on
 //! tasks another worker is running: no task waits on anything, so every
