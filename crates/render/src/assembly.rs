@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use crate::binning::{Bins, Grid};
 use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex, MAX_POLY};
 use crate::raster::line::RasterLine;
-use crate::raster::setup::{bound_screen, setup_snapped_at, snap_i32, Snapped};
+use crate::raster::setup::{bound_screen, setup_snapped_at, snap_i32, Snapped, BOUND_LANES};
 use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, TriRecord, WinVertex};
 use crate::varyings::Layout;
 
@@ -62,6 +62,8 @@ pub trait Primitives: Sync {
     fn position(&self, vertex: u32) -> Vec4;
     /// The vertex's outcode and snapped window position ([`screen_vertices`]).
     fn screen(&self, vertex: u32) -> ScreenVertex;
+    /// Every vertex's [`Primitives::screen`], in order.
+    fn screens(&self) -> &[ScreenVertex];
     fn facing(&self) -> Facing;
     /// Drawn as wire edges (`drawMode wire`).
     fn wire(&self) -> bool;
@@ -157,18 +159,23 @@ impl Chunk {
 
 /// A vertex's clipping outcode and, inside the view volume, its window
 /// position snapped to the sub-pixel grid: computed once per vertex, not
-/// once per triangle corner.
+/// once per triangle corner. Three 32-bit words and no padding (the
+/// first pass of assembly gathers them: `simd::bound_lanes`).
 #[derive(Clone, Copy, Debug, Default)]
+#[repr(C)]
 pub struct ScreenVertex {
     pub x: i32,
     pub y: i32,
-    pub code: u8,
+    /// The outcode ([`outcode`]), widened.
+    pub code: u32,
 }
+
+const _: () = assert!(std::mem::size_of::<ScreenVertex>() == 12);
 
 /// The screen vertex of clip position `pos` for a `width`×`height` target.
 #[inline]
 pub fn screen_vertex(pos: Vec4, (width, height): (u32, u32)) -> ScreenVertex {
-    let code = outcode(pos);
+    let code = u32::from(outcode(pos));
     if code != 0 {
         return ScreenVertex { x: 0, y: 0, code };
     }
@@ -316,13 +323,52 @@ fn assemble_chunk<P: Primitives>(
     // registers. The second finishes the others, in order.
     let mut kept = std::mem::take(&mut out.kept);
     kept.clear();
-    for (ti, tri) in triangles.iter().enumerate() {
+    // Filled triangles [`BOUND_LANES`] at a time: rejected or kept in
+    // lanes (`simd::bound_lanes`), the boxes they leave undecided and the
+    // chunk's last few one by one (all of them one by one in the baseline
+    // variant). Interleaved, 1 thread, against one by one (session 23):
+    // the 1080p OBJ 105.0 → 100.3 ms, gouraud_1m 59.0 → 56.1, tiny_2m
+    // 64.9 → 63.4 (callgrind, draw_frame: −7.1 %, −14.5 %, −14.3 %
+    // instructions).
+    let lanes = match wire || !crate::simd::bound_lanes_fast() {
+        true => 0,
+        false => triangles.len() / BOUND_LANES,
+    };
+    for (b, block) in triangles[..lanes * BOUND_LANES]
+        .chunks_exact(BOUND_LANES)
+        .enumerate()
+    {
+        let block: &[[u32; 3]; BOUND_LANES] = block.try_into().expect("a block of lanes");
+        let bounds = crate::simd::bound_lanes(block, draw.screens(), width, height);
+        let mut lanes = bounds.keep | bounds.ask;
+        while lanes != 0 {
+            let k = lanes.trailing_zeros() as usize;
+            lanes &= lanes - 1;
+            let snapped = if bounds.covered & (1 << k) != 0 {
+                Some(bounds.snapped(k))
+            } else if bounds.ask & (1 << k) != 0 {
+                let sv = block[k].map(|i| draw.screen(i));
+                match bound_screen(sv.map(|s| s.x), sv.map(|s| s.y), width, height) {
+                    None => continue,
+                    s => s,
+                }
+            } else {
+                None
+            };
+            kept.push(Kept {
+                triangle: (b * BOUND_LANES + k) as u32,
+                any: bounds.any[k] as u8,
+                snapped,
+            });
+        }
+    }
+    for (ti, tri) in triangles.iter().enumerate().skip(lanes * BOUND_LANES) {
         let sv = tri.map(|i| draw.screen(i));
         let codes = sv.map(|s| s.code);
         if codes[0] & codes[1] & codes[2] != 0 {
             continue;
         }
-        let any = codes[0] | codes[1] | codes[2];
+        let any = (codes[0] | codes[1] | codes[2]) as u8;
         let mut snapped = None;
         if !wire && any == 0 {
             snapped = bound_screen(sv.map(|s| s.x), sv.map(|s| s.y), width, height);

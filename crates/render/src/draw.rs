@@ -232,6 +232,10 @@ impl Primitives for Draw<'_> {
         self.screen[vertex as usize]
     }
 
+    fn screens(&self) -> &[ScreenVertex] {
+        &self.screen
+    }
+
     fn facing(&self) -> Facing {
         // A boolean needs the back faces of its leaves.
         if self.cull_back && self.csg.is_none() {

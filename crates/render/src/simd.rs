@@ -16,9 +16,12 @@
 //! the fill's span kernels, [`walk_spans`] (the queue's walk),
 //! [`gouraud_spans`] (the in-place Gouraud fill of wide triangles) and
 //! [`gouraud_narrow`] (of narrow ones, a group a row), which the compiled
-//! walk spilled its state around every group of, and the bilinear
-//! filters' [`load_quads`] (a 4×4 transpose of eight fragments' texel
-//! records).
+//! walk spilled its state around every group of, the bilinear filters'
+//! [`load_quads`] (a 4×4 transpose of eight fragments' texel records),
+//! and assembly's first pass, [`bound_lanes`] (eight triangles' screen
+//! vertices gathered, their boxes and small boxes' centers; taken under
+//! AVX-512 too, and not at all in the baseline, which bounds one
+//! triangle at a time).
 //!
 //! The variant is chosen once per process: AVX2 where the CPU has it (else
 //! the baseline), or the one `TILER_SIMD` names (`v2`, `avx2`, `avx512`;
@@ -44,6 +47,9 @@
 #![allow(unsafe_code)]
 
 use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
+
+use crate::assembly::ScreenVertex;
+use crate::raster::setup::{LaneBounds, BOUND_LANES};
 
 /// An instruction-set variant of the lane kernels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -1077,6 +1083,322 @@ pub fn depth_test8_scalar<const MASKED: bool>(
     pass
 }
 
+/// Whether [`bound_lanes`] runs in AVX2 (AVX2 or AVX-512 is the variant
+/// in use): where it does not, assembly bounds one triangle at a time
+/// (its plain definition is slower than that).
+#[inline(always)]
+pub fn bound_lanes_fast() -> bool {
+    matches!(isa(), Isa::Avx2 | Isa::Avx512)
+}
+
+/// [`bound_screen_lanes`](crate::raster::setup::bound_screen_lanes), its
+/// definition, on the triangles `tris` of vertices `screen`: in AVX2
+/// intrinsics when AVX2 or AVX-512 is the variant in use (the corners
+/// gathered from `screen`: the plain loops, fed by scalar stores that
+/// their wide loads then waited on, took more time than one triangle at
+/// a time), else the screen vertices read one by one into lanes.
+/// Integers only, the same values in every lane: the same bits on every
+/// variant. Panics, as indexing does, on a vertex index past `screen`.
+#[inline(always)]
+pub fn bound_lanes(
+    tris: &[[u32; 3]; BOUND_LANES],
+    screen: &[ScreenVertex],
+    width: u32,
+    height: u32,
+) -> LaneBounds {
+    #[cfg(target_arch = "x86_64")]
+    if bound_lanes_fast() && screen.len() <= (i32::MAX / 3) as usize {
+        let last = tris.iter().flatten().copied().max().unwrap_or(0);
+        if (last as usize) < screen.len() {
+            // SAFETY: `isa()` names these only where the CPU has AVX2;
+            // every index is below `screen.len()`, whose words are
+            // addressed in i32 (checked above).
+            return unsafe { bound_lanes_avx2(tris, screen, width, height) };
+        }
+    }
+    let mut codes = [[0; BOUND_LANES]; 3];
+    let mut x = [[0; BOUND_LANES]; 3];
+    let mut y = [[0; BOUND_LANES]; 3];
+    for (k, tri) in tris.iter().enumerate() {
+        for c in 0..3 {
+            let s = screen[tri[c] as usize];
+            (codes[c][k], x[c][k], y[c][k]) = (s.code as i32, s.x, s.y);
+        }
+    }
+    crate::raster::setup::bound_screen_lanes(&codes, &x, &y, width, height)
+}
+
+/// The AVX2 [`bound_lanes`]: the steps of `bound_screen_lanes` on all
+/// eight lanes at once, the small boxes' part skipped when no lane has
+/// one and their centers tested only as far as the biggest box needs
+/// (which changes no lane's result).
+///
+/// # Safety
+/// AVX2 must be available, every index of `tris` below `screen.len()`,
+/// and `3 · screen.len()` within i32.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn bound_lanes_avx2(
+    tris: &[[u32; 3]; BOUND_LANES],
+    screen: &[ScreenVertex],
+    width: u32,
+    height: u32,
+) -> LaneBounds {
+    use crate::raster::setup::{LANE_EXTENT, LANE_REACH, SMALL_BOX, SUBPIXEL_BITS, SUBPIXEL_ONE};
+    use std::arch::x86_64::*;
+    // Macros, not closures: a closure is compiled without this function's
+    // target features, and called.
+    macro_rules! load {
+        ($a:expr) => {
+            // SAFETY: eight i32s (32 bytes), an unaligned load.
+            unsafe { _mm256_loadu_si256($a.as_ptr() as *const __m256i) }
+        };
+    }
+    macro_rules! store {
+        ($a:expr, $v:expr) => {
+            // SAFETY: as `load`, a store.
+            unsafe { _mm256_storeu_si256($a.as_mut_ptr() as *mut __m256i, $v) }
+        };
+    }
+    macro_rules! set {
+        ($v:expr) => {
+            _mm256_set1_epi32($v)
+        };
+    }
+    macro_rules! bits {
+        ($m:expr) => {
+            _mm256_movemask_ps(_mm256_castsi256_ps($m)) as u32
+        };
+    }
+    // The shifts below are by SUBPIXEL_BITS.
+    const _: () = assert!(SUBPIXEL_BITS == 8);
+    let half = (SUBPIXEL_ONE / 2) as i32;
+    let zero = _mm256_setzero_si256();
+    let ones = set!(-1);
+    // Corner c of the eight triangles is word 3k + c of `tris`: lanes from
+    // its three 8-word rows by a permutation each and two blends.
+    let flat_tris = tris.as_flattened();
+    let rows = [
+        load!(flat_tris[0..8]),
+        load!(flat_tris[8..16]),
+        load!(flat_tris[16..24]),
+    ];
+    macro_rules! corner {
+        ($p0:expr, $p1:expr, $p2:expr, $from1:literal, $from2:literal) => {{
+            let a = _mm256_permutevar8x32_epi32(rows[0], $p0);
+            let b = _mm256_permutevar8x32_epi32(rows[1], $p1);
+            let c = _mm256_permutevar8x32_epi32(rows[2], $p2);
+            _mm256_blend_epi32::<$from2>(_mm256_blend_epi32::<$from1>(a, b), c)
+        }};
+    }
+    let index = [
+        // Words 0 3 6 | 9 12 15 | 18 21.
+        corner!(
+            _mm256_setr_epi32(0, 3, 6, 0, 0, 0, 0, 0),
+            _mm256_setr_epi32(0, 0, 0, 1, 4, 7, 0, 0),
+            _mm256_setr_epi32(0, 0, 0, 0, 0, 0, 2, 5),
+            0b0011_1000,
+            0b1100_0000
+        ),
+        // Words 1 4 7 | 10 13 | 16 19 22.
+        corner!(
+            _mm256_setr_epi32(1, 4, 7, 0, 0, 0, 0, 0),
+            _mm256_setr_epi32(0, 0, 0, 2, 5, 0, 0, 0),
+            _mm256_setr_epi32(0, 0, 0, 0, 0, 0, 3, 6),
+            0b0001_1000,
+            0b1110_0000
+        ),
+        // Words 2 5 | 8 11 14 | 17 20 23.
+        corner!(
+            _mm256_setr_epi32(2, 5, 0, 0, 0, 0, 0, 0),
+            _mm256_setr_epi32(0, 0, 0, 3, 6, 0, 0, 0),
+            _mm256_setr_epi32(0, 0, 0, 0, 0, 1, 4, 7),
+            0b0001_1100,
+            0b1110_0000
+        ),
+    ];
+    // Each corner's screen vertex, three words (x, y, code) at word 3i.
+    let base = screen.as_ptr() as *const i32;
+    let mut sx = [zero; 3];
+    let mut sy = [zero; 3];
+    let mut sc = [zero; 3];
+    for c in 0..3 {
+        let w = _mm256_add_epi32(_mm256_slli_epi32::<1>(index[c]), index[c]);
+        // SAFETY: every index is below `screen.len()` (the caller's
+        // contract), so words 3i, 3i + 1 and 3i + 2 are in `screen`.
+        unsafe {
+            sx[c] = _mm256_i32gather_epi32::<4>(base, w);
+            sy[c] = _mm256_i32gather_epi32::<4>(base, _mm256_add_epi32(w, set!(1)));
+            sc[c] = _mm256_i32gather_epi32::<4>(base, _mm256_add_epi32(w, set!(2)));
+        }
+    }
+    let (c0, c1, c2) = (sc[0], sc[1], sc[2]);
+    let outside = _mm256_xor_si256(
+        _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_and_si256(c0, c1), c2), zero),
+        ones,
+    );
+    let any = _mm256_or_si256(_mm256_or_si256(c0, c1), c2);
+    let inside = _mm256_cmpeq_epi32(any, zero);
+    let [x0, x1, x2] = sx;
+    let [y0, y1, y2] = sy;
+    let lo_x = _mm256_min_epi32(_mm256_min_epi32(x0, x1), x2);
+    let hi_x = _mm256_max_epi32(_mm256_max_epi32(x0, x1), x2);
+    let lo_y = _mm256_min_epi32(_mm256_min_epi32(y0, y1), y2);
+    let hi_y = _mm256_max_epi32(_mm256_max_epi32(y0, y1), y2);
+    let reach = _mm256_and_si256(
+        _mm256_cmpgt_epi32(_mm256_min_epi32(lo_x, lo_y), set!(-LANE_REACH - 1)),
+        _mm256_cmpgt_epi32(set!(LANE_REACH + 1), _mm256_max_epi32(hi_x, hi_y)),
+    );
+    let (lo_x, hi_x) = (
+        _mm256_max_epi32(lo_x, set!(-LANE_REACH)),
+        _mm256_min_epi32(hi_x, set!(LANE_REACH)),
+    );
+    let (lo_y, hi_y) = (
+        _mm256_max_epi32(lo_y, set!(-LANE_REACH)),
+        _mm256_min_epi32(hi_y, set!(LANE_REACH)),
+    );
+    let min_x = _mm256_max_epi32(
+        _mm256_srai_epi32::<8>(_mm256_add_epi32(lo_x, set!(half - 1))),
+        zero,
+    );
+    let max_x = _mm256_min_epi32(
+        _mm256_srai_epi32::<8>(_mm256_sub_epi32(hi_x, set!(half))),
+        set!(width as i32 - 1),
+    );
+    let min_y = _mm256_max_epi32(
+        _mm256_srai_epi32::<8>(_mm256_add_epi32(lo_y, set!(half - 1))),
+        zero,
+    );
+    let max_y = _mm256_min_epi32(
+        _mm256_srai_epi32::<8>(_mm256_sub_epi32(hi_y, set!(half))),
+        set!(height as i32 - 1),
+    );
+    let none = _mm256_or_si256(
+        _mm256_cmpgt_epi32(min_x, max_x),
+        _mm256_cmpgt_epi32(min_y, max_y),
+    );
+    let bw = _mm256_add_epi32(_mm256_sub_epi32(max_x, min_x), set!(1));
+    let bw = _mm256_min_epi32(_mm256_max_epi32(bw, zero), set!(5));
+    let bh = _mm256_add_epi32(_mm256_sub_epi32(max_y, min_y), set!(1));
+    let bh = _mm256_min_epi32(_mm256_max_epi32(bh, zero), set!(5));
+    let near = _mm256_and_si256(
+        _mm256_cmpgt_epi32(set!(LANE_EXTENT), _mm256_sub_epi32(hi_x, lo_x)),
+        _mm256_cmpgt_epi32(set!(LANE_EXTENT), _mm256_sub_epi32(hi_y, lo_y)),
+    );
+    let count = _mm256_mullo_epi32(bw, bh);
+    let empty = _mm256_and_si256(reach, none);
+    let small = _mm256_and_si256(
+        _mm256_and_si256(
+            _mm256_andnot_si256(none, _mm256_and_si256(reach, near)),
+            _mm256_cmpgt_epi32(set!(SMALL_BOX as i32 + 1), count),
+        ),
+        inside,
+    );
+    let mut out = LaneBounds::default();
+    for (b, v) in out.bbox.iter_mut().zip([min_x, min_y, max_x, max_y]) {
+        store!(b, v);
+    }
+    store!(out.any, any);
+    let ask = _mm256_andnot_si256(
+        outside,
+        _mm256_andnot_si256(_mm256_or_si256(empty, small), inside),
+    );
+    out.ask = bits!(ask);
+    let mut covered = zero;
+    if bits!(small) != 0 {
+        let row = _mm256_cmpeq_epi32(bh, set!(1));
+        let column = _mm256_cmpeq_epi32(bw, set!(1));
+        // Orientation.
+        let (x0, y0) = (_mm256_and_si256(x0, small), _mm256_and_si256(y0, small));
+        let (x1, y1) = (_mm256_and_si256(x1, small), _mm256_and_si256(y1, small));
+        let (x2, y2) = (_mm256_and_si256(x2, small), _mm256_and_si256(y2, small));
+        let area = _mm256_sub_epi32(
+            _mm256_mullo_epi32(_mm256_sub_epi32(x1, x0), _mm256_sub_epi32(y2, y0)),
+            _mm256_mullo_epi32(_mm256_sub_epi32(x2, x0), _mm256_sub_epi32(y1, y0)),
+        );
+        let f = _mm256_cmpgt_epi32(zero, area);
+        let flat = _mm256_cmpeq_epi32(area, zero);
+        let ox = [
+            x0,
+            _mm256_blendv_epi8(x1, x2, f),
+            _mm256_blendv_epi8(x2, x1, f),
+        ];
+        let oy = [
+            y0,
+            _mm256_blendv_epi8(y1, y2, f),
+            _mm256_blendv_epi8(y2, y1, f),
+        ];
+        // Edges (a, a + 1 mod 3); bias −1 unless left or top.
+        let mut dx = [zero; 3];
+        let mut dy = [zero; 3];
+        let mut bias = [zero; 3];
+        for a in 0..3 {
+            let b = (a + 1) % 3;
+            dx[a] = _mm256_sub_epi32(ox[b], ox[a]);
+            dy[a] = _mm256_sub_epi32(oy[b], oy[a]);
+            let top_left = _mm256_or_si256(
+                _mm256_cmpgt_epi32(zero, dy[a]),
+                _mm256_and_si256(
+                    _mm256_cmpeq_epi32(dy[a], zero),
+                    _mm256_cmpgt_epi32(dx[a], zero),
+                ),
+            );
+            bias[a] = _mm256_xor_si256(top_left, ones);
+        }
+        // Centers, as far as the biggest small box has them.
+        let either = _mm256_or_si256(row, column);
+        let only_column = _mm256_andnot_si256(row, column);
+        let count = _mm256_and_si256(count, small);
+        let mut hit = zero;
+        for c in 0..SMALL_BOX as i32 {
+            let valid = _mm256_cmpgt_epi32(count, set!(c));
+            if bits!(valid) == 0 {
+                break;
+            }
+            let cx = _mm256_or_si256(
+                _mm256_and_si256(set!(c), row),
+                _mm256_andnot_si256(either, set!(c & 1)),
+            );
+            let cy = _mm256_or_si256(
+                _mm256_and_si256(set!(c), only_column),
+                _mm256_andnot_si256(either, set!(c >> 1)),
+            );
+            let px = _mm256_add_epi32(
+                _mm256_slli_epi32::<8>(_mm256_add_epi32(min_x, cx)),
+                set!(half),
+            );
+            let py = _mm256_add_epi32(
+                _mm256_slli_epi32::<8>(_mm256_add_epi32(min_y, cy)),
+                set!(half),
+            );
+            let mut v = zero;
+            for a in 0..3 {
+                let ry = _mm256_and_si256(_mm256_sub_epi32(py, oy[a]), small);
+                let rx = _mm256_and_si256(_mm256_sub_epi32(px, ox[a]), small);
+                let value = _mm256_add_epi32(
+                    _mm256_sub_epi32(_mm256_mullo_epi32(dx[a], ry), _mm256_mullo_epi32(dy[a], rx)),
+                    bias[a],
+                );
+                v = _mm256_or_si256(v, value);
+            }
+            hit = _mm256_or_si256(hit, _mm256_andnot_si256(_mm256_srai_epi32::<31>(v), valid));
+        }
+        covered = _mm256_andnot_si256(flat, _mm256_and_si256(small, hit));
+        for c in 0..3 {
+            store!(out.x[c], ox[c]);
+            store!(out.y[c], oy[c]);
+        }
+    }
+    let keep = _mm256_andnot_si256(
+        outside,
+        _mm256_or_si256(_mm256_xor_si256(inside, ones), covered),
+    );
+    out.keep = bits!(keep);
+    out.covered = bits!(covered);
+    out
+}
+
 /// Three edge functions over up to [`TILE_ROWS`] rows of eight pixel
 /// centers: bit k of `out[r]` is set when the three values
 /// `first[j] + step[j]·k + down[j]·r` (j = 0, 1, 2) are all ≥ 0, for
@@ -1637,6 +1959,72 @@ mod tests {
         load_clamped(&data, &mut idx, &mut out);
         assert_eq!(out, want);
         assert!(idx.iter().all(|&i| i <= 36));
+    }
+
+    #[test]
+    fn bound_lanes_variants_equal_the_definition() {
+        use crate::raster::setup::{bound_screen_lanes, tests::lane_corners};
+        let mut r = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move |range: i64| {
+            r ^= r << 13;
+            r ^= r >> 7;
+            r ^= r << 17;
+            (r % (2 * range as u64 + 1)) as i64 - range
+        };
+        // 24 distinct vertices a block, shuffled into its triangles.
+        let (w, h) = (40u32, 30u32);
+        let blocks: Vec<(Vec<ScreenVertex>, [[u32; 3]; BOUND_LANES])> = (0..20_000)
+            .map(|n| {
+                let mut screen = vec![ScreenVertex::default(); 24 + n % 5];
+                let mut tris = [[0u32; 3]; BOUND_LANES];
+                for (k, t) in tris.iter_mut().enumerate() {
+                    let (codes, x, y) =
+                        lane_corners(n * BOUND_LANES + k, &mut next, (w as i64, h as i64));
+                    for c in 0..3 {
+                        let i = (3 * k + c + 7 * n) % 24 + n % 5;
+                        screen[i] = ScreenVertex {
+                            x: x[c],
+                            y: y[c],
+                            code: codes[c] as u32,
+                        };
+                        t[c] = i as u32;
+                    }
+                }
+                (screen, tris)
+            })
+            .collect();
+        let definition = |screen: &[ScreenVertex], tris: &[[u32; 3]; BOUND_LANES]| {
+            let mut codes = [[0; BOUND_LANES]; 3];
+            let mut x = [[0; BOUND_LANES]; 3];
+            let mut y = [[0; BOUND_LANES]; 3];
+            for (k, t) in tris.iter().enumerate() {
+                for c in 0..3 {
+                    let s = screen[t[c] as usize];
+                    (codes[c][k], x[c][k], y[c][k]) = (s.code as i32, s.x, s.y);
+                }
+            }
+            bound_screen_lanes(&codes, &x, &y, w, h)
+        };
+        let variants = Variants::hold();
+        for variant in available() {
+            assert!(variants.force(variant));
+            for (screen, tris) in &blocks {
+                let want = definition(screen, tris);
+                let got = bound_lanes(tris, screen, w, h);
+                // The oriented corners matter for the covered lanes only.
+                assert_eq!(
+                    (got.keep, got.covered, got.ask, got.any),
+                    (want.keep, want.covered, want.ask, want.any),
+                    "{variant:?}"
+                );
+                assert_eq!(got.bbox, want.bbox, "{variant:?}");
+                for k in 0..BOUND_LANES {
+                    if want.covered & (1 << k) != 0 {
+                        assert_eq!(got.snapped(k), want.snapped(k), "{variant:?}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -301,12 +301,12 @@ pub fn bound_screen(x: [i32; 3], y: [i32; 3], width: u32, height: u32) -> Option
     covered(x, y, [min_x, min_y, max_x, max_y])
 }
 
-/// The most pixel centers in a box that [`covered`] tests one by one
+/// The most pixel centers in a box that `covered` tests one by one
 /// (callgrind, draw_frame, the 1M-triangle OBJ at 1080p: 3.171G
 /// instructions with 1, 3.067G with 2, 3.040G with 4, 3.078G with 16,
 /// 3.080G with 64): a bigger box seldom holds no center, and the tile walk
 /// finds that out anyway.
-const SMALL_BOX: i64 = 4;
+pub const SMALL_BOX: i64 = 4;
 
 /// The end of [`bound_snapped`]: oriented corners and their nonempty box
 /// of pixels, None when a small box holds no covered center.
@@ -375,6 +375,195 @@ fn covered(x: [i64; 3], y: [i64; 3], [min_x, min_y, max_x, max_y]: [i64; 4]) -> 
         y.map(|v| v as i32),
         [min_x as i32, min_y as i32, max_x as i32, max_y as i32],
     ))
+}
+
+/// Triangles [`bound_screen_lanes`] bounds at once.
+pub const BOUND_LANES: usize = 8;
+
+/// What [`bound_screen_lanes`] decided of its lanes, as bits (bit k:
+/// lane k).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LaneBounds {
+    /// Kept without asking: a triangle that needs clipping (no snapped
+    /// corners), or one inside the view volume whose small box holds a
+    /// covered center (snapped: [`LaneBounds::snapped`]).
+    pub keep: u32,
+    /// Of `keep`, those inside the view volume (with snapped corners).
+    pub covered: u32,
+    /// Inside the view volume, not decided here: [`bound_screen`] tells.
+    pub ask: u32,
+    /// The union of the corners' outcodes.
+    pub any: [i32; BOUND_LANES],
+    /// Oriented corners (of the covered lanes).
+    pub(crate) x: [[i32; BOUND_LANES]; 3],
+    pub(crate) y: [[i32; BOUND_LANES]; 3],
+    /// Pixel boxes: min x, min y, max x, max y.
+    pub(crate) bbox: [[i32; BOUND_LANES]; 4],
+}
+
+impl LaneBounds {
+    /// Lane k's snapped corners and box, for a lane of `covered`.
+    #[inline(always)]
+    pub fn snapped(&self, k: usize) -> Snapped {
+        (
+            [self.x[0][k], self.x[1][k], self.x[2][k]],
+            [self.y[0][k], self.y[1][k], self.y[2][k]],
+            [
+                self.bbox[0][k],
+                self.bbox[1][k],
+                self.bbox[2][k],
+                self.bbox[3][k],
+            ],
+        )
+    }
+}
+
+/// Corners at most this far out (in sub-pixels, either side of 0) are
+/// bounded lane-wise: beyond any picture (`MAX_SIZE` ≤ 2¹⁶ pixels, 2²⁴
+/// sub-pixels), and far from i32's ends.
+pub const LANE_REACH: i32 = 1 << 25;
+
+/// A small box's corners at most this far apart (in sub-pixels) are
+/// tested lane-wise: its edge functions then fit in 32 bits.
+pub const LANE_EXTENT: i32 = 2048;
+
+/// The mask of a condition: all ones or 0.
+#[inline(always)]
+fn mask(b: bool) -> i32 {
+    -i32::from(b)
+}
+
+/// Bit k set where lane k of `m` (a mask) is.
+#[inline(always)]
+fn bits(m: &[i32; BOUND_LANES]) -> u32 {
+    let mut b = 0;
+    for (k, &v) in m.iter().enumerate() {
+        b |= ((v & 1) as u32) << k;
+    }
+    b
+}
+
+/// The first pass of assembly on [`BOUND_LANES`] filled triangles at
+/// once, from their screen vertices (corner c of lane k: outcode
+/// `codes[c][k]`, snapped window position `x[c][k]`, `y[c][k]`): a
+/// triangle outside one clip plane is rejected; one that needs clipping
+/// is kept; one inside the view volume is bounded as [`bound_screen`]
+/// does, with the same integers, when its box is small (at most
+/// [`SMALL_BOX`] centers, as most of a dense mesh's triangles have), and
+/// left to [`bound_screen`] otherwise. The definition of
+/// `simd::bound_lanes` (AVX2), in plain loops over the lanes.
+///
+/// Why the integers fit in 32 bits: a lane is bounded here only when its
+/// six corner values lie within ±[`LANE_REACH`] (its box's pixels by one
+/// shift, as [`bound_screen`]), and its centers tested only when its
+/// corners are less than [`LANE_EXTENT`] apart in x and in y: then every
+/// difference in an edge function is under 2¹² and every product under
+/// 2²⁴. The other lanes' corners are masked to 0 before any product.
+#[inline(always)]
+pub fn bound_screen_lanes(
+    codes: &[[i32; BOUND_LANES]; 3],
+    x: &[[i32; BOUND_LANES]; 3],
+    y: &[[i32; BOUND_LANES]; 3],
+    width: u32,
+    height: u32,
+) -> LaneBounds {
+    const N: usize = BOUND_LANES;
+    let half = HALF as i32;
+    let one = SUBPIXEL_ONE as i32;
+    let (w1, h1) = (width as i32 - 1, height as i32 - 1);
+    let mut out = LaneBounds::default();
+    let mut outside = [0i32; N];
+    let mut inside = [0i32; N];
+    let mut small = [0i32; N];
+    let mut empty = [0i32; N];
+    let mut row = [0i32; N];
+    let mut column = [0i32; N];
+    let mut count = [0i32; N];
+    for k in 0..N {
+        outside[k] = mask(codes[0][k] & codes[1][k] & codes[2][k] != 0);
+        out.any[k] = codes[0][k] | codes[1][k] | codes[2][k];
+        inside[k] = mask(out.any[k] == 0);
+        let lo_x = x[0][k].min(x[1][k]).min(x[2][k]);
+        let hi_x = x[0][k].max(x[1][k]).max(x[2][k]);
+        let lo_y = y[0][k].min(y[1][k]).min(y[2][k]);
+        let hi_y = y[0][k].max(y[1][k]).max(y[2][k]);
+        let reach = (lo_x.min(lo_y) >= -LANE_REACH) & (hi_x.max(hi_y) <= LANE_REACH);
+        // Held within reach, so that a far lane's values cannot overflow
+        // (they mean nothing: such a lane is not decided).
+        let (lo_x, hi_x) = (lo_x.max(-LANE_REACH), hi_x.min(LANE_REACH));
+        let (lo_y, hi_y) = (lo_y.max(-LANE_REACH), hi_y.min(LANE_REACH));
+        let min_x = ((lo_x + (half - 1)) >> SUBPIXEL_BITS).max(0);
+        let max_x = ((hi_x - half) >> SUBPIXEL_BITS).min(w1);
+        let min_y = ((lo_y + (half - 1)) >> SUBPIXEL_BITS).max(0);
+        let max_y = ((hi_y - half) >> SUBPIXEL_BITS).min(h1);
+        let none = (min_x > max_x) | (min_y > max_y);
+        // Sizes held to 0..=5 before their product: small as `covered`
+        // has it, at most SMALL_BOX centers.
+        let bw = (max_x - min_x + 1).clamp(0, 5);
+        let bh = (max_y - min_y + 1).clamp(0, 5);
+        let near = (hi_x - lo_x < LANE_EXTENT) & (hi_y - lo_y < LANE_EXTENT);
+        empty[k] = mask(reach & none);
+        small[k] = mask(reach & !none & near & (bw * bh <= SMALL_BOX as i32)) & inside[k];
+        row[k] = mask(bh == 1);
+        column[k] = mask(bw == 1);
+        count[k] = bw * bh;
+        out.bbox[0][k] = min_x;
+        out.bbox[1][k] = min_y;
+        out.bbox[2][k] = max_x;
+        out.bbox[3][k] = max_y;
+    }
+    // The small boxes' orientation (`orient`): the last two corners of a
+    // clockwise triangle swapped; zero area covers nothing.
+    let mut flat = [0i32; N];
+    for k in 0..N {
+        let m = small[k];
+        let (x0, y0) = (x[0][k] & m, y[0][k] & m);
+        let (x1, y1) = (x[1][k] & m, y[1][k] & m);
+        let (x2, y2) = (x[2][k] & m, y[2][k] & m);
+        let area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+        let f = mask(area < 0);
+        flat[k] = mask(area == 0);
+        out.x[0][k] = x0;
+        out.y[0][k] = y0;
+        out.x[1][k] = (x2 & f) | (x1 & !f);
+        out.y[1][k] = (y2 & f) | (y1 & !f);
+        out.x[2][k] = (x1 & f) | (x2 & !f);
+        out.y[2][k] = (y1 & f) | (y2 & !f);
+    }
+    // Each small box's centers, row by row (a row, a column or 2×2),
+    // against the edges as `covered` has them: E(P) = dx·(Py − y0) −
+    // dy·(Px − x0) + bias, a left or top edge owning its centers.
+    let (ox, oy) = (&out.x, &out.y);
+    let mut hit = [0i32; N];
+    for c in 0..SMALL_BOX as i32 {
+        for k in 0..N {
+            let (r, col) = (row[k], column[k]);
+            let cx = (c & r) | ((c & 1) & !r & !col);
+            let cy = (c & !r & col) | ((c >> 1) & !r & !col);
+            let px = (out.bbox[0][k] + cx) * one + half;
+            let py = (out.bbox[1][k] + cy) * one + half;
+            let mut v = 0i32;
+            for a in 0..3 {
+                let b = (a + 1) % 3;
+                let (dx, dy) = (ox[b][k] - ox[a][k], oy[b][k] - oy[a][k]);
+                let bias = !mask((dy < 0) | ((dy == 0) & (dx > 0)));
+                v |= dx * ((py - oy[a][k]) & small[k]) - dy * ((px - ox[a][k]) & small[k]) + bias;
+            }
+            hit[k] |= mask(c < count[k]) & !(v >> 31);
+        }
+    }
+    let mut keep = [0i32; N];
+    let mut covered = [0i32; N];
+    let mut ask = [0i32; N];
+    for k in 0..N {
+        covered[k] = small[k] & !flat[k] & hit[k];
+        keep[k] = !outside[k] & (!inside[k] | covered[k]);
+        ask[k] = !outside[k] & inside[k] & !empty[k] & !small[k];
+    }
+    out.keep = bits(&keep);
+    out.covered = bits(&covered);
+    out.ask = bits(&ask);
+    out
 }
 
 /// Sets up one triangle. Returns None when it covers no pixel center of
@@ -477,7 +666,7 @@ pub fn setup_snapped_at<const N: usize>(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -543,6 +732,90 @@ mod tests {
         assert_eq!(last_pixel(128 + 256), 1);
         assert_eq!(last_pixel(128 + 255), 0);
         assert_eq!(first_pixel(-1000), -4);
+    }
+
+    /// Screen-vertex corners for the lane tests: tiny, small and big
+    /// triangles about a `w`×`h` picture, now and then a corner at the
+    /// ends of i32 or a corner outside a clip plane (its outcode set, its
+    /// position 0, as `screen_vertex` makes it).
+    pub(crate) fn lane_corners(
+        n: usize,
+        next: &mut impl FnMut(i64) -> i64,
+        (w, h): (i64, i64),
+    ) -> ([i32; 3], [i32; 3], [i32; 3]) {
+        let spread = [300, 700, 1500, 20_000][n % 4];
+        let (cx, cy) = (next(w * 256), next(h * 256));
+        let mut x = [0; 3].map(|_| (cx + next(spread)) as i32);
+        let mut y = [0; 3].map(|_| (cy + next(spread)) as i32);
+        let mut codes = [0; 3];
+        if n % 97 == 5 {
+            x[n % 3] = [i32::MIN, i32::MAX][n / 97 % 2];
+        }
+        if n % 13 == 3 {
+            let c = n / 13 % 3;
+            codes[c] = 1 << (n % 6);
+            (x[c], y[c]) = (0, 0);
+            if n % 39 == 3 {
+                codes = [codes[c]; 3];
+            }
+        }
+        (codes, x, y)
+    }
+
+    #[test]
+    fn lanes_bound_as_bound_screen() {
+        let mut r = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move |range: i64| {
+            r ^= r << 13;
+            r ^= r >> 7;
+            r ^= r << 17;
+            (r % (2 * range as u64 + 1)) as i64 - range
+        };
+        let (w, h) = (40u32, 30u32);
+        let (mut inside, mut decided, mut covered) = (0, 0, 0);
+        for n in 0..40_000 {
+            let mut codes = [[0; BOUND_LANES]; 3];
+            let mut x = [[0; BOUND_LANES]; 3];
+            let mut y = [[0; BOUND_LANES]; 3];
+            let mut tris = [([0; 3], [0; 3], [0; 3]); BOUND_LANES];
+            for (k, t) in tris.iter_mut().enumerate() {
+                *t = lane_corners(n * BOUND_LANES + k, &mut next, (w as i64, h as i64));
+                for c in 0..3 {
+                    (codes[c][k], x[c][k], y[c][k]) = (t.0[c], t.1[c], t.2[c]);
+                }
+            }
+            let got = bound_screen_lanes(&codes, &x, &y, w, h);
+            for (k, (c, tx, ty)) in tris.into_iter().enumerate() {
+                let bit = |m: u32| m & (1 << k) != 0;
+                let any = c[0] | c[1] | c[2];
+                assert_eq!(got.any[k], any);
+                if c[0] & c[1] & c[2] != 0 {
+                    assert!(!bit(got.keep) && !bit(got.ask), "{c:?}");
+                } else if any != 0 {
+                    assert!(bit(got.keep) && !bit(got.covered) && !bit(got.ask), "{c:?}");
+                } else {
+                    inside += 1;
+                    let want = bound_screen(tx, ty, w, h);
+                    if bit(got.ask) {
+                        assert!(!bit(got.keep));
+                        continue;
+                    }
+                    decided += 1;
+                    assert_eq!(bit(got.keep), want.is_some(), "{tx:?} {ty:?}");
+                    assert_eq!(bit(got.covered), want.is_some());
+                    if let Some(want) = want {
+                        covered += 1;
+                        assert_eq!(got.snapped(k), want, "{tx:?} {ty:?}");
+                    }
+                }
+            }
+        }
+        // Most of these boxes are small: the lanes decide them.
+        assert!(decided * 10 > inside * 6, "{decided} of {inside} decided");
+        assert!(
+            covered > 10_000 && decided - covered > 10_000,
+            "{covered} of {decided}"
+        );
     }
 
     #[test]

@@ -206,6 +206,10 @@ impl Primitives for DepthDraw<'_> {
         self.screen[vertex as usize]
     }
 
+    fn screens(&self) -> &[ScreenVertex] {
+        &self.screen
+    }
+
     fn facing(&self) -> Facing {
         self.facing
     }
