@@ -21,7 +21,9 @@ use rayon::prelude::*;
 use crate::binning::{Bins, Grid};
 use crate::clip::{clip_line, clip_triangle, outcode, ClipVertex, MAX_POLY};
 use crate::raster::line::RasterLine;
-use crate::raster::setup::{bound_screen, setup_snapped_at, snap_i32, Snapped, BOUND_LANES};
+use crate::raster::setup::{
+    bound_screen, setup_colors_at, setup_snapped_at, snap_i32, Snapped, BOUND_LANES,
+};
 use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, TriRecord, WinVertex};
 use crate::varyings::Layout;
 
@@ -418,7 +420,7 @@ fn assemble_chunk<P: Primitives>(
             out.tris.push(TriRecord::default());
             let var = [&colors[0], &colors[1], &colors[2]];
             let kept = match out.tris.last_mut() {
-                Some(t) => setup_snapped_at(win, var, snapped, &layout, &mut out.planes, t),
+                Some(t) => setup_colors_at(win, var, snapped, &layout, &mut out.planes, t),
                 None => false,
             };
             if !kept {

@@ -665,6 +665,73 @@ pub fn setup_snapped_at<const N: usize>(
     true
 }
 
+/// [`setup_snapped_at`] for a triangle whose varyings are its three lit
+/// colors (`layout.count` 3: the Gouraud program's): the same planes,
+/// bit for bit, computed four at a time (the colors' and depth's, in
+/// f64 lanes: each lane the scalar plane's operations, depth's values
+/// times 1.0, a screen-linear color's too), then 1/w's.
+#[inline(always)]
+pub fn setup_colors_at(
+    w: [[f32; 4]; 3],
+    colors: [&[f32; 3]; 3],
+    (x, y, bbox): Snapped,
+    layout: &Layout,
+    arena: &mut Vec<Plane>,
+    t: &mut TriRecord,
+) -> bool {
+    debug_assert_eq!(layout.count, 3);
+    let (x0, y0) = (w[0][0] as f64, w[0][1] as f64);
+    let (e1x, e1y) = (w[1][0] as f64 - x0, w[1][1] as f64 - y0);
+    let (e2x, e2y) = (w[2][0] as f64 - x0, w[2][1] as f64 - y0);
+    let det = e1x * e2y - e2x * e1y;
+    if det == 0.0 {
+        return false;
+    }
+    let inv_det = 1.0 / det;
+    let inv_w = w.map(|w| w[3] as f64);
+    // Corner c's values: colors k = 0, 1, 2 (a/w, or a where
+    // screen-linear), then its depth.
+    let mut v = [[0.0f64; 4]; 3];
+    for c in 0..3 {
+        for k in 0..3 {
+            let s = if layout.screen_linear & (1 << k) != 0 {
+                1.0
+            } else {
+                inv_w[c]
+            };
+            v[c][k] = colors[c][k] as f64 * s;
+        }
+        v[c][3] = w[c][2] as f64 * 1.0;
+    }
+    let (mut a, mut dx, mut dy) = ([0.0f32; 4], [0.0f32; 4], [0.0f32; 4]);
+    for l in 0..4 {
+        let (d1, d2) = (v[1][l] - v[0][l], v[2][l] - v[0][l]);
+        a[l] = v[0][l] as f32;
+        dx[l] = ((d1 * e2y - d2 * e1y) * inv_det) as f32;
+        dy[l] = ((d2 * e1x - d1 * e2x) * inv_det) as f32;
+    }
+    let plane = |l: usize| Plane {
+        a: a[l],
+        dx: dx[l],
+        dy: dy[l],
+    };
+    arena.extend_from_slice(&[plane(0), plane(1), plane(2)]);
+    t.x = x;
+    t.y = y;
+    // In the picture: 0 ≤ bbox < MAX_SIZE.
+    t.bbox = bbox.map(|v| v as u16);
+    t.ref_x = w[0][0];
+    t.ref_y = w[0][1];
+    t.z = plane(3);
+    let (d1, d2) = (inv_w[1] - inv_w[0], inv_w[2] - inv_w[0]);
+    t.inv_w = Plane {
+        a: inv_w[0] as f32,
+        dx: ((d1 * e2y - d2 * e1y) * inv_det) as f32,
+        dy: ((d2 * e1x - d1 * e2x) * inv_det) as f32,
+    };
+    true
+}
+
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
@@ -816,6 +883,59 @@ pub(crate) mod tests {
             covered > 10_000 && decided - covered > 10_000,
             "{covered} of {decided}"
         );
+    }
+
+    #[test]
+    fn colors_set_up_as_any_varyings() {
+        // Random triangles, 1/w and colors, perspective-correct or not:
+        // `setup_colors_at` against `setup_snapped_at`, bit for bit.
+        let mut r = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            r ^= r << 13;
+            r ^= r >> 7;
+            r ^= r << 17;
+            (r >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut compared, mut flat) = (0, 0);
+        for n in 0..20_000 {
+            let mut layout = Layout::default();
+            layout.reserve(3, n % 2 == 1);
+            let spread = [2.0, 30.0, 900.0][n % 3];
+            let w: [[f32; 4]; 3] = std::array::from_fn(|_| {
+                [
+                    (100.0 + spread * next()) as f32,
+                    (80.0 + spread * next()) as f32,
+                    next() as f32,
+                    (0.01 + 10.0 * next()) as f32,
+                ]
+            });
+            let colors: [[f32; 3]; 3] =
+                std::array::from_fn(|_| std::array::from_fn(|_| (next() * 1.2) as f32));
+            let var = [&colors[0], &colors[1], &colors[2]];
+            let snapped = ([1, 2, 3], [4, 5, 6], [7, 8, 9, 10]);
+            let (mut want, mut got) = (TriRecord::default(), TriRecord::default());
+            let (mut want_planes, mut got_planes) = (vec![], vec![]);
+            let a = setup_snapped_at(w, var, snapped, &layout, &mut want_planes, &mut want);
+            let b = setup_colors_at(w, var, snapped, &layout, &mut got_planes, &mut got);
+            assert_eq!(a, b);
+            if !a {
+                flat += 1;
+                continue;
+            }
+            compared += 1;
+            assert_eq!(
+                format!("{got:?} {got_planes:?}"),
+                format!("{want:?} {want_planes:?}")
+            );
+            let bits = |p: &[Plane]| {
+                p.iter()
+                    .flat_map(|p| [p.a, p.dx, p.dy].map(f32::to_bits))
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&got_planes), bits(&want_planes));
+            assert_eq!(bits(&[got.z, got.inv_w]), bits(&[want.z, want.inv_w]));
+        }
+        assert!(compared > 19_000, "{compared} compared, {flat} flat");
     }
 
     #[test]
