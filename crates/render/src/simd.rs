@@ -1963,14 +1963,9 @@ mod tests {
 
     #[test]
     fn bound_lanes_variants_equal_the_definition() {
-        use crate::raster::setup::{bound_screen_lanes, tests::lane_corners};
-        let mut r = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move |range: i64| {
-            r ^= r << 13;
-            r ^= r >> 7;
-            r ^= r << 17;
-            (r % (2 * range as u64 + 1)) as i64 - range
-        };
+        use crate::raster::setup::bound_screen_lanes;
+        use crate::raster::setup::tests::{lane_corners, xorshift};
+        let mut next = xorshift(0x9e37_79b9_7f4a_7c15);
         // 24 distinct vertices a block, shuffled into its triangles.
         let (w, h) = (40u32, 30u32);
         let blocks: Vec<(Vec<ScreenVertex>, [[u32; 3]; BOUND_LANES])> = (0..20_000)

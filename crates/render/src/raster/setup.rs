@@ -610,6 +610,21 @@ pub fn setup_snapped(
     setup_snapped_at(w, var, snapped, layout, arena, &mut t).then_some(t)
 }
 
+/// The edges from corner 0 of window positions `w` (x, y first), in f64,
+/// and 1 / det of them: what every plane of the triangle is computed
+/// from. None for zero area.
+#[inline(always)]
+fn plane_basis(w: &[[f32; 4]; 3]) -> Option<(f64, f64, f64, f64, f64)> {
+    let (x0, y0) = (w[0][0] as f64, w[0][1] as f64);
+    let (e1x, e1y) = (w[1][0] as f64 - x0, w[1][1] as f64 - y0);
+    let (e2x, e2y) = (w[2][0] as f64 - x0, w[2][1] as f64 - y0);
+    let det = e1x * e2y - e2x * e1y;
+    if det == 0.0 {
+        return None;
+    }
+    Some((e1x, e1y, e2x, e2y, 1.0 / det))
+}
+
 /// [`setup_snapped`] writing the triangle into `t`, field by field, where
 /// it is to stay (a triangle's record when `t` is the last of the chunk's
 /// list): false, `t` unspecified, when it has none. Built on the stack
@@ -625,14 +640,9 @@ pub fn setup_snapped_at<const N: usize>(
     t: &mut TriRecord,
 ) -> bool {
     // Plane equations from the (unsnapped-order) vertices, in f64.
-    let (x0, y0) = (w[0][0] as f64, w[0][1] as f64);
-    let (e1x, e1y) = (w[1][0] as f64 - x0, w[1][1] as f64 - y0);
-    let (e2x, e2y) = (w[2][0] as f64 - x0, w[2][1] as f64 - y0);
-    let det = e1x * e2y - e2x * e1y;
-    if det == 0.0 {
+    let Some((e1x, e1y, e2x, e2y, inv_det)) = plane_basis(&w) else {
         return false;
-    }
-    let inv_det = 1.0 / det;
+    };
     let plane = |a0: f64, a1: f64, a2: f64| {
         let (d1, d2) = (a1 - a0, a2 - a0);
         Plane {
@@ -680,14 +690,9 @@ pub fn setup_colors_at(
     t: &mut TriRecord,
 ) -> bool {
     debug_assert_eq!(layout.count, 3);
-    let (x0, y0) = (w[0][0] as f64, w[0][1] as f64);
-    let (e1x, e1y) = (w[1][0] as f64 - x0, w[1][1] as f64 - y0);
-    let (e2x, e2y) = (w[2][0] as f64 - x0, w[2][1] as f64 - y0);
-    let det = e1x * e2y - e2x * e1y;
-    if det == 0.0 {
+    let Some((e1x, e1y, e2x, e2y, inv_det)) = plane_basis(&w) else {
         return false;
-    }
-    let inv_det = 1.0 / det;
+    };
     let inv_w = w.map(|w| w[3] as f64);
     // Corner c's values: colors k = 0, 1, 2 (a/w, or a where
     // screen-linear), then its depth.
@@ -801,6 +806,18 @@ pub(crate) mod tests {
         assert_eq!(first_pixel(-1000), -4);
     }
 
+    /// A xorshift64 stream from `seed`: `next(range)` is uniform in
+    /// −range..=range.
+    pub(crate) fn xorshift(seed: u64) -> impl FnMut(i64) -> i64 {
+        let mut r = seed;
+        move |range: i64| {
+            r ^= r << 13;
+            r ^= r >> 7;
+            r ^= r << 17;
+            (r % (2 * range as u64 + 1)) as i64 - range
+        }
+    }
+
     /// Screen-vertex corners for the lane tests: tiny, small and big
     /// triangles about a `w`×`h` picture, now and then a corner at the
     /// ends of i32 or a corner outside a clip plane (its outcode set, its
@@ -831,13 +848,7 @@ pub(crate) mod tests {
 
     #[test]
     fn lanes_bound_as_bound_screen() {
-        let mut r = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move |range: i64| {
-            r ^= r << 13;
-            r ^= r >> 7;
-            r ^= r << 17;
-            (r % (2 * range as u64 + 1)) as i64 - range
-        };
+        let mut next = xorshift(0x2545_f491_4f6c_dd1d);
         let (w, h) = (40u32, 30u32);
         let (mut inside, mut decided, mut covered) = (0, 0, 0);
         for n in 0..40_000 {
@@ -940,13 +951,7 @@ pub(crate) mod tests {
 
     #[test]
     fn bound_screen_is_bound_snapped() {
-        let mut r = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move |range: i64| {
-            r ^= r << 13;
-            r ^= r >> 7;
-            r ^= r << 17;
-            (r % (2 * range as u64 + 1)) as i64 - range
-        };
+        let mut next = xorshift(0x2545_f491_4f6c_dd1d);
         let (w, h) = (40, 30);
         for n in 0..200_000 {
             // Tiny, small and big triangles about the picture, and values
