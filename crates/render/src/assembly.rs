@@ -27,6 +27,14 @@ use crate::raster::setup::{
 use crate::raster::{setup_triangle, Plane, PrimInfo, RasterTri, TriRecord, WinVertex};
 use crate::varyings::Layout;
 
+/// Kept triangles ahead of the one being finished whose corners the
+/// second pass of assembly asks the CPU to fetch (`Primitives::prefetch`:
+/// the vertices assembly reads, far apart in memory for a dense mesh's
+/// kept triangles). Interleaved, 1 thread, 7 and 9 repetitions (session
+/// 23): tiny_2m −9 and −11 %, gouraud_1m −3.5 and −2.5 %, the 1080p OBJ
+/// +1.3 and −4.7 %, for +0.8 to +2.1 % instructions.
+const PREFETCH_KEPT: usize = 8;
+
 /// Triangles per unit of parallel work, at most: a big frame's chunks.
 pub const CHUNK: usize = 4096;
 
@@ -102,6 +110,9 @@ pub trait Primitives: Sync {
     fn colors(&self, _tri: [u32; 3], _back: bool) -> [[f32; 3]; 3] {
         [[0.0; 3]; 3]
     }
+    /// Asks the CPU to fetch what the second pass of assembly will read of
+    /// `tri`'s corners (a hint: no effect on any result).
+    fn prefetch(&self, _tri: [u32; 3]) {}
 }
 
 /// The primitives one chunk of triangles produced, binned per tile. Its
@@ -385,12 +396,18 @@ fn assemble_chunk<P: Primitives>(
         });
     }
     let mut cv = [ClipVertex::default(); 3];
-    for &Kept {
-        triangle: ti,
-        any,
-        snapped,
-    } in &kept
+    for (
+        n,
+        &Kept {
+            triangle: ti,
+            any,
+            snapped,
+        },
+    ) in kept.iter().enumerate()
     {
+        if let Some(ahead) = kept.get(n + PREFETCH_KEPT) {
+            draw.prefetch(triangles[ahead.triangle as usize]);
+        }
         let ti = ti as usize;
         let tri = &triangles[ti];
         let p = tri.map(|i| draw.position(i));

@@ -236,6 +236,15 @@ impl Primitives for Draw<'_> {
         &self.screen
     }
 
+    #[inline(always)]
+    fn prefetch(&self, tri: [u32; 3]) {
+        for v in tri {
+            if let Some(h) = self.hot.get(v as usize) {
+                crate::simd::prefetch(h);
+            }
+        }
+    }
+
     fn facing(&self) -> Facing {
         // A boolean needs the back faces of its leaves.
         if self.cull_back && self.csg.is_none() {
