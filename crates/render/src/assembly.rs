@@ -332,8 +332,8 @@ fn assemble_chunk<P: Primitives>(
     // Two passes. The first rejects from the screen vertices alone (any
     // order of the rejections gives the same triangles): most triangles
     // of a dense mesh cover no pixel center, found out before the facing
-    // and any varying, in a loop small enough to keep its state in
-    // registers. The second finishes the others, in order.
+    // and any varying, eight at a time in lanes where the variant has
+    // AVX2. The second finishes the others, in order.
     let mut kept = std::mem::take(&mut out.kept);
     kept.clear();
     // Filled triangles [`BOUND_LANES`] at a time: rejected or kept in
