@@ -610,19 +610,47 @@ pub fn setup_snapped(
     setup_snapped_at(w, var, snapped, layout, arena, &mut t).then_some(t)
 }
 
-/// The edges from corner 0 of window positions `w` (x, y first), in f64,
-/// and 1 / det of them: what every plane of the triangle is computed
-/// from. None for zero area.
-#[inline(always)]
-fn plane_basis(w: &[[f32; 4]; 3]) -> Option<(f64, f64, f64, f64, f64)> {
-    let (x0, y0) = (w[0][0] as f64, w[0][1] as f64);
-    let (e1x, e1y) = (w[1][0] as f64 - x0, w[1][1] as f64 - y0);
-    let (e2x, e2y) = (w[2][0] as f64 - x0, w[2][1] as f64 - y0);
-    let det = e1x * e2y - e2x * e1y;
-    if det == 0.0 {
-        return None;
+/// What every plane of a triangle is computed from: the edges from corner
+/// 0 of its window positions (x, y first), in f64, and 1 / det of them.
+#[derive(Clone, Copy)]
+struct PlaneBasis {
+    e1x: f64,
+    e1y: f64,
+    e2x: f64,
+    e2y: f64,
+    inv_det: f64,
+}
+
+impl PlaneBasis {
+    /// None for zero area.
+    #[inline(always)]
+    fn of(w: &[[f32; 4]; 3]) -> Option<PlaneBasis> {
+        let (x0, y0) = (w[0][0] as f64, w[0][1] as f64);
+        let (e1x, e1y) = (w[1][0] as f64 - x0, w[1][1] as f64 - y0);
+        let (e2x, e2y) = (w[2][0] as f64 - x0, w[2][1] as f64 - y0);
+        let det = e1x * e2y - e2x * e1y;
+        if det == 0.0 {
+            return None;
+        }
+        Some(PlaneBasis {
+            e1x,
+            e1y,
+            e2x,
+            e2y,
+            inv_det: 1.0 / det,
+        })
     }
-    Some((e1x, e1y, e2x, e2y, 1.0 / det))
+
+    /// The plane of values `a0`, `a1`, `a2` at the corners.
+    #[inline(always)]
+    fn plane(&self, a0: f64, a1: f64, a2: f64) -> Plane {
+        let (d1, d2) = (a1 - a0, a2 - a0);
+        Plane {
+            a: a0 as f32,
+            dx: ((d1 * self.e2y - d2 * self.e1y) * self.inv_det) as f32,
+            dy: ((d2 * self.e1x - d1 * self.e2x) * self.inv_det) as f32,
+        }
+    }
 }
 
 /// [`setup_snapped`] writing the triangle into `t`, field by field, where
@@ -634,22 +662,14 @@ fn plane_basis(w: &[[f32; 4]; 3]) -> Option<(f64, f64, f64, f64, f64)> {
 pub fn setup_snapped_at<const N: usize>(
     w: [[f32; 4]; 3],
     var: [&[f32; N]; 3],
-    (x, y, bbox): Snapped,
+    snapped: Snapped,
     layout: &Layout,
     arena: &mut Vec<Plane>,
     t: &mut TriRecord,
 ) -> bool {
     // Plane equations from the (unsnapped-order) vertices, in f64.
-    let Some((e1x, e1y, e2x, e2y, inv_det)) = plane_basis(&w) else {
+    let Some(basis) = PlaneBasis::of(&w) else {
         return false;
-    };
-    let plane = |a0: f64, a1: f64, a2: f64| {
-        let (d1, d2) = (a1 - a0, a2 - a0);
-        Plane {
-            a: a0 as f32,
-            dx: ((d1 * e2y - d2 * e1y) * inv_det) as f32,
-            dy: ((d2 * e1x - d1 * e2x) * inv_det) as f32,
-        }
     };
     let inv_w = w.map(|w| w[3] as f64);
     for k in 0..layout.count {
@@ -662,16 +682,17 @@ pub fn setup_snapped_at<const N: usize>(
                 var[2][k] as f64 * inv_w[2],
             ]
         };
-        arena.push(plane(values[0], values[1], values[2]));
+        arena.push(basis.plane(values[0], values[1], values[2]));
     }
+    let (x, y, bbox) = snapped;
     t.x = x;
     t.y = y;
     // In the picture: 0 ≤ bbox < MAX_SIZE.
     t.bbox = bbox.map(|v| v as u16);
     t.ref_x = w[0][0];
     t.ref_y = w[0][1];
-    t.z = plane(w[0][2] as f64, w[1][2] as f64, w[2][2] as f64);
-    t.inv_w = plane(inv_w[0], inv_w[1], inv_w[2]);
+    t.z = basis.plane(w[0][2] as f64, w[1][2] as f64, w[2][2] as f64);
+    t.inv_w = basis.plane(inv_w[0], inv_w[1], inv_w[2]);
     true
 }
 
@@ -684,13 +705,13 @@ pub fn setup_snapped_at<const N: usize>(
 pub fn setup_colors_at(
     w: [[f32; 4]; 3],
     colors: [&[f32; 3]; 3],
-    (x, y, bbox): Snapped,
+    snapped: Snapped,
     layout: &Layout,
     arena: &mut Vec<Plane>,
     t: &mut TriRecord,
 ) -> bool {
     debug_assert_eq!(layout.count, 3);
-    let Some((e1x, e1y, e2x, e2y, inv_det)) = plane_basis(&w) else {
+    let Some(basis) = PlaneBasis::of(&w) else {
         return false;
     };
     let inv_w = w.map(|w| w[3] as f64);
@@ -712,8 +733,9 @@ pub fn setup_colors_at(
     for l in 0..4 {
         let (d1, d2) = (v[1][l] - v[0][l], v[2][l] - v[0][l]);
         a[l] = v[0][l] as f32;
-        dx[l] = ((d1 * e2y - d2 * e1y) * inv_det) as f32;
-        dy[l] = ((d2 * e1x - d1 * e2x) * inv_det) as f32;
+        // `PlaneBasis::plane`'s operations, lane by lane.
+        dx[l] = ((d1 * basis.e2y - d2 * basis.e1y) * basis.inv_det) as f32;
+        dy[l] = ((d2 * basis.e1x - d1 * basis.e2x) * basis.inv_det) as f32;
     }
     let plane = |l: usize| Plane {
         a: a[l],
@@ -721,6 +743,7 @@ pub fn setup_colors_at(
         dy: dy[l],
     };
     arena.extend_from_slice(&[plane(0), plane(1), plane(2)]);
+    let (x, y, bbox) = snapped;
     t.x = x;
     t.y = y;
     // In the picture: 0 ≤ bbox < MAX_SIZE.
@@ -728,12 +751,7 @@ pub fn setup_colors_at(
     t.ref_x = w[0][0];
     t.ref_y = w[0][1];
     t.z = plane(3);
-    let (d1, d2) = (inv_w[1] - inv_w[0], inv_w[2] - inv_w[0]);
-    t.inv_w = Plane {
-        a: inv_w[0] as f32,
-        dx: ((d1 * e2y - d2 * e1y) * inv_det) as f32,
-        dy: ((d2 * e1x - d1 * e2x) * inv_det) as f32,
-    };
+    t.inv_w = basis.plane(inv_w[0], inv_w[1], inv_w[2]);
     true
 }
 
